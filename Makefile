@@ -1,0 +1,35 @@
+# Set-up and the two everyday commands. The virtual environment is made on first use.
+#   make experiment   the main job: every example run, recorded to MCAP, with figures
+#   make test         the test suite
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+# Discovery stays on loopback: this machine must not send DDS traffic anywhere else.
+export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
+RUNS ?= runs
+EXAMPLES := van_der_pol one_link flexible_joint flexible_joint_paper
+
+.PHONY: venv experiment test clean
+
+venv: $(STAMP)
+
+$(STAMP): requirements.txt setup.py setup.cfg package.xml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install --quiet -r requirements.txt
+	$(BIN)/pip install --quiet --no-deps --no-build-isolation -e .
+	@# setup.cfg puts the executables in lib/adaptive_ros (for ros2 run); link them onto PATH.
+	cd $(BIN) && ln -sf ../lib/adaptive_ros/* .
+	touch $(STAMP)
+
+experiment: $(STAMP)
+	@for ex in $(EXAMPLES); do \
+	  $(BIN)/adaptive-ros-sim config/$$ex.yaml --output $(RUNS)/$$ex || exit 1; \
+	  $(BIN)/adaptive-ros-plot $(RUNS)/$$ex/run.mcap || exit 1; \
+	done
+
+test: $(STAMP)
+	$(BIN)/python -m pytest -q tests
+
+clean:
+	rm -rf $(VENV) $(RUNS) build install log

@@ -1,0 +1,330 @@
+"""Experiment configuration: one YAML file, ``node_name: ros__parameters:`` layout.
+
+The same file configures the three nodes (``--ros-args --params-file``) and the
+offline runner. Parameters shared by every node sit under ``/**``. Nested keys
+are flattened with dots, as ROS does (``parameters.mu``).
+
+Every parameter a node accepts is listed here once (:data:`NODE_PARAMETERS`,
+plus the ``parameters.*`` of the chosen plant, structure or reference class):
+the nodes declare exactly these, with these descriptions, and the builders
+below validate them, so a file is judged the same way in one process or three.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import yaml
+
+from adaptive_ros.core.adaptive_law import AdaptiveLaw
+from adaptive_ros.core.controller import AdaptiveController
+from adaptive_ros.core.matrices import ConfigurationError, matrix_from_flat, square_from_flat
+from adaptive_ros.core.registry import resolve
+from adaptive_ros.models import PLANTS, ParameterEvent
+from adaptive_ros.references import REFERENCES
+from adaptive_ros.structures import STRUCTURES
+
+NODES = ('plant_simulator', 'reference_generator', 'adaptive_controller')
+MODES = ('lock_step', 'real_time')
+STALE_POLICIES = ('hold', 'zero')
+
+
+@dataclass(frozen=True)
+class Spec:
+    """One parameter: its type (a ROS parameter type name), default, description.
+
+    ``default=None`` with an array type means "not set" (optional).
+    """
+
+    type: str
+    default: object
+    description: str
+    read_only: bool = True
+
+
+_COMMON = {
+    'sample_period_ns': Spec('integer', 1_000_000, 'sample period dt, integer ns; stamps are '
+                             'k * dt so they compare exactly'),
+    'duration': Spec('double', 10.0, 'experiment length, s (0: run until stopped)'),
+    'mode': Spec('string', 'lock_step', "'lock_step' (the simulator owns time) or 'real_time' "
+                 '(wall-clock sampling, for a robot)'),
+    'use_sim_time': Spec('bool', False, 'follow /clock (set by the experiment runner)'),
+}
+
+NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
+    'plant_simulator': {
+        **_COMMON,
+        'plant': Spec('string', 'van_der_pol', f'plant model: one of {sorted(PLANTS)} or '
+                      "'module:Class'"),
+        'initial_state': Spec('double_array', None, 'x(0) of the plant (zeros if not set)'),
+        'substeps': Spec('integer', 4, 'RK4 substeps per sample (zero-order-hold effort)'),
+        'joint_names': Spec('string_array', None, "names of the published joints (the plant's "
+                            'own if not set)'),
+        'events.time': Spec('double_array', None, 'times of scheduled parameter changes, s'),
+        'events.parameter': Spec('string_array', None, 'plant parameter changed at each time'),
+        'events.value': Spec('double_array', None, 'new value at each time'),
+        'command_timeout': Spec('double', 2.0, 'lock-step: wall time to wait for the command of '
+                                'a sample before publishing the state again, s'),
+    },
+    'reference_generator': {
+        **_COMMON,
+        'reference': Spec('string', 'none', f'reference: one of {sorted(REFERENCES)} or '
+                          "'module:Class'"),
+    },
+    'adaptive_controller': {
+        **_COMMON,
+        'structure': Spec('string', 'van_der_pol', f'regressor structure: one of '
+                          f"{sorted(STRUCTURES)} or 'module:Class'"),
+        'joints': Spec('string_array', None, "joint names read from joint_states, in the "
+                       "structure's order (the structure's own if not set)"),
+        'command_joints': Spec('string_array', None, 'joints that receive effort, in the order '
+                               'of effort_controller/commands'),
+        'A_c': Spec('double_array', None, 'Hurwitz n x n closed-loop matrix (14), row-major'),
+        'R': Spec('double_array', None, 'SPD n x n of the Lyapunov equation (25)'),
+        'B0': Spec('double_array', None, 'n x m input structure B0, row-major'),
+        'D0': Spec('double_array', None, 'n x d disturbance structure D0, row-major'),
+        'Y': Spec('double_array', None, 'SPD s x s adaptation gain of K (16)'),
+        'Z': Spec('double_array', None, 'SPD d x d adaptation gain of Phi (17)'),
+        'P1': Spec('double_array', None, 'SPD p x p weight of theta1 (8); gain is P1^-1'),
+        'P2': Spec('double_array', None, 'SPD d x d weight of theta2 (9); not set: theta2_hat '
+                   'switched off'),
+        'G_hat': Spec('double_array', None, "m x m input-gain normaliser (the structure's own "
+                      'if not set)'),
+        'K0': Spec('double_array', None, 'K(0), m x s (zeros if not set)'),
+        'Phi0': Spec('double_array', None, 'Phi(0), m x d (zeros if not set)'),
+        'theta1_0': Spec('double_array', None, 'theta1_hat(0), p (zeros if not set)'),
+        'theta2_0': Spec('double_array', None, 'theta2_hat(0), d (zeros if not set)'),
+        'stale_policy': Spec('string', 'hold', "real time: effort when the state or reference is "
+                             "older than max_input_age: 'hold' the last or 'zero'", False),
+        'max_input_age': Spec('double', 0.1, 'real time: largest age of an input before '
+                              'stale_policy applies, s', False),
+        'effort_limit': Spec('double_array', None, 'per command joint |effort| bound (none if '
+                             'not set)', False),
+    },
+}
+
+_PYTHON_TYPES = {'integer': int, 'double': float, 'bool': bool, 'string': str}
+
+
+def _check_type(name: str, spec: Spec, value):
+    if spec.type.endswith('_array'):
+        item = float if spec.type == 'double_array' else str
+        if not isinstance(value, (list, tuple)) or \
+                not all(type(v) is item for v in value):
+            raise ConfigurationError(name, f'a list of {item.__name__}s'
+                                     + (' (write 2.0, not 2)' if item is float else ''), value)
+        return list(value)
+    expected = _PYTHON_TYPES[spec.type]
+    if type(value) is not expected:
+        hint = ' (write 2.0, not 2)' if expected is float else ''
+        raise ConfigurationError(name, f'a {spec.type}{hint}', value)
+    return value
+
+
+def class_for(node: str, params: dict) -> type:
+    """The plant, reference or structure class a node's parameters choose."""
+    key, table = {'plant_simulator': ('plant', PLANTS),
+                  'reference_generator': ('reference', REFERENCES),
+                  'adaptive_controller': ('structure', STRUCTURES)}[node]
+    return resolve(key, params.get(key, NODE_PARAMETERS[node][key].default), table)
+
+
+def parameter_specs(node: str, params: dict) -> dict[str, Spec]:
+    """All parameters ``node`` accepts, given its chosen class (for ``parameters.*``)."""
+    cls = class_for(node, params)
+    specs = dict(NODE_PARAMETERS[node])
+    for key, p in getattr(cls, 'PARAMETERS', {}).items():
+        kind = {float: 'double', int: 'integer', bool: 'bool', str: 'string'}[type(p.default)]
+        specs[f'parameters.{key}'] = Spec(kind, p.default, p.description)
+    return specs
+
+
+def validate_node(node: str, params: dict) -> dict:
+    """Defaults filled in, types checked, unknown names rejected. Returns a new dict."""
+    specs = parameter_specs(node, params)
+    for key in params:
+        if key not in specs:
+            raise ConfigurationError(f'{node}.{key}', f'one of {sorted(specs)}', key)
+    out = {}
+    for key, spec in specs.items():
+        if key in params and params[key] is not None:
+            out[key] = _check_type(f'{node}.{key}', spec, params[key])
+        else:
+            out[key] = spec.default
+    if out['sample_period_ns'] <= 0:
+        raise ConfigurationError(f'{node}.sample_period_ns', 'a positive integer',
+                                 out['sample_period_ns'])
+    if out['duration'] < 0.0:
+        raise ConfigurationError(f'{node}.duration', 'a number >= 0', out['duration'])
+    if out['mode'] not in MODES:
+        raise ConfigurationError(f'{node}.mode', f'one of {list(MODES)}', out['mode'])
+    return out
+
+
+def _class_parameters(params: dict) -> dict:
+    return {k[len('parameters.'):]: v for k, v in params.items() if k.startswith('parameters.')}
+
+
+# --------------------------------------------------------------------------- builders
+def build_plant(params: dict):
+    """A Plant from validated ``plant_simulator`` parameters."""
+    p = validate_node('plant_simulator', params)
+    cls = class_for('plant_simulator', p)
+    times, names, values = (p['events.time'] or [], p['events.parameter'] or [],
+                            p['events.value'] or [])
+    if not len(times) == len(names) == len(values):
+        raise ConfigurationError('plant_simulator.events', 'time, parameter and value lists of '
+                                 'equal length', (len(times), len(names), len(values)))
+    events = [ParameterEvent(int(round(t * 1e9)), n, v) for t, n, v in zip(times, names, values)]
+    plant = cls(_class_parameters(p), p['initial_state'], p['substeps'], events)
+    if p['joint_names'] is not None:
+        if len(p['joint_names']) != len(cls.joint_names):
+            raise ConfigurationError('plant_simulator.joint_names',
+                                     f'{len(cls.joint_names)} names', p['joint_names'])
+        rename = dict(zip(cls.joint_names, p['joint_names']))
+        plant.joint_names = tuple(p['joint_names'])
+        plant.input_joints = tuple(rename[j] for j in cls.input_joints)
+    return plant
+
+
+def build_reference(params: dict):
+    """A Reference from validated ``reference_generator`` parameters."""
+    p = validate_node('reference_generator', params)
+    return class_for('reference_generator', p)(_class_parameters(p))
+
+
+def build_controller(params: dict) -> AdaptiveController:
+    """An AdaptiveController from validated ``adaptive_controller`` parameters."""
+    p = validate_node('adaptive_controller', params)
+    structure = class_for('adaptive_controller', p)(_class_parameters(p))
+    n, m, s, d, pp = structure.n, structure.m, structure.s, structure.d, structure.p
+    name = 'adaptive_controller.'
+    for key in ('A_c', 'R', 'B0', 'D0', 'Y', 'Z', 'P1'):
+        if p[key] is None:
+            raise ConfigurationError(name + key, 'a value (it has no default)', None)
+    for key in ('joints', 'command_joints'):
+        own = getattr(structure, 'joint_names' if key == 'joints' else 'command_joints')
+        if p[key] is not None:
+            if len(p[key]) != len(own) or len(set(p[key])) != len(p[key]):
+                raise ConfigurationError(name + key, f'{len(own)} distinct joint names',
+                                         p[key])
+            setattr(structure, 'joint_names' if key == 'joints' else 'command_joints',
+                    tuple(p[key]))
+
+    def opt(key, rows, cols):
+        return None if p[key] is None else matrix_from_flat(name + key, p[key], rows, cols)
+
+    law = AdaptiveLaw(
+        A_c=matrix_from_flat(name + 'A_c', p['A_c'], n, n),
+        R=square_from_flat(name + 'R', p['R'], n),
+        B0=matrix_from_flat(name + 'B0', p['B0'], n, m),
+        Y=square_from_flat(name + 'Y', p['Y'], s),
+        Z=square_from_flat(name + 'Z', p['Z'], d),
+        D0=matrix_from_flat(name + 'D0', p['D0'], n, d),
+        P1=square_from_flat(name + 'P1', p['P1'], pp),
+        P2=None if p['P2'] is None else square_from_flat(name + 'P2', p['P2'], d),
+        G_hat=opt('G_hat', m, m) if p['G_hat'] is not None else structure.G_hat(),
+        K0=opt('K0', m, s), Phi0=opt('Phi0', m, d),
+        theta1_0=opt('theta1_0', 1, pp), theta2_0=opt('theta2_0', 1, d),
+        names=name)
+    if p['stale_policy'] not in STALE_POLICIES:
+        raise ConfigurationError(name + 'stale_policy', f'one of {list(STALE_POLICIES)}',
+                                 p['stale_policy'])
+    if p['effort_limit'] is not None and (len(p['effort_limit']) != m
+                                          or min(p['effort_limit']) <= 0.0):
+        raise ConfigurationError(name + 'effort_limit', f'{m} positive numbers',
+                                 p['effort_limit'])
+    return AdaptiveController(structure, law)
+
+
+# --------------------------------------------------------------------------- files
+def _flatten(tree: dict, prefix: str = '') -> dict:
+    out = {}
+    for key, value in tree.items():
+        if isinstance(value, dict):
+            out.update(_flatten(value, f'{prefix}{key}.'))
+        else:
+            out[f'{prefix}{key}'] = value
+    return out
+
+
+@dataclass
+class Experiment:
+    """A loaded, validated experiment file: the parameters of each node, flattened."""
+
+    path: str
+    nodes: dict = field(default_factory=dict)
+
+    @property
+    def sample_period_ns(self) -> int:
+        return self.nodes['plant_simulator']['sample_period_ns']
+
+    @property
+    def duration(self) -> float:
+        return self.nodes['plant_simulator']['duration']
+
+    def build(self):
+        """(plant, reference, controller), freshly built."""
+        return (build_plant(self.nodes['plant_simulator']),
+                build_reference(self.nodes['reference_generator']),
+                build_controller(self.nodes['adaptive_controller']))
+
+
+def load_experiment(path: str, overrides: dict | None = None) -> Experiment:
+    """Read and validate an experiment file. Raises ConfigurationError naming the parameter.
+
+    ``overrides`` maps node name (or ``/**``) to parameters that replace the file's.
+    """
+    try:
+        with open(path, encoding='utf-8') as fh:
+            tree = yaml.safe_load(fh)
+    except yaml.YAMLError as exc:
+        raise ConfigurationError(path, 'a well-formed YAML file', str(exc).splitlines()[0]) \
+            from None
+    if not isinstance(tree, dict):
+        raise ConfigurationError(path, 'a mapping of node names', type(tree).__name__)
+    raw = {}
+    for node, body in tree.items():
+        if node != '/**' and node not in NODES:
+            raise ConfigurationError(node, f"one of {['/**', *NODES]}", node)
+        if not isinstance(body, dict) or not isinstance(body.get('ros__parameters'), dict):
+            raise ConfigurationError(f'{node}.ros__parameters', 'a mapping of parameters', body)
+        raw[node] = _flatten(body['ros__parameters'])
+    for node, values in (overrides or {}).items():
+        raw.setdefault(node, {}).update(values)
+    common = raw.get('/**', {})
+    exp = Experiment(path)
+    for node in NODES:
+        if node not in raw:
+            raise ConfigurationError(node, 'a section for this node', 'nothing')
+        specs = parameter_specs(node, {**common, **raw[node]})
+        # '/**' applies to every node that has the parameter, as in ROS.
+        merged = {k: v for k, v in common.items() if k in specs}
+        merged.update(raw[node])
+        exp.nodes[node] = validate_node(node, merged)
+    periods = {n: exp.nodes[n]['sample_period_ns'] for n in NODES}
+    if len(set(periods.values())) != 1:
+        raise ConfigurationError('sample_period_ns', 'the same value for every node', periods)
+    plant, reference, controller = exp.build()
+    check_compatible(plant, reference, controller)
+    return exp
+
+
+def check_compatible(plant, reference, controller) -> None:
+    """The controller's joints and reference signals exist in the plant and reference."""
+    st = controller.structure
+    missing = [j for j in st.joint_names if j not in plant.joint_names]
+    if missing:
+        raise ConfigurationError('adaptive_controller.joints',
+                                 f'names among the plant joints {list(plant.joint_names)}',
+                                 missing)
+    if sorted(st.command_joints) != sorted(plant.input_joints):
+        raise ConfigurationError('adaptive_controller.command_joints',
+                                 f'the plant inputs {list(plant.input_joints)}',
+                                 list(st.command_joints))
+    missing = [s for s in st.reference_signals if s not in reference.signals]
+    if missing:
+        raise ConfigurationError('reference_generator.reference',
+                                 f'a reference publishing {list(st.reference_signals)}',
+                                 f'{list(reference.signals)} (missing {missing})')
+

@@ -1,0 +1,193 @@
+"""Direct adaptive control law of Fu & Cheng, Theorem 2.1 and Corollary 2.1.
+
+Plant (13): ``x' = f(x) + B u + D w(t, x)`` with ``w = w_bar(x, t) theta1 + theta2``.
+
+Dimensions used throughout this module::
+
+    n  state            x        (n,)
+    m  inputs           u        (m,)
+    s  regressor F      F(x)     (s,)
+    d  disturbance      w        (d,)
+    p  disturbance par. theta1   (p,)      w_bar (d, p)
+
+Control (5)/(15)::
+
+    u = G_hat (K F + Phi (w_bar theta1_hat + theta2_hat))
+
+Update laws (6)-(9) in the Theorem 2.1 form, Q1 and Q2 absorbed into Y and Z
+as in the proof of Corollary 2.1, ``V_s'^T = 2 P x``::
+
+    K'          = -1/2 B0^T V_s'^T F^T Y                               (6), (16)
+    Phi'        = -1/2 B0^T V_s'^T (w_bar theta1_hat + theta2_hat)^T Z (7), (17)
+    theta1_hat' =  1/2 P1^-1 w_bar^T D0^T V_s'^T                       (8), (18)
+    theta2_hat' =  1/2 P2^-1 D0^T V_s'^T                               (9), (19)
+
+with ``A_c^T P + P A_c + R = 0`` (25).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import solve_continuous_lyapunov
+
+from adaptive_ros.core.matrices import (
+    ConfigurationError,
+    check_hurwitz,
+    check_shape,
+    check_spd,
+)
+
+
+@dataclass
+class AdaptiveState:
+    """The adaptive parameters; a copy can be stored and restored.
+
+    K (m, s), Phi (m, d), theta1_hat (p,), theta2_hat (d,).
+    """
+
+    K: np.ndarray
+    Phi: np.ndarray
+    theta1_hat: np.ndarray
+    theta2_hat: np.ndarray
+
+    def copy(self) -> 'AdaptiveState':
+        return AdaptiveState(self.K.copy(), self.Phi.copy(),
+                             self.theta1_hat.copy(), self.theta2_hat.copy())
+
+    def as_vector(self) -> np.ndarray:
+        """All parameters in one vector: K, Phi row-major, then theta1_hat, theta2_hat."""
+        return np.concatenate([self.K.ravel(), self.Phi.ravel(),
+                               self.theta1_hat, self.theta2_hat])
+
+
+class AdaptiveLaw:
+    """Theorem 2.1 adaptive controller for any n, m, s, d, p.
+
+    Parameters
+    ----------
+    A_c : (n, n) Hurwitz matrix of the desired closed loop (3)/(14).
+    R : (n, n) SPD, right-hand side of the Lyapunov equation (25).
+    B0 : (n, m) known input structure (Corollary 2.1).
+    Y : (s, s) SPD adaptation gain of K.
+    Z : (d, d) SPD adaptation gain of Phi.
+    D0 : (n, d) known disturbance structure.
+    P1 : (p, p) SPD weight of theta1 (its inverse is the adaptation gain (8)).
+    P2 : (d, d) SPD weight of theta2, or None to switch theta2_hat off.
+    G_hat : (m, m) known input-gain normaliser of Theorem 2.1 (identity in
+        Corollary 2.1).
+    K0, Phi0, theta1_0, theta2_0 : initial adaptive parameters (zeros if None).
+    names : prefix of the parameter names in error messages.
+    """
+
+    def __init__(self, A_c, R, B0, Y, Z, D0, P1, P2=None, G_hat=None,
+                 K0=None, Phi0=None, theta1_0=None, theta2_0=None, names: str = ''):
+        self.A_c = np.asarray(A_c, dtype=float)
+        n = self.A_c.shape[0] if self.A_c.ndim == 2 else -1
+        check_shape(names + 'A_c', self.A_c, (n, n))
+        check_hurwitz(names + 'A_c', self.A_c)
+        self.B0 = np.asarray(B0, dtype=float).reshape(n, -1)
+        m = self.B0.shape[1]
+        self.D0 = np.asarray(D0, dtype=float).reshape(n, -1)
+        d = self.D0.shape[1]
+        self.Y = np.asarray(Y, dtype=float)
+        s = self.Y.shape[0] if self.Y.ndim == 2 else -1
+        self.P1 = np.asarray(P1, dtype=float)
+        p = self.P1.shape[0] if self.P1.ndim == 2 else -1
+        self.R = np.asarray(R, dtype=float)
+        self.Z = np.asarray(Z, dtype=float)
+        for name, mat, size in (('R', self.R, n), ('Y', self.Y, s),
+                                ('Z', self.Z, d), ('P1', self.P1, p)):
+            check_shape(names + name, mat, (size, size))
+            check_spd(names + name, mat)
+        self.use_theta2 = P2 is not None
+        self.P2 = np.eye(d) if P2 is None else np.asarray(P2, dtype=float)
+        check_shape(names + 'P2', self.P2, (d, d))
+        check_spd(names + 'P2', self.P2)
+        self.G_hat = np.eye(m) if G_hat is None else np.asarray(G_hat, dtype=float).reshape(m, m)
+        self.n, self.m, self.s, self.d, self.p = n, m, s, d, p
+
+        # (25): A_c^T P + P A_c + R = 0.
+        P = solve_continuous_lyapunov(self.A_c.T, -self.R)
+        self.P = 0.5 * (P + P.T)
+        check_spd('P (solution of the Lyapunov equation (25))', self.P)
+        self.P1_inv = np.linalg.inv(self.P1)
+        self.P2_inv = np.linalg.inv(self.P2)
+        # Constant products of the laws, computed once: with V_s'^T = 2 P x,
+        # B0^T V_s'^T = 2 B0^T P x, so the 1/2 and the 2 cancel.
+        self._B0tP = self.B0.T @ self.P                      # (m, n)
+        self._D0tP = self.D0.T @ self.P                      # (d, n)
+        self._P2inv_D0tP = self.P2_inv @ self._D0tP          # (d, n)
+
+        zeros = AdaptiveState(np.zeros((m, s)), np.zeros((m, d)), np.zeros(p), np.zeros(d))
+        init = AdaptiveState(
+            zeros.K if K0 is None else np.asarray(K0, dtype=float).reshape(m, s),
+            zeros.Phi if Phi0 is None else np.asarray(Phi0, dtype=float).reshape(m, d),
+            zeros.theta1_hat if theta1_0 is None else np.asarray(theta1_0, dtype=float).reshape(p),
+            zeros.theta2_hat if theta2_0 is None else np.asarray(theta2_0, dtype=float).reshape(d),
+        )
+        if not self.use_theta2:
+            init.theta2_hat = np.zeros(d)
+        self.initial_state = init.copy()
+        self.state = init
+
+    # ------------------------------------------------------------------ state
+    def reset(self) -> None:
+        """Adaptive parameters back to their initial values."""
+        self.state = self.initial_state.copy()
+
+    def restore(self, state: AdaptiveState) -> None:
+        """Set the adaptive parameters to a stored copy."""
+        self.state = state.copy()
+
+    # ------------------------------------------------------------------- math
+    def check_regressors(self, x, F, w_bar) -> None:
+        """Raise ValueError unless x (n,), F (s,), w_bar (d, p)."""
+        check_shape('x', np.asarray(x), (self.n,))
+        check_shape('F', np.asarray(F), (self.s,))
+        check_shape('w_bar', np.asarray(w_bar), (self.d, self.p))
+
+    def V_s(self, x: np.ndarray) -> float:
+        """Lyapunov function of the nominal closed loop, V_s = x^T P x."""
+        return float(x @ self.P @ x)
+
+    def w_hat(self, w_bar: np.ndarray, state: AdaptiveState | None = None) -> np.ndarray:
+        """Disturbance estimate w_bar theta1_hat + theta2_hat, (d,)."""
+        st = self.state if state is None else state
+        return w_bar @ st.theta1_hat + st.theta2_hat
+
+    def effort(self, F: np.ndarray, w_bar: np.ndarray,
+               state: AdaptiveState | None = None) -> np.ndarray:
+        """Control (5)/(15): u = G_hat (K F + Phi w_hat), (m,)."""
+        st = self.state if state is None else state
+        return self.G_hat @ (st.K @ F + st.Phi @ self.w_hat(w_bar, st))
+
+    def derivatives(self, x, F, w_bar, state: AdaptiveState | None = None) -> AdaptiveState:
+        """Right-hand sides of (6)-(9) at (x, F, w_bar), as an AdaptiveState."""
+        st = self.state if state is None else state
+        b = self._B0tP @ x                                   # = 1/2 B0^T V_s'^T, (m,)
+        w_hat = w_bar @ st.theta1_hat + st.theta2_hat
+        K_dot = -np.outer(b, F @ self.Y)                     # (6): Y symmetric
+        Phi_dot = -np.outer(b, w_hat @ self.Z)               # (7)
+        g = self._D0tP @ x                                   # = 1/2 D0^T V_s'^T, (d,)
+        theta1_dot = self.P1_inv @ (w_bar.T @ g)             # (8)
+        theta2_dot = self._P2inv_D0tP @ x if self.use_theta2 else np.zeros(self.d)  # (9)
+        return AdaptiveState(K_dot, Phi_dot, theta1_dot, theta2_dot)
+
+    def step(self, x, F, w_bar, dt: float, adapt: bool = True) -> np.ndarray:
+        """One sampled-data step: return u(t_k), then advance the parameters.
+
+        The effort uses the parameters held at t_k; the parameters are then
+        advanced to t_k + dt by forward Euler on (6)-(9), the scheme the
+        paper-notes' figures were measured with. ``adapt=False`` holds them.
+        """
+        u = self.effort(F, w_bar)
+        if adapt:
+            der = self.derivatives(x, F, w_bar)
+            st = self.state
+            st.K += dt * der.K
+            st.Phi += dt * der.Phi
+            st.theta1_hat += dt * der.theta1_hat
+            st.theta2_hat += dt * der.theta2_hat
+        return u

@@ -1,0 +1,50 @@
+"""Name -> class lookup for plants, structures and references.
+
+A built-in is named by its short name (``van_der_pol``); a user's own class is
+named ``package.module:ClassName`` and imported, so nothing in this package
+has to be edited to add one.
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass
+
+from adaptive_ros.core.matrices import ConfigurationError
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """A named model parameter: default value and description (declared as a ROS parameter)."""
+
+    default: object
+    description: str
+
+
+def resolve(kind: str, name: str, builtins: dict) -> type:
+    """Return the class called ``name``: a key of ``builtins`` or ``module:Class``."""
+    if name in builtins:
+        return builtins[name]
+    if ':' in name:
+        module_name, _, attr = name.partition(':')
+        try:
+            return getattr(importlib.import_module(module_name), attr)
+        except (ImportError, AttributeError) as exc:
+            raise ConfigurationError(kind, f"an importable 'module:Class' ({exc})", name) from None
+    raise ConfigurationError(kind, f"one of {sorted(builtins)} or 'module:Class'", name)
+
+
+def merge_parameters(kind: str, declared: dict, given: dict) -> dict:
+    """Defaults of ``declared`` overridden by ``given``; unknown names are an error."""
+    unknown = sorted(set(given) - set(declared))
+    if unknown:
+        raise ConfigurationError(f'{kind}.{unknown[0]}', f'one of {sorted(declared)}', unknown[0])
+    out = {}
+    for key, spec in declared.items():
+        value = given.get(key, spec.default)
+        if type(value) is not type(spec.default):
+            # The same rule as ROS parameters: 2 is not a double, write 2.0.
+            raise ConfigurationError(f'{kind}.{key}', f'a {type(spec.default).__name__}',
+                                     value)
+        out[key] = value
+    return out

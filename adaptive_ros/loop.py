@@ -1,0 +1,111 @@
+"""The lock-step closed loop in one process, with the step semantics of the nodes.
+
+At sample k (t_k = k dt_ns, integer ns) the plant's joints are read, the
+reference is sampled at t_k, the controller computes u_k from both (and
+advances its parameters to t_k+1), and the plant integrates with u_k held over
+[t_k, t_k+1). The joint state published at t_k carries the effort applied over
+[t_k-1, t_k) (zero at k = 0), as a joint_state_broadcaster reports it.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+
+def index_map(wanted, available, what: str) -> np.ndarray:
+    """Indices of the names ``wanted`` in ``available``; KeyError naming a missing one."""
+    pos = {name: i for i, name in enumerate(available)}
+    missing = [w for w in wanted if w not in pos]
+    if missing:
+        raise KeyError(f'{what}: {missing} not among {list(available)}')
+    return np.array([pos[w] for w in wanted], dtype=int)
+
+
+@dataclass
+class Trajectory:
+    """Per-sample record of a run; the arrays have one row per sample (N + 1 rows)."""
+
+    t_ns: np.ndarray             # (N+1,) int64
+    joint_names: tuple
+    positions: np.ndarray        # (N+1, joints)
+    velocities: np.ndarray       # (N+1, joints)
+    applied_effort: np.ndarray   # (N+1, joints): effort held over the previous interval
+    reference_names: tuple
+    reference: np.ndarray        # (N+1, signals)
+    command_joints: tuple
+    u: np.ndarray                # (N+1, m): effort commanded at t_k
+    x: np.ndarray                # (N+1, n): controller state (error for tracking)
+    V_s: np.ndarray              # (N+1,)
+    state_names: tuple
+    adaptive: np.ndarray         # (N+1, P): K, Phi, theta1_hat, theta2_hat used at t_k
+    wall_time: float = 0.0
+
+    @property
+    def t(self) -> np.ndarray:
+        return self.t_ns * 1e-9
+
+    def summary(self) -> dict:
+        """Figures of merit: error, effort, speed."""
+        e1 = np.abs(self.x[:, 0])
+        xn = np.linalg.norm(self.x, axis=1)
+        steps = len(self.t_ns) - 1
+        return {
+            'samples': int(len(self.t_ns)),
+            'duration_s': float(self.t[-1]),
+            'final_error_norm': float(xn[-1]),
+            'final_position_error': float(e1[-1]),
+            'max_position_error': float(e1.max()),
+            'max_abs_effort': float(np.abs(self.u).max()),
+            'final_effort': [float(v) for v in self.u[-1]],
+            'all_finite': bool(np.all(np.isfinite(self.x)) and np.all(np.isfinite(self.u))),
+            'wall_time_s': float(self.wall_time),
+            'steps_per_s': float(steps / self.wall_time) if self.wall_time > 0 else None,
+        }
+
+
+def adaptive_state_names(law) -> tuple:
+    """Labels of AdaptiveState.as_vector() entries: K_i_j, Phi_i_j, theta1_hat_i, theta2_hat_i."""
+    names = [f'K_{i}_{j}' for i in range(law.m) for j in range(law.s)]
+    names += [f'Phi_{i}_{j}' for i in range(law.m) for j in range(law.d)]
+    names += [f'theta1_hat_{i}' for i in range(law.p)]
+    names += [f'theta2_hat_{i}' for i in range(law.d)]
+    return tuple(names)
+
+
+def run_closed_loop(plant, reference, controller, dt_ns: int, steps: int) -> Trajectory:
+    """Run ``steps`` lock-step periods (steps + 1 samples) and return the record."""
+    st, law = controller.structure, controller.law
+    j_idx = index_map(st.joint_names, plant.joint_names, 'controller joints')
+    r_idx = index_map(st.reference_signals, reference.signals, 'reference signals')
+    u_to_plant = index_map(plant.input_joints, st.command_joints, 'command joints')
+    in_idx = index_map(plant.input_joints, plant.joint_names, 'plant inputs')
+    nj, N = len(plant.joint_names), steps + 1
+    rec = Trajectory(
+        t_ns=np.arange(N, dtype=np.int64) * int(dt_ns), joint_names=tuple(plant.joint_names),
+        positions=np.zeros((N, nj)), velocities=np.zeros((N, nj)),
+        applied_effort=np.zeros((N, nj)), reference_names=tuple(reference.signals),
+        reference=np.zeros((N, len(reference.signals))),
+        command_joints=tuple(st.command_joints), u=np.zeros((N, law.m)),
+        x=np.zeros((N, law.n)), V_s=np.zeros(N), state_names=adaptive_state_names(law),
+        adaptive=np.zeros((N, len(adaptive_state_names(law)))))
+    dt = dt_ns * 1e-9
+    applied = np.zeros(nj)
+    start = time.perf_counter()
+    for k in range(N):
+        t_ns = k * int(dt_ns)
+        pos, vel = plant.joints(plant.x)
+        ref = reference.sample(t_ns * 1e-9)
+        out = controller.step(t_ns * 1e-9, pos[j_idx], vel[j_idx], ref[r_idx], dt)
+        rec.positions[k], rec.velocities[k], rec.applied_effort[k] = pos, vel, applied
+        rec.reference[k], rec.u[k], rec.x[k], rec.V_s[k] = ref, out.u, out.x, out.V_s
+        rec.adaptive[k] = out.params.as_vector()
+        if k < N - 1:
+            u_plant = out.u[u_to_plant]
+            plant.step(u_plant, dt_ns)
+            applied = np.zeros(nj)
+            applied[in_idx] = u_plant
+    rec.wall_time = time.perf_counter() - start
+    return rec

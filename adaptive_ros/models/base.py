@@ -1,0 +1,85 @@
+"""Plant base class: an ODE integrated under zero-order-hold effort with RK4 substeps."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from adaptive_ros.core.integrate import rk4_zoh
+from adaptive_ros.core.matrices import ConfigurationError, check_finite
+from adaptive_ros.core.registry import Parameter, merge_parameters
+
+
+@dataclass(frozen=True)
+class ParameterEvent:
+    """At ``t_ns`` (simulated time, integer ns) set plant parameter ``name`` to ``value``."""
+
+    t_ns: int
+    name: str
+    value: float
+
+
+class Plant:
+    """x' = f(t, x, u) with x (n,), u (m,), and a map from x to named joints.
+
+    Subclasses set ``joint_names``, ``state_size``, ``input_size`` and
+    ``PARAMETERS`` and implement :meth:`f` and :meth:`joints`.
+    """
+
+    joint_names: tuple = ()
+    input_joints: tuple = ()
+    state_size: int = 0
+    input_size: int = 1
+    PARAMETERS: dict = {}
+
+    def __init__(self, parameters: dict | None = None, initial_state=None,
+                 substeps: int = 4, events=()):
+        self.params = merge_parameters('plant', self.PARAMETERS, parameters or {})
+        x0 = np.zeros(self.state_size) if initial_state is None or len(initial_state) == 0 \
+            else np.asarray(initial_state, dtype=float)
+        if x0.shape != (self.state_size,):
+            raise ConfigurationError('plant.initial_state', f'{self.state_size} numbers',
+                                     list(np.ravel(x0)))
+        check_finite('plant.initial_state', x0)
+        if int(substeps) < 1:
+            raise ConfigurationError('plant.substeps', 'an integer >= 1', substeps)
+        for ev in events:
+            if ev.name not in self.params:
+                raise ConfigurationError('plant.events.parameter', f'one of {sorted(self.params)}',
+                                         ev.name)
+        self.substeps = int(substeps)
+        self.events = sorted(events, key=lambda e: e.t_ns)
+        self._initial = (dict(self.params), x0.copy())
+        self.reset()
+
+    def reset(self) -> None:
+        self.params = dict(self._initial[0])
+        self.x = self._initial[1].copy()
+        self.t_ns = 0
+        self._next_event = 0
+        self._apply_events()
+
+    def _apply_events(self) -> None:
+        while self._next_event < len(self.events) and \
+                self.events[self._next_event].t_ns <= self.t_ns:
+            ev = self.events[self._next_event]
+            self.params[ev.name] = ev.value
+            self._next_event += 1
+
+    def f(self, t: float, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+        raise NotImplementedError
+
+    def joints(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Joint positions and velocities, each (len(joint_names),), from x."""
+        raise NotImplementedError
+
+    def step(self, u, dt_ns: int) -> None:
+        """Hold u over [t, t + dt) and integrate; parameter events apply at sample times."""
+        u = np.asarray(u, dtype=float).reshape(self.input_size)
+        self.x = rk4_zoh(self.f, self.t_ns * 1e-9, self.x, u, dt_ns * 1e-9, self.substeps)
+        self.t_ns += int(dt_ns)
+        self._apply_events()
+
+
+__all__ = ['Parameter', 'ParameterEvent', 'Plant']

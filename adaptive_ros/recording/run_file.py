@@ -1,0 +1,92 @@
+"""A run as MCAP: write a Trajectory as the nodes' topics, read any run back as arrays.
+
+The same reader serves offline runs and ROS recordings, so plots, analysis and
+re-runs work on both.
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+
+import numpy as np
+
+from adaptive_ros.loop import Trajectory
+from adaptive_ros.recording import topics as T
+from adaptive_ros.recording.mcap_io import Ros2McapWriter, read_messages, stamp, stamp_ns
+
+
+def state_labels(adaptive_names, n: int) -> list[str]:
+    """Names of the ~/state vector: adaptive parameters, V_s, then x_0..x_{n-1}."""
+    return [*adaptive_names, 'V_s', *(f'x_{i}' for i in range(n))]
+
+
+def joint_state(t_ns, names, position=(), velocity=(), effort=()) -> dict:
+    return {'header': {'stamp': stamp(t_ns), 'frame_id': ''}, 'name': list(names),
+            'position': [float(v) for v in position], 'velocity': [float(v) for v in velocity],
+            'effort': [float(v) for v in effort]}
+
+
+def float64_array(values) -> dict:
+    return {'layout': {'dim': [], 'data_offset': 0}, 'data': [float(v) for v in values]}
+
+
+def write_trajectory(path: str, tr: Trajectory) -> dict:
+    """Write ``tr`` as the five run topics; returns the message count per topic."""
+    labels = state_labels(tr.state_names, tr.x.shape[1])
+    with Ros2McapWriter(path) as w:
+        for topic, type_name in T.RUN_TOPICS.items():
+            w.add_topic(topic, type_name)
+        for k, t_ns in enumerate(tr.t_ns):
+            t_ns = int(t_ns)
+            w.write(T.JOINT_STATES, joint_state(t_ns, tr.joint_names, tr.positions[k],
+                                                tr.velocities[k], tr.applied_effort[k]), t_ns)
+            w.write(T.REFERENCE, joint_state(t_ns, tr.reference_names, tr.reference[k]), t_ns)
+            w.write(T.EFFORT_COMMAND, joint_state(t_ns, tr.command_joints, effort=tr.u[k]), t_ns)
+            w.write(T.FORWARD_COMMANDS, float64_array(tr.u[k]), t_ns)
+            w.write(T.CONTROLLER_STATE, joint_state(
+                t_ns, labels, np.concatenate([tr.adaptive[k], [tr.V_s[k]], tr.x[k]])), t_ns)
+        return dict(w.counts)
+
+
+def read_trajectory(path: str) -> Trajectory:
+    """Rebuild a Trajectory from a run's MCAP (offline or recorded), matched by stamp.
+
+    Samples are the stamps present on both joint_states and the controller
+    state; the reference is taken at the same stamps where recorded.
+    """
+    by_topic: dict[str, dict[int, object]] = defaultdict(dict)
+    wanted = [T.JOINT_STATES, T.REFERENCE, T.EFFORT_COMMAND, T.CONTROLLER_STATE]
+    for topic, _, msg in read_messages(path, topics=wanted):
+        by_topic[topic][stamp_ns(msg.header.stamp)] = msg
+    js, cs = by_topic[T.JOINT_STATES], by_topic[T.CONTROLLER_STATE]
+    if not js or not cs:
+        raise ValueError(f'{path}: no {T.JOINT_STATES} or {T.CONTROLLER_STATE} messages')
+    stamps = sorted(set(js) & set(cs))
+    first_js, first_cs = js[stamps[0]], cs[stamps[0]]
+    labels = list(first_cs.name)
+    iv = labels.index('V_s')
+    n = len(labels) - iv - 1
+    ref = by_topic.get(T.REFERENCE, {})
+    ref_names = tuple(next(iter(ref.values())).name) if ref else ()
+    cmd = by_topic.get(T.EFFORT_COMMAND, {})
+    cmd_names = tuple(next(iter(cmd.values())).name) if cmd else ()
+
+    def rows(get, width):
+        return np.array([get(t) if width else [] for t in stamps], dtype=float).reshape(
+            len(stamps), width)
+
+    cvals = rows(lambda t: cs[t].position, len(labels))
+    return Trajectory(
+        t_ns=np.array(stamps, dtype=np.int64), joint_names=tuple(first_js.name),
+        positions=rows(lambda t: js[t].position, len(first_js.name)),
+        velocities=rows(lambda t: js[t].velocity, len(first_js.name)),
+        applied_effort=rows(lambda t: js[t].effort if len(js[t].effort) else
+                            [0.0] * len(first_js.name), len(first_js.name)),
+        reference_names=ref_names,
+        reference=rows(lambda t: ref[t].position if t in ref else [np.nan] * len(ref_names),
+                       len(ref_names)),
+        command_joints=cmd_names,
+        u=rows(lambda t: cmd[t].effort if t in cmd else [np.nan] * len(cmd_names),
+               len(cmd_names)),
+        x=cvals[:, iv + 1:], V_s=cvals[:, iv], state_names=tuple(labels[:iv]),
+        adaptive=cvals[:, :iv])

@@ -1,0 +1,175 @@
+"""Reference signals, each a pure function of time (so any process can sample any t).
+
+A reference publishes the named signals in ``signals``; ``sample(t)`` returns
+their values at t seconds as an array (len(signals),).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.linalg import expm
+
+from adaptive_ros.core.matrices import ConfigurationError
+from adaptive_ros.core.registry import Parameter, merge_parameters
+
+#: r_d and its first four derivatives, the signals a tracking structure reads.
+TRAJECTORY_SIGNALS = ('r_d', 'r_d_1', 'r_d_2', 'r_d_3', 'r_d_4')
+
+
+class Reference:
+    signals: tuple = ()
+    PARAMETERS: dict = {}
+
+    def __init__(self, parameters: dict | None = None):
+        self.params = merge_parameters('reference', self.PARAMETERS, parameters or {})
+
+    def sample(self, t: float) -> np.ndarray:
+        raise NotImplementedError
+
+
+class NoReference(Reference):
+    """Regulation to the origin: no signal."""
+
+    def sample(self, t):
+        return np.zeros(0)
+
+
+class Constant(Reference):
+    """r_d = value, derivatives zero."""
+
+    signals = TRAJECTORY_SIGNALS
+    PARAMETERS = {'value': Parameter(0.0, 'set point, rad')}
+
+    def sample(self, t):
+        return np.array([self.params['value'], 0.0, 0.0, 0.0, 0.0])
+
+
+class Step(Reference):
+    """r_d = initial before ``time``, final from it on (derivatives zero, impulses omitted)."""
+
+    signals = TRAJECTORY_SIGNALS
+    PARAMETERS = {
+        'initial': Parameter(0.0, 'value before the step, rad'),
+        'final': Parameter(1.0, 'value after the step, rad'),
+        'time': Parameter(0.0, 'step time, s'),
+    }
+
+    def sample(self, t):
+        p = self.params
+        return np.array([p['final'] if t >= p['time'] else p['initial'], 0.0, 0.0, 0.0, 0.0])
+
+
+class Sine(Reference):
+    """r_d = offset + amplitude sin(omega t + phase), with analytic derivatives."""
+
+    signals = TRAJECTORY_SIGNALS
+    PARAMETERS = {
+        'amplitude': Parameter(1.0, 'amplitude, rad'),
+        'omega': Parameter(1.0, 'angular frequency, rad/s'),
+        'phase': Parameter(0.0, 'phase, rad'),
+        'offset': Parameter(0.0, 'offset, rad'),
+    }
+
+    def sample(self, t):
+        p = self.params
+        a, w = p['amplitude'], p['omega']
+        s, c = math.sin(w * t + p['phase']), math.cos(w * t + p['phase'])
+        return np.array([p['offset'] + a * s, a * w * c, -a * w ** 2 * s,
+                         -a * w ** 3 * c, a * w ** 4 * s])
+
+
+class ReferenceModel(Reference):
+    """Second-order reference model (27), q_r'' = -a0 q_r - a1 q_r' + r, r = A sin(omega t).
+
+    Solved exactly: x_r(t) = e^{A t} (x_r(0) - x_p(0)) + x_p(t), with x_p the
+    sinusoidal steady state. Publishes q_r, q_r_dot and r.
+    """
+
+    signals = ('q_r', 'q_r_dot', 'r')
+    PARAMETERS = {
+        'a0': Parameter(16.0, 'stiffness of (27) (16 in the paper)'),
+        'a1': Parameter(8.0, 'damping of (27) (8 in the paper)'),
+        'r_amplitude': Parameter(1.0, 'amplitude of r = A sin(omega t)'),
+        'r_omega': Parameter(20.0, 'frequency of r, rad/s (20 in the paper)'),
+        'q_r0': Parameter(0.0, 'q_r(0), rad'),
+        'q_r_dot0': Parameter(0.0, "q_r'(0), rad/s"),
+    }
+
+    def __init__(self, parameters=None):
+        super().__init__(parameters)
+        p = self.params
+        if p['a0'] <= 0.0 or p['a1'] <= 0.0:
+            raise ConfigurationError('reference.a0/a1', 'positive numbers (a stable model)',
+                                     (p['a0'], p['a1']))
+        self._A = np.array([[0.0, 1.0], [-p['a0'], -p['a1']]])
+        w = p['r_omega']
+        self._H = p['r_amplitude'] / complex(p['a0'] - w * w, p['a1'] * w)
+        self._x0 = np.array([p['q_r0'], p['q_r_dot0']]) - self._particular(0.0)
+
+    def _particular(self, t):
+        w = self.params['r_omega']
+        z = self._H * complex(math.cos(w * t), math.sin(w * t))
+        return np.array([z.imag, (1j * w * z).imag])
+
+    def sample(self, t):
+        p = self.params
+        x = expm(self._A * t) @ self._x0 + self._particular(t)
+        return np.array([x[0], x[1], p['r_amplitude'] * math.sin(p['r_omega'] * t)])
+
+
+class FlexibleJointTrajectory(Reference):
+    """The piecewise smooth-velocity move (41)-(42), read as paper-notes section 4 does.
+
+    r_d = (V_m/2)(t - (T_a/pi) sin(pi t/T_a))                          0 <= t < T_a
+          V_m (t - T_a/2)                                              T_a <= t < T_b
+          (V_m/2)(t + (T_3/pi) sin(pi (t - T_b)/T_3)) + V_m (T_b - T_a)/2,  T_b <= t < T_c
+          V_m (T_c + T_b - T_a)/2                                      t >= T_c
+    with T_3 = T_c - T_b. Derivatives up to the fourth are analytic on each piece
+    (r_d''' jumps at 0, T_a, T_b, T_c; the impulses of r_d'''' are not represented).
+    """
+
+    signals = TRAJECTORY_SIGNALS
+    PARAMETERS = {
+        'V_m': Parameter(2.38, 'cruise velocity V_m, rad/s'),
+        'T_a': Parameter(0.333, 'end of the acceleration, s'),
+        'T_b': Parameter(0.666, 'start of the deceleration, s'),
+        'T_c': Parameter(0.999, 'end of the move, s'),
+    }
+
+    def __init__(self, parameters=None):
+        super().__init__(parameters)
+        p = self.params
+        if not 0.0 < p['T_a'] <= p['T_b'] < p['T_c']:
+            raise ConfigurationError('reference.T_a/T_b/T_c', '0 < T_a <= T_b < T_c',
+                                     (p['T_a'], p['T_b'], p['T_c']))
+
+    def sample(self, t):
+        p = self.params
+        vh, ta, tb, tc = 0.5 * p['V_m'], p['T_a'], p['T_b'], p['T_c']
+        if t < 0.0:
+            return np.zeros(5)
+        if t < ta:
+            a = math.pi / ta
+            s, c = math.sin(a * t), math.cos(a * t)
+            return np.array([vh * (t - s / a), vh * (1.0 - c), vh * a * s,
+                             vh * a * a * c, -vh * a ** 3 * s])
+        if t < tb:
+            return np.array([2.0 * vh * (t - 0.5 * ta), 2.0 * vh, 0.0, 0.0, 0.0])
+        if t < tc:
+            a = math.pi / (tc - tb)
+            s, c = math.sin(a * (t - tb)), math.cos(a * (t - tb))
+            return np.array([vh * (t + s / a) + vh * (tb - ta), vh * (1.0 + c), -vh * a * s,
+                             -vh * a * a * c, vh * a ** 3 * s])
+        return np.array([vh * (tc + tb - ta), 0.0, 0.0, 0.0, 0.0])
+
+
+REFERENCES = {
+    'none': NoReference,
+    'constant': Constant,
+    'step': Step,
+    'sine': Sine,
+    'reference_model': ReferenceModel,
+    'flexible_joint_trajectory': FlexibleJointTrajectory,
+}

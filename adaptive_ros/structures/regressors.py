@@ -1,0 +1,155 @@
+"""The controller's structural knowledge of each example: x, F(x) and w_bar(x, t).
+
+A structure reads named joints and named reference signals and returns
+
+    x      (n,)    the state the Lyapunov function V_s = x^T P x is built on
+                   (the tracking error e for the tracking examples, (21)),
+    F      (s,)    the regressor of the K F term of (15),
+    w_bar  (d, p)  the disturbance regressor of Assumption 2.1 (2).
+
+It never sees the plant's true parameters; only what the paper lets the
+controller know (structure, a forcing frequency, nominal values for a map).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from adaptive_ros.core.matrices import ConfigurationError
+from adaptive_ros.core.registry import Parameter, merge_parameters
+from adaptive_ros.references.signals import TRAJECTORY_SIGNALS
+
+
+class Structure:
+    joint_names: tuple = ()
+    command_joints: tuple = ()
+    reference_signals: tuple = ()
+    n = s = d = p = 0
+    m = 1
+    PARAMETERS: dict = {}
+
+    def __init__(self, parameters: dict | None = None):
+        self.params = merge_parameters('structure', self.PARAMETERS, parameters or {})
+
+    def G_hat(self) -> np.ndarray | None:
+        """Known input-gain normaliser of Theorem 2.1, (m, m); None means identity."""
+        return None
+
+    def evaluate(self, t: float, positions: np.ndarray, velocities: np.ndarray,
+                 reference: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """x (n,), F (s,), w_bar (d, p) from joints (in ``joint_names`` order) and reference."""
+        raise NotImplementedError
+
+
+class VanDerPolStructure(Structure):
+    """Example A (23): x = [v, v'], F = [x2, x1^2 x2], w_bar = cos(omega t) I_d.
+
+    ``disturbance_dim`` 2 is the paper's choice (theta1 = [0, q], D0 = I_2);
+    1 is the scalar matched form of paper-notes section 1 (D0 = B0).
+    """
+
+    joint_names = command_joints = ('oscillator',)
+    n, s = 2, 2
+    PARAMETERS = {
+        'omega': Parameter(2.463, 'known forcing frequency omega, rad/s'),
+        'disturbance_dim': Parameter(2, 'd = p: 2 as in the paper (D0 = I), 1 matched (D0 = B0)'),
+    }
+
+    def __init__(self, parameters=None):
+        super().__init__(parameters)
+        k = self.params['disturbance_dim']
+        if k not in (1, 2):
+            raise ConfigurationError('structure.disturbance_dim', '1 or 2', k)
+        self.d = self.p = int(k)
+        self._eye = np.eye(self.d)
+
+    def evaluate(self, t, positions, velocities, reference):
+        x = np.array([positions[0], velocities[0]])
+        F = np.array([x[1], x[0] * x[0] * x[1]])
+        return x, F, math.cos(self.params['omega'] * t) * self._eye
+
+
+class OneLinkStructure(Structure):
+    """Example B (28)-(30), corrected (paper-notes section 3).
+
+    x = e = [q - q_r, q' - q_r'],  F = e,  w_bar = [[q_r, q_r', cos q, sin q, r]] (d = 1).
+    """
+
+    joint_names = command_joints = ('link',)
+    reference_signals = ('q_r', 'q_r_dot', 'r')
+    n, s, d, p = 2, 2, 1, 5
+
+    def evaluate(self, t, positions, velocities, reference):
+        q, qd = positions[0], velocities[0]
+        q_r, q_r_dot, r = reference[0], reference[1], reference[2]
+        e = np.array([q - q_r, qd - q_r_dot])
+        w_bar = np.array([[q_r, q_r_dot, math.cos(q), math.sin(q), r]])
+        return e, e.copy(), w_bar
+
+
+class FlexibleJointStructure(Structure):
+    """Example C (37)-(40), corrected (paper-notes section 4).
+
+    From link (th1) and motor (th2) measurements and nominal K, I, mgl:
+        x = [th1, th1', th1'', th1'''],
+        th1''  = (K (th2 - th1) - mgl sin th1) / I,
+        th1''' = (K (th2' - th1') - mgl cos th1 th1') / I.
+    e = x - [r_d, r_d', r_d'', r_d'''],
+    F = [e1, e2, e3, e4, sin x1, x3 cos x1, x2 cos x1, x2^2 sin x1]   (s = 8),
+    w_bar: ``linear``  diag(r_d', r_d'', r_d''', r_d'''')            (d = p = 4),
+           ``paper``   (38): last row [-sin r_d, r_d' cos r_d, -r_d'' cos r_d,
+                       r_d'^2 sin r_d, sin r_d], other rows zero      (d = 4, p = 5).
+    G_hat = I J / K (nominal).
+    """
+
+    joint_names = ('link', 'motor')
+    command_joints = ('motor',)
+    reference_signals = TRAJECTORY_SIGNALS
+    n, s, d = 4, 8, 4
+    PARAMETERS = {
+        'I': Parameter(0.00067478, 'nominal link inertia used by the state map and G_hat'),
+        'J': Parameter(0.007362, 'nominal motor inertia used by G_hat'),
+        'K': Parameter(3.0, 'nominal joint stiffness used by the state map and G_hat'),
+        'mgl': Parameter(0.5, 'nominal gravity torque coefficient used by the state map'),
+        'regressor': Parameter('linear', "w_bar: 'linear' (paper-notes) or 'paper' (38)"),
+    }
+
+    def __init__(self, parameters=None):
+        super().__init__(parameters)
+        kind = self.params['regressor']
+        if kind not in ('linear', 'paper'):
+            raise ConfigurationError('structure.regressor', "'linear' or 'paper'", kind)
+        self.p = 4 if kind == 'linear' else 5
+        self._linear = kind == 'linear'
+
+    def G_hat(self):
+        p = self.params
+        return np.array([[p['I'] * p['J'] / p['K']]])
+
+    def evaluate(self, t, positions, velocities, reference):
+        p = self.params
+        th1, th2 = positions[0], positions[1]
+        w1, w2 = velocities[0], velocities[1]
+        s1, c1 = math.sin(th1), math.cos(th1)
+        x3 = (p['K'] * (th2 - th1) - p['mgl'] * s1) / p['I']
+        x4 = (p['K'] * (w2 - w1) - p['mgl'] * c1 * w1) / p['I']
+        x = np.array([th1, w1, x3, x4])
+        e = x - reference[:4]
+        F = np.array([e[0], e[1], e[2], e[3], s1, x3 * c1, w1 * c1, w1 * w1 * s1])
+        if self._linear:
+            w_bar = np.diag(reference[1:5])
+        else:
+            r, r1, r2 = reference[0], reference[1], reference[2]
+            sr, cr = math.sin(r), math.cos(r)
+            w_bar = np.zeros((4, 5))
+            w_bar[3] = [-sr, r1 * cr, -r2 * cr, r1 * r1 * sr, sr]
+        return e, F, w_bar
+
+
+STRUCTURES = {
+    'van_der_pol': VanDerPolStructure,
+    'one_link': OneLinkStructure,
+    'flexible_joint': FlexibleJointStructure,
+}

@@ -1,0 +1,1 @@
+"""Command-line programs: offline runner, plots, experiment runner, re-run, benchmark."""

@@ -1,0 +1,32 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>adaptive_ros</name>
+  <version>0.1.0</version>
+  <description>
+    Direct adaptive control of nonlinear uncertain systems with unknown disturbances
+    (Fu and Cheng, Theorem 2.1 / Corollary 2.1) as ROS 2 nodes: plant simulator,
+    reference generator, adaptive controller, MCAP recorder and replayer.
+  </description>
+  <maintainer email="adaptive-ros@example.org">adaptive_ros developers</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <!-- mcap and mcap-ros2-support have no rosdep key: requirements.txt installs them with pip. -->
+
+  <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

@@ -1,0 +1,31 @@
+import os
+from glob import glob
+
+from setuptools import find_packages, setup
+
+package_name = 'adaptive_ros'
+
+setup(
+    name=package_name,
+    version='0.1.0',
+    packages=find_packages(exclude=['tests']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+        (os.path.join('share', package_name, 'config'), glob('config/*.yaml')),
+    ],
+    install_requires=['setuptools', 'numpy', 'scipy', 'PyYAML', 'mcap', 'mcap-ros2-support',
+                      'matplotlib'],
+    zip_safe=True,
+    maintainer='adaptive_ros developers',
+    maintainer_email='adaptive-ros@example.org',
+    description='Direct adaptive control (Fu and Cheng) as ROS 2 nodes',
+    license='Apache-2.0',
+    tests_require=['pytest'],
+    entry_points={
+        'console_scripts': [
+            'adaptive-ros-sim = adaptive_ros.tools.sim:main',
+            'adaptive-ros-plot = adaptive_ros.tools.plot:main',
+        ],
+    },
+)

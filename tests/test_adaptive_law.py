@@ -1,0 +1,115 @@
+"""The adaptive law (5)-(9) against values computed by hand, and its checks."""
+
+import numpy as np
+import pytest
+from scipy.linalg import solve_continuous_lyapunov
+
+from adaptive_ros.core import AdaptiveLaw, ConfigurationError
+from adaptive_ros.core.matrices import square_from_flat
+
+A_c = np.array([[0.0, 1.0], [-2.0, -3.0]])
+R = np.diag([1.0, 2.0])
+
+
+def small_law(**kw):
+    args = dict(A_c=A_c, R=R, B0=[[0.0], [1.0]], Y=np.diag([2.0, 4.0]), Z=[[0.5]],
+                D0=[[0.0], [1.0]], P1=[[4.0]], P2=[[2.0]])
+    args.update(kw)
+    return AdaptiveLaw(**args)
+
+
+def test_lyapunov_equation_25():
+    law = small_law()
+    assert np.allclose(A_c.T @ law.P + law.P @ A_c + R, 0.0, atol=1e-12)
+    assert np.all(np.linalg.eigvalsh(law.P) > 0)
+
+
+def test_effort_and_laws_by_hand():
+    law = small_law(K0=[[1.0, -2.0]], Phi0=[[3.0]], theta1_0=[0.5], theta2_0=[0.25])
+    P = solve_continuous_lyapunov(A_c.T, -R)
+    x = np.array([0.3, -0.4])
+    F = np.array([0.3, 0.7])
+    w_bar = np.array([[2.0]])
+    # u = K F + Phi (w_bar theta1 + theta2) = (0.3 - 1.4) + 3 (1.0 + 0.25)
+    assert law.effort(F, w_bar)[0] == pytest.approx(-1.1 + 3.75)
+    vs = 2.0 * P @ x                                   # V_s'^T
+    b = vs[1]                                          # B0^T V_s'^T
+    der = law.derivatives(x, F, w_bar)
+    assert der.K == pytest.approx(np.array([[-0.5 * b * 0.3 * 2.0, -0.5 * b * 0.7 * 4.0]]))
+    assert der.Phi == pytest.approx(np.array([[-0.5 * b * 1.25 * 0.5]]))
+    assert der.theta1_hat == pytest.approx([0.5 * (1 / 4.0) * 2.0 * b])
+    assert der.theta2_hat == pytest.approx([0.5 * (1 / 2.0) * b])
+
+
+def test_step_is_forward_euler_and_uses_old_parameters():
+    law = small_law(K0=[[1.0, 1.0]])
+    x, F, w_bar = np.array([1.0, 0.5]), np.array([1.0, 0.5]), np.array([[1.0]])
+    before = law.state.copy()
+    expected_u = law.effort(F, w_bar)
+    der = law.derivatives(x, F, w_bar)
+    u = law.step(x, F, w_bar, dt=0.01)
+    assert np.array_equal(u, expected_u)
+    assert np.array_equal(law.state.K, before.K + 0.01 * der.K)
+    assert np.array_equal(law.state.theta2_hat, before.theta2_hat + 0.01 * der.theta2_hat)
+    held = law.state.copy()
+    law.step(x, F, w_bar, dt=0.01, adapt=False)
+    assert np.array_equal(law.state.as_vector(), held.as_vector())
+
+
+def test_reset_and_restore():
+    law = small_law()
+    x, F, w_bar = np.array([1.0, 0.5]), np.array([1.0, 0.5]), np.array([[1.0]])
+    law.step(x, F, w_bar, 0.1)
+    saved = law.state.copy()
+    law.step(x, F, w_bar, 0.1)
+    law.restore(saved)
+    assert np.array_equal(law.state.as_vector(), saved.as_vector())
+    law.reset()
+    assert np.array_equal(law.state.as_vector(), np.zeros(5))
+
+
+def test_theta2_switched_off_without_P2():
+    law = small_law(P2=None)
+    der = law.derivatives(np.array([1.0, 1.0]), np.ones(2), np.ones((1, 1)))
+    assert np.array_equal(der.theta2_hat, [0.0])
+
+
+def test_G_hat_scales_the_effort():
+    law = small_law(K0=[[1.0, 0.0]], G_hat=[[0.5]])
+    assert law.effort(np.array([2.0, 0.0]), np.zeros((1, 1)))[0] == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize('kw, name', [
+    (dict(A_c=[[0.0, 1.0], [2.0, -3.0]]), 'A_c'),                # unstable
+    (dict(R=np.diag([1.0, -1.0])), 'R'),                          # not positive definite
+    (dict(R=[[1.0, 0.5], [0.0, 1.0]]), 'R'),                      # not symmetric
+    (dict(Z=np.eye(2)), 'Z'),                                     # d = 1 from D0
+    (dict(Z=[[0.0]]), 'Z'),
+    (dict(P1=[[-1.0]]), 'P1'),
+    (dict(P2=[[np.nan]]), 'P2'),
+])
+def test_bad_matrices_name_the_parameter(kw, name):
+    with pytest.raises(ConfigurationError) as err:
+        small_law(**kw)
+    assert err.value.name == name
+    assert f"'{name}'" in str(err.value)
+
+
+def test_regressor_shapes_are_checked():
+    law = small_law()
+    with pytest.raises(ConfigurationError, match="'w_bar'"):
+        law.check_regressors(np.zeros(2), np.zeros(2), np.zeros((2, 1)))
+
+
+@pytest.mark.parametrize('values, expected', [
+    ([2.0], 2.0 * np.eye(3)),
+    ([1.0, 2.0, 3.0], np.diag([1.0, 2.0, 3.0])),
+    (list(range(9)), np.arange(9.0).reshape(3, 3)),
+])
+def test_square_from_flat(values, expected):
+    assert np.array_equal(square_from_flat('G', [float(v) for v in values], 3), expected)
+
+
+def test_square_from_flat_rejects_other_lengths():
+    with pytest.raises(ConfigurationError, match="'G'.*1, 3 or 9 numbers"):
+        square_from_flat('G', [1.0, 2.0], 3)

@@ -1,0 +1,124 @@
+"""Experiment files: the shipped ones load; malformed ones fail naming the parameter."""
+
+import copy
+
+import pytest
+import yaml
+
+from adaptive_ros.config import ConfigurationError, load_experiment
+from conftest import CONFIG
+
+EXAMPLES = ['van_der_pol', 'one_link', 'flexible_joint', 'flexible_joint_paper']
+
+
+def base(name='one_link'):
+    with open(f'{CONFIG}/{name}.yaml', encoding='utf-8') as fh:
+        return yaml.safe_load(fh)
+
+
+def ctrl(tree):
+    return tree['adaptive_controller']['ros__parameters']
+
+
+def plant(tree):
+    return tree['plant_simulator']['ros__parameters']
+
+
+@pytest.mark.parametrize('name', EXAMPLES)
+def test_shipped_configs_load(name):
+    exp = load_experiment(f'{CONFIG}/{name}.yaml')
+    assert exp.sample_period_ns > 0 and exp.duration > 0
+
+
+def _set(path, value):
+    def mutate(tree):
+        node = tree
+        for key in path[:-1]:
+            node = node[key]
+        node[path[-1]] = value
+    return mutate
+
+
+def _del(path):
+    def mutate(tree):
+        node = tree
+        for key in path[:-1]:
+            node = node[key]
+        del node[path[-1]]
+    return mutate
+
+
+C = ('adaptive_controller', 'ros__parameters')
+S = ('plant_simulator', 'ros__parameters')
+G = ('/**', 'ros__parameters')
+
+MALFORMED = [
+    ('A_c wrong shape', _set(C + ('A_c',), [1.0, 2.0, 3.0]), 'A_c'),
+    ('A_c not Hurwitz', _set(C + ('A_c',), [0.0, 1.0, 1.0, -1.0]), 'A_c'),
+    ('R not SPD', _set(C + ('R',), [100.0, -500.0]), 'R'),
+    ('R not symmetric', _set(C + ('R',), [1.0, 0.5, 0.0, 1.0]), 'R'),
+    ('Y wrong length', _set(C + ('Y',), [1.0, 2.0, 3.0]), 'Y'),
+    ('Z not positive', _set(C + ('Z',), [0.0]), 'Z'),
+    ('P1 wrong length', _set(C + ('P1',), [1.0, 2.0]), 'P1'),
+    ('B0 wrong length', _set(C + ('B0',), [0.0, 1.0, 0.0]), 'B0'),
+    ('integer in a double array', _set(C + ('R',), [100, 500]), 'R'),
+    ('integer for a double', _set(G + ('duration',), 2), 'duration'),
+    ('zero sample time', _set(G + ('sample_period_ns',), 0), 'sample_period_ns'),
+    ('negative sample time', _set(G + ('sample_period_ns',), -100), 'sample_period_ns'),
+    ('unknown structure', _set(C + ('structure',), 'two_link'), 'structure'),
+    ('unknown plant', _set(S + ('plant',), 'pendulum'), 'plant'),
+    ('unknown parameter', _set(C + ('gamma',), 1.0), 'gamma'),
+    ('unknown plant parameter', _set(S + ('parameters',), {'mass': 1.0}), 'mass'),
+    ('unknown joint', _set(C + ('joints',), ['elbow']), 'joints'),
+    ('missing gain', _del(C + ('Y',)), 'Y'),
+    ('missing section', _del(('reference_generator',)), 'reference_generator'),
+    ('unknown node', _set(('planner',), {'ros__parameters': {}}), 'planner'),
+    ('wrong reference for the structure', _set(('reference_generator', 'ros__parameters',
+                                               'reference'), 'sine'), 'reference'),
+    ('events of unequal length', _set(S + ('events', 'value'), [0.8, 0.7]), 'events'),
+    ('event on unknown parameter', _set(S + ('events', 'parameter'), ['mass']), 'events'),
+    ('bad mode', _set(G + ('mode',), 'fast'), 'mode'),
+    ('initial state wrong length', _set(S + ('initial_state',), [0.0]), 'initial_state'),
+    ('NaN gain', _set(C + ('Y',), [float('nan')]), 'Y'),
+]
+
+
+@pytest.mark.parametrize('label, mutate, name', MALFORMED, ids=[m[0] for m in MALFORMED])
+def test_malformed_config_names_the_parameter(tmp_path, label, mutate, name):
+    tree = copy.deepcopy(base())
+    mutate(tree)
+    path = tmp_path / 'bad.yaml'
+    path.write_text(yaml.safe_dump(tree))
+    with pytest.raises(ConfigurationError) as err:
+        load_experiment(str(path))
+    assert name in err.value.name
+    assert 'expected' in str(err.value) and 'received' in str(err.value)
+
+
+def test_malformed_yaml(tmp_path):
+    path = tmp_path / 'broken.yaml'
+    path.write_text('adaptive_controller:\n  ros__parameters: [unclosed\n')
+    with pytest.raises(ConfigurationError, match='well-formed YAML'):
+        load_experiment(str(path))
+
+
+def test_user_structure_without_editing_the_package(tmp_path, monkeypatch):
+    """A regressor of the user's own, named 'module:Class', is imported and used."""
+    (tmp_path / 'my_structures.py').write_text(
+        'import numpy as np\n'
+        'from adaptive_ros.structures import OneLinkStructure\n'
+        'class ErrorOnly(OneLinkStructure):\n'
+        '    p = 1\n'
+        '    def evaluate(self, t, positions, velocities, reference):\n'
+        '        e, F, w = super().evaluate(t, positions, velocities, reference)\n'
+        '        return e, F, np.array([[1.0]])\n')
+    monkeypatch.syspath_prepend(str(tmp_path))
+    tree = base()
+    ctrl(tree)['structure'] = 'my_structures:ErrorOnly'
+    ctrl(tree)['P1'] = [1.0]
+    path = tmp_path / 'mine.yaml'
+    path.write_text(yaml.safe_dump(tree))
+    exp = load_experiment(str(path))
+    _, _, controller = exp.build()
+    assert type(controller.structure).__name__ == 'ErrorOnly'
+    assert controller.law.p == 1
