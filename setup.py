@@ -21,11 +21,15 @@ setup(
     maintainer_email='adaptive-ros@example.org',
     description='Direct adaptive control (Fu and Cheng) as ROS 2 nodes',
     license='Apache-2.0',
-    tests_require=['pytest'],
     entry_points={
         'console_scripts': [
             'adaptive-ros-sim = adaptive_ros.tools.sim:main',
             'adaptive-ros-plot = adaptive_ros.tools.plot:main',
+            'plant_simulator = adaptive_ros.nodes.plant_simulator:main',
+            'reference_generator = adaptive_ros.nodes.reference_generator:main',
+            'adaptive_controller = adaptive_ros.nodes.adaptive_controller:main',
+            'mcap_recorder = adaptive_ros.nodes.mcap_recorder:main',
+            'adaptive-ros-experiment = adaptive_ros.tools.experiment:main',
         ],
     },
 )

@@ -63,8 +63,14 @@ NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
         'events.time': Spec('double_array', None, 'times of scheduled parameter changes, s'),
         'events.parameter': Spec('string_array', None, 'plant parameter changed at each time'),
         'events.value': Spec('double_array', None, 'new value at each time'),
-        'command_timeout': Spec('double', 2.0, 'lock-step: wall time to wait for the command of '
-                                'a sample before publishing the state again, s'),
+        'command_timeout': Spec('double', 10.0, 'lock-step: wall time without the command of a '
+                                'sample before the simulator gives up (exit 1), s'),
+        'retry_period': Spec('double', 0.05, 'lock-step: wall time after which an unanswered '
+                             'sample is published again, s'),
+        'min_subscribers': Spec('integer', 1, 'lock-step: joint_states subscribers to wait for '
+                                'before the first sample'),
+        'min_clock_subscribers': Spec('integer', 1, 'lock-step: /clock subscribers to wait for '
+                                      'before the first sample'),
     },
     'reference_generator': {
         **_COMMON,

@@ -37,14 +37,15 @@ class Ros2McapWriter:
     chunk is missing (see README, Recording).
     """
 
-    def __init__(self, path: str, chunk_size: int = 1 << 20, compression: str = 'zstd'):
+    def __init__(self, path: str, chunk_size: int = 1 << 20, compression: str = 'zstd',
+                 library: str = f'adaptive_ros {__version__}'):
         self.path = path
         os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
         self._fh = open(path, 'wb')
         comp = {'zstd': CompressionType.ZSTD, 'lz4': CompressionType.LZ4,
                 'none': CompressionType.NONE}[compression]
         self._writer = Writer(self._fh, chunk_size=chunk_size, compression=comp)
-        self._writer.start(profile='ros2', library=f'adaptive_ros {__version__}')
+        self._writer.start(profile='ros2', library=library)
         self._writer.add_metadata('rosbag2', {'ROS_DISTRO': 'jazzy'})
         self._schemas: dict[str, int] = {}
         self._channels: dict[str, int] = {}
@@ -90,6 +91,11 @@ class Ros2McapWriter:
     def write(self, topic: str, message: dict, log_time: int) -> None:
         """Encode ``message`` for the topic's type and write it."""
         self.write_raw(topic, self.encode(self._types[topic], message), log_time)
+
+    def flush(self) -> None:
+        """End the chunk in progress and push everything to the file (bounds crash loss)."""
+        if not self._finished:
+            self._writer.flush()
 
     def finish(self) -> None:
         """Write the summary and footer; the file is complete after this."""

@@ -1,0 +1,1 @@
+"""ROS 2 nodes: thin rclpy wrappers around the core objects."""

@@ -1,0 +1,142 @@
+"""What the three nodes share: QoS, parameter declaration from config.py, stamps, main()."""
+
+from __future__ import annotations
+
+import os
+import sys
+
+import rclpy
+from builtin_interfaces.msg import Time
+from rcl_interfaces.msg import ParameterDescriptor, ParameterType
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from adaptive_ros.config import NODE_PARAMETERS, ConfigurationError, parameter_specs
+
+#: Every topic of the loop: reliable, and deep enough that a slow subscriber (a recorder,
+#: a monitor) is not overrun by a publisher that keeps only unacknowledged samples.
+QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
+                 reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+
+_TYPES = {
+    'integer': (ParameterType.PARAMETER_INTEGER, Parameter.Type.INTEGER),
+    'double': (ParameterType.PARAMETER_DOUBLE, Parameter.Type.DOUBLE),
+    'bool': (ParameterType.PARAMETER_BOOL, Parameter.Type.BOOL),
+    'string': (ParameterType.PARAMETER_STRING, Parameter.Type.STRING),
+    'double_array': (ParameterType.PARAMETER_DOUBLE_ARRAY, Parameter.Type.DOUBLE_ARRAY),
+    'string_array': (ParameterType.PARAMETER_STRING_ARRAY, Parameter.Type.STRING_ARRAY),
+}
+_SELECTOR = {'plant_simulator': 'plant', 'reference_generator': 'reference',
+             'adaptive_controller': 'structure'}
+
+
+def _declare(node: Node, name: str, spec) -> object:
+    if name == 'use_sim_time':           # declared by rclpy itself
+        return node.get_parameter(name).value
+    ptype, rtype = _TYPES[spec.type]
+    descriptor = ParameterDescriptor(description=spec.description, read_only=spec.read_only,
+                                     type=ptype)
+    try:
+        node.declare_parameter(name, rtype if spec.default is None else spec.default,
+                               descriptor)
+    except rclpy.exceptions.InvalidParameterTypeException as exc:
+        raise ConfigurationError(name, f'a {spec.type.replace("_", " ")}'
+                                 + (' (write 2.0, not 2)' if 'double' in spec.type else ''),
+                                 exc.parameter.value if hasattr(exc, 'parameter') else str(exc)
+                                 ) from None
+    try:
+        value = node.get_parameter(name).value
+    except rclpy.exceptions.ParameterUninitializedException:
+        return None                       # optional and not set
+    if spec.type.endswith('_array') and value is not None:
+        value = list(value)
+    return value
+
+
+def ros_parameters(node: Node, kind: str) -> dict:
+    """Declare every parameter of ``kind`` (config.NODE_PARAMETERS) on ``node`` and read them.
+
+    The class selector (plant/structure/reference) is read first, since it decides which
+    ``parameters.*`` exist. A name in the parameter file that is not declared is an error.
+    """
+    selector = _SELECTOR[kind]
+    values = {selector: _declare(node, selector, NODE_PARAMETERS[kind][selector])}
+    specs = parameter_specs(kind, values)
+    for name, spec in specs.items():
+        if name not in values:
+            values[name] = _declare(node, name, spec)
+    # rclpy keeps the overrides of the parameter file here; it has no public accessor.
+    overrides = getattr(node, '_parameter_overrides', {})
+    unknown = sorted(set(overrides) - set(specs) - {'qos_overrides'})
+    unknown = [u for u in unknown if not u.startswith('qos_overrides.')]
+    if unknown:
+        raise ConfigurationError(unknown[0], f'one of {sorted(specs)}', unknown[0])
+    return {k: v for k, v in values.items() if v is not None}
+
+
+def to_ns(stamp) -> int:
+    return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
+
+
+def to_stamp(t_ns: int) -> Time:
+    return Time(sec=int(t_ns // 1_000_000_000), nanosec=int(t_ns % 1_000_000_000))
+
+
+def make_executor():
+    """rclpy's EventsExecutor (about twice the loop rate of the single-threaded one here).
+
+    ADAPTIVE_ROS_EXECUTOR=single selects the SingleThreadedExecutor. Either is spun in
+    short slices by run(): EventsExecutor.spin() does not return on SIGINT.
+    """
+    if os.environ.get('ADAPTIVE_ROS_EXECUTOR', 'events') == 'single':
+        return SingleThreadedExecutor()
+    from rclpy.experimental import EventsExecutor
+    return EventsExecutor()
+
+
+def wants_help(argv, name: str, doc: str) -> bool:
+    user_args = argv[1:argv.index('--ros-args')] if '--ros-args' in argv else argv[1:]
+    if '-h' in user_args or '--help' in user_args:
+        print(f'usage: {name} [--ros-args --params-file CONFIG.yaml [-p name:=value] '
+              f'[-r from:=to]]\n\n{doc.strip()}')
+        return True
+    return False
+
+
+def run(node_class, argv=None) -> int:
+    """Create ``node_class()``, spin until it finishes or is shut down, return the exit code.
+
+    A bad configuration is logged as one error line and exits 2 before anything moves.
+    A node that ends by itself sets ``node.done`` (a Future) to its exit code.
+    """
+    argv = sys.argv if argv is None else argv
+    name = node_class.NODE_NAME
+    if wants_help(argv, name, sys.modules[node_class.__module__].__doc__ or ''):
+        return 0
+    rclpy.init(args=argv)
+    node = None
+    code = 0
+    try:
+        node = node_class()
+        executor = make_executor()
+        executor.add_node(node)
+        done = getattr(node, 'done', None)
+        # Short spins so that a shutdown (SIGINT, SIGTERM) is seen whatever the executor.
+        while rclpy.ok() and not (done is not None and done.done()):
+            if done is None:
+                executor.spin_once(timeout_sec=0.1)
+            else:
+                executor.spin_until_future_complete(done, timeout_sec=0.1)
+        code = int(done.result()) if done is not None and done.done() else 0
+    except ConfigurationError as exc:
+        rclpy.logging.get_logger(name).error(f'bad configuration: {exc}')
+        code = 2
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code

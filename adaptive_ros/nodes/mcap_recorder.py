@@ -1,0 +1,149 @@
+"""mcap_recorder: records topics into one MCAP file in rosbag2's own form.
+
+CDR bytes come straight from ``raw=True`` subscriptions (no re-serialisation);
+schemas are the installed .msg definitions; log time is the node's clock
+(simulated time when ``use_sim_time`` is true). Topics are given by name
+(``topics``), or every topic discovered when the list is empty; a topic's type
+is learnt from the graph once a publisher appears.
+
+Loss bound: the writer ends its chunk and flushes the file every
+``flush_period`` seconds and whenever a chunk reaches ``chunk_size`` bytes, so
+a SIGKILL loses at most the messages of the last ``flush_period`` (or one
+chunk). ``adaptive-ros-recover`` turns such a file into a complete one.
+SIGINT and SIGTERM finish the file.
+"""
+
+from __future__ import annotations
+
+import importlib
+import os
+import sys
+
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+from adaptive_ros import __version__
+from adaptive_ros.config import ConfigurationError, Spec
+from adaptive_ros.nodes.common import _declare, run
+from adaptive_ros.recording.mcap_io import Ros2McapWriter, qos_yaml
+
+PARAMETERS = {
+    'output': Spec('string', '', 'path of the MCAP file to write'),
+    'topics': Spec('string_array', None, 'topics to record (all discovered if not set)'),
+    'ready_topics': Spec('string_array', None, 'topics whose publishers must be matched before '
+                         'ready_file is written'),
+    'ready_file': Spec('string', '', 'written once every ready_topics subscription is matched'),
+    'chunk_size': Spec('integer', 65536, 'bytes of messages per MCAP chunk'),
+    'flush_period': Spec('double', 0.5, 'seconds between flushes: what a crash can lose'),
+    'discovery_period': Spec('double', 0.1, 'seconds between graph scans for new topics'),
+    'use_sim_time': Spec('bool', False, 'log time from /clock'),
+}
+
+
+def message_class(type_name: str):
+    pkg, _, name = type_name.partition('/msg/')
+    return getattr(importlib.import_module(f'{pkg}.msg'), name)
+
+
+def _resolve(node: Node, topic: str) -> str:
+    return node.resolve_topic_name(topic)
+
+
+class McapRecorder(Node):
+    NODE_NAME = 'mcap_recorder'
+
+    def __init__(self):
+        super().__init__(self.NODE_NAME)
+        p = {name: _declare(self, name, spec) for name, spec in PARAMETERS.items()}
+        if not p['output']:
+            raise ConfigurationError('output', 'a file path', p['output'])
+        if p['chunk_size'] <= 0 or p['flush_period'] <= 0.0:
+            raise ConfigurationError('chunk_size/flush_period', 'positive values',
+                                     (p['chunk_size'], p['flush_period']))
+        self.wanted = None if p['topics'] is None else {_resolve(self, t) for t in p['topics']}
+        self.ready_topics = {_resolve(self, t) for t in (p['ready_topics'] or [])}
+        self.ready_file = p['ready_file']
+        self.writer = Ros2McapWriter(p['output'], chunk_size=p['chunk_size'],
+                                     library=f'adaptive_ros mcap_recorder {__version__}')
+        self.subscriptions_by_topic = {}
+        self.counts: dict[str, int] = {}
+        self.is_ready = False
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.discover_timer = self.create_timer(p['discovery_period'], self.discover,
+                                                clock=steady)
+        self.flush_timer = self.create_timer(p['flush_period'], self.writer.flush, clock=steady)
+        self.get_logger().info(f"recording {sorted(self.wanted) if self.wanted else 'all topics'}"
+                               f" to {p['output']}")
+        self.discover()
+
+    def discover(self) -> None:
+        for topic, types in self.get_topic_names_and_types():
+            if topic in self.subscriptions_by_topic or \
+                    (self.wanted is not None and topic not in self.wanted):
+                continue
+            if len(types) != 1:
+                self.get_logger().warning(f'{topic} has types {types}: not recorded',
+                                          throttle_duration_sec=5.0)
+                continue
+            infos = self.get_publishers_info_by_topic(topic)
+            if not infos:
+                continue
+            self.subscribe(topic, types[0], infos)
+        if not self.is_ready and self.ready_topics and all(
+                t in self.subscriptions_by_topic and
+                self.subscriptions_by_topic[t].get_publisher_count() > 0
+                for t in self.ready_topics):
+            self.is_ready = True
+            if self.ready_file:
+                with open(self.ready_file, 'w', encoding='utf-8') as fh:
+                    fh.write('ready\n')
+            self.get_logger().info('every ready topic matched')
+
+    def subscribe(self, topic: str, type_name: str, infos) -> None:
+        offered = infos[0].qos_profile
+        best_effort = any(i.qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT
+                          for i in infos)
+        transient = all(i.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL
+                        for i in infos)
+        qos = QoSProfile(depth=1000,
+                         reliability=ReliabilityPolicy.BEST_EFFORT if best_effort
+                         else ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL if transient
+                         else DurabilityPolicy.VOLATILE)
+        try:
+            cls = message_class(type_name)
+            self.writer.add_topic(topic, type_name, qos_yaml(
+                reliability='best_effort' if offered.reliability ==
+                ReliabilityPolicy.BEST_EFFORT else 'reliable',
+                durability='transient_local' if offered.durability ==
+                DurabilityPolicy.TRANSIENT_LOCAL else 'volatile',
+                depth=offered.depth))
+        except (ImportError, AttributeError, FileNotFoundError) as exc:
+            self.get_logger().warning(f'{topic} ({type_name}) not recorded: {exc}')
+            self.subscriptions_by_topic[topic] = None
+            return
+        self.counts[topic] = 0
+
+        def on_message(data: bytes, topic=topic) -> None:
+            self.writer.write_raw(topic, data, self.get_clock().now().nanoseconds)
+            self.counts[topic] += 1
+
+        self.subscriptions_by_topic[topic] = self.create_subscription(
+            cls, topic, on_message, qos, raw=True)
+        self.get_logger().info(f'recording {topic} ({type_name})')
+
+    def destroy_node(self):
+        self.writer.finish()
+        self.get_logger().info(f'finished {self.writer.path}: {self.counts}')
+        if self.ready_file and os.path.exists(self.ready_file):
+            os.remove(self.ready_file)
+        return super().destroy_node()
+
+
+def main(args=None) -> int:
+    return run(McapRecorder, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,177 @@
+"""plant_simulator: integrates a plant model and publishes it as a robot driver would.
+
+Publishes ``joint_states`` (sensor_msgs/JointState, like ros2_control's
+joint_state_broadcaster) and, in lock-step, ``/clock``; subscribes
+``effort_command`` (stamped sensor_msgs/JointState with ``name`` and ``effort``).
+
+lock_step: at t_k it publishes /clock then joint_states stamped t_k, waits for
+the effort_command stamped t_k, holds that effort over [t_k, t_k+1) and
+integrates. A sample that is not answered within ``retry_period`` is published
+again (a lost message is not a lost step); after ``command_timeout`` without
+an answer it gives up with exit code 1. It ends by itself after ``duration``.
+
+real_time: steps on a wall-clock timer with the latest command.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+import numpy as np
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rclpy.task import Future
+from rosgraph_msgs.msg import Clock as ClockMsg
+from sensor_msgs.msg import JointState
+
+from adaptive_ros.config import build_plant
+from adaptive_ros.nodes.common import QOS, ros_parameters, run, to_ns, to_stamp
+
+
+class PlantSimulator(Node):
+    NODE_NAME = 'plant_simulator'
+
+    def __init__(self):
+        super().__init__(self.NODE_NAME)
+        p = ros_parameters(self, self.NODE_NAME)
+        self.plant = build_plant(p)
+        self.dt_ns = p['sample_period_ns']
+        self.steps = int(round(p['duration'] * 1e9 / self.dt_ns)) if p['duration'] > 0 else None
+        self.lock_step = p['mode'] == 'lock_step'
+        self.command_timeout = p['command_timeout']
+        self.retry_period = p['retry_period']
+        self.min_subscribers = p['min_subscribers']
+        self.min_clock_subscribers = p['min_clock_subscribers']
+        self.done = Future()
+        self.published = {'joint_states': 0, 'clock': 0}
+
+        names = self.plant.joint_names
+        self.msg = JointState(name=list(names))
+        self.input_index = [names.index(j) for j in self.plant.input_joints]
+        self.u = np.zeros(len(self.plant.input_joints))
+        self.applied = np.zeros(len(names))
+        self.k = 0
+
+        self.pub_states = self.create_publisher(JointState, 'joint_states', QOS)
+        self.sub_command = self.create_subscription(JointState, 'effort_command',
+                                                    self.on_command, QOS)
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        if self.lock_step:
+            self.pub_clock = self.create_publisher(ClockMsg, '/clock', QOS)
+            self.started = False
+            self.sent_at = self.first_sent_at = 0.0
+            self.timer = self.create_timer(0.01, self.on_lock_step_timer, clock=steady)
+        else:
+            self.t0_ns = self.get_clock().now().nanoseconds
+            self.timer = self.create_timer(self.dt_ns * 1e-9, self.on_real_time_timer,
+                                           clock=steady)
+        self.get_logger().info(
+            f'{type(self.plant).__name__}, joints {list(names)}, dt {self.dt_ns} ns, '
+            f"{p['mode']}, {self.steps if self.steps is not None else 'endless'} steps")
+
+    # ------------------------------------------------------------------ publishing
+    def t_ns(self) -> int:
+        return self.k * self.dt_ns
+
+    def publish_sample(self, stamp_ns: int) -> None:
+        pos, vel = self.plant.joints(self.plant.x)
+        if self.lock_step:
+            self.pub_clock.publish(ClockMsg(clock=to_stamp(stamp_ns)))
+            self.published['clock'] += 1
+        self.msg.header.stamp = to_stamp(stamp_ns)
+        self.msg.position = pos.tolist()
+        self.msg.velocity = vel.tolist()
+        self.msg.effort = self.applied.tolist()
+        self.pub_states.publish(self.msg)
+        self.published['joint_states'] += 1
+        self.sent_at = time.monotonic()
+
+    def advance(self) -> None:
+        self.plant.step(self.u, self.dt_ns)
+        self.applied = np.zeros(len(self.plant.joint_names))
+        self.applied[self.input_index] = self.u
+        self.k += 1
+
+    def finish(self, code: int) -> None:
+        if not self.done.done():
+            self.get_logger().info(f'finished at t = {self.t_ns() * 1e-9:.4f} s, {self.k} '
+                                   f'steps, published {self.published}')
+            self.done.set_result(code)
+
+    # ------------------------------------------------------------------ commands
+    def command_effort(self, msg: JointState):
+        """The effort for the plant inputs from ``msg``, by joint name; None if unusable."""
+        index = {n: i for i, n in enumerate(msg.name)}
+        try:
+            u = np.array([msg.effort[index[j]] for j in self.plant.input_joints], dtype=float)
+        except (KeyError, IndexError):
+            self.get_logger().error(f'effort_command without effort for {self.plant.input_joints}'
+                                    f': names {list(msg.name)}, {len(msg.effort)} efforts; '
+                                    'holding the last effort',
+                                    throttle_duration_sec=1.0)
+            return None
+        if not np.all(np.isfinite(u)):
+            self.get_logger().error(f'non-finite effort {u.tolist()}; holding the last effort',
+                                    throttle_duration_sec=1.0)
+            return None
+        return u
+
+    def on_command(self, msg: JointState) -> None:
+        u = self.command_effort(msg)
+        if self.lock_step:
+            if not self.started or self.done.done() or to_ns(msg.header.stamp) != self.t_ns():
+                return                     # an answer to a sample already stepped past
+            if u is not None:
+                self.u = u
+            if self.steps is not None and self.k >= self.steps:
+                self.finish(0)
+                return
+            self.advance()
+            self.first_sent_at = time.monotonic()
+            self.publish_sample(self.t_ns())
+        elif u is not None:
+            self.u = u
+
+    # ------------------------------------------------------------------ timers
+    def on_lock_step_timer(self) -> None:
+        if self.done.done():
+            return
+        now = time.monotonic()
+        if not self.started:
+            if self.pub_states.get_subscription_count() >= self.min_subscribers and \
+                    self.pub_clock.get_subscription_count() >= self.min_clock_subscribers and \
+                    self.sub_command.get_publisher_count() >= 1:
+                self.started = True
+                self.first_sent_at = now
+                self.get_logger().info('subscribers matched: starting')
+                self.publish_sample(self.t_ns())
+            else:
+                self.get_logger().info(
+                    'waiting for subscribers: joint_states '
+                    f'{self.pub_states.get_subscription_count()}/{self.min_subscribers}, /clock '
+                    f'{self.pub_clock.get_subscription_count()}/{self.min_clock_subscribers}, '
+                    f'effort_command publishers {self.sub_command.get_publisher_count()}/1',
+                    throttle_duration_sec=2.0)
+            return
+        if now - self.first_sent_at > self.command_timeout:
+            self.get_logger().error(f'no effort_command for t = {self.t_ns() * 1e-9:.4f} s in '
+                                    f'{self.command_timeout} s: giving up')
+            self.finish(1)
+        elif now - self.sent_at > self.retry_period:
+            self.publish_sample(self.t_ns())
+
+    def on_real_time_timer(self) -> None:
+        if self.steps is not None and self.k >= self.steps:
+            self.finish(0)
+            return
+        self.publish_sample(self.t0_ns + self.t_ns())
+        self.advance()
+
+
+def main(args=None) -> int:
+    return run(PlantSimulator, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,198 @@
+"""adaptive-ros-experiment: one experiment in separate processes, recorded, without launch.
+
+Starts mcap_recorder, adaptive_controller and reference_generator, waits until
+the recorder has matched their publishers (discovery, not a sleep), then starts
+plant_simulator, which waits for its own subscribers and runs the lock-step
+loop to the configured duration. Then every other process gets SIGINT (then
+SIGTERM, then SIGKILL if it will not stop), the recording is summarised and
+its figures drawn. If any process fails, all are stopped and the exit code is
+non-zero, naming it.
+
+Discovery stays on loopback (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST) unless
+the caller set it; ``--domain-id`` gives the run its own ROS_DOMAIN_ID.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+from adaptive_ros.config import ConfigurationError, load_experiment
+from adaptive_ros.recording import topics as T
+from adaptive_ros.recording.run_file import read_trajectory
+from adaptive_ros.tools.sim import print_summary
+
+NODES = ('mcap_recorder', 'adaptive_controller', 'reference_generator', 'plant_simulator')
+RECORDED = (T.JOINT_STATES, T.REFERENCE, T.EFFORT_COMMAND, T.FORWARD_COMMANDS,
+            T.CONTROLLER_STATE)
+#: what the recorder must have matched before the simulator may start
+READY = (T.REFERENCE, T.EFFORT_COMMAND, T.FORWARD_COMMANDS, T.CONTROLLER_STATE)
+
+
+def ros_env(domain_id: int | None = None) -> dict:
+    env = dict(os.environ)
+    env.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    if domain_id is not None:
+        env['ROS_DOMAIN_ID'] = str(domain_id)
+    env.setdefault('RCUTILS_LOGGING_BUFFERED_STREAM', '0')
+    return env
+
+
+def node_command(node: str, *ros_args: str) -> list[str]:
+    return [sys.executable, '-m', f'adaptive_ros.nodes.{node}', '--ros-args', *ros_args]
+
+
+class ProcessGroup:
+    """Named child processes, each logging to its own file, stopped together."""
+
+    def __init__(self, env: dict, log_dir: str):
+        self.env, self.log_dir = env, log_dir
+        self.procs: dict[str, subprocess.Popen] = {}
+        os.makedirs(log_dir, exist_ok=True)
+
+    def start(self, name: str, cmd: list[str]) -> None:
+        log = open(os.path.join(self.log_dir, f'{name}.log'), 'wb')
+        self.procs[name] = subprocess.Popen(cmd, env=self.env, stdout=log,
+                                            stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+        log.close()
+
+    def failed(self) -> dict:
+        """Processes that already exited with a non-zero code."""
+        return {n: p.returncode for n, p in self.procs.items()
+                if p.poll() is not None and p.returncode != 0}
+
+    def stop(self, names=None, grace: float = 10.0) -> dict:
+        """SIGINT, then SIGTERM, then SIGKILL; returns each exit code."""
+        names = list(self.procs) if names is None else names
+        codes = {}
+        for sig, wait in ((signal.SIGINT, grace), (signal.SIGTERM, 5.0), (signal.SIGKILL, 5.0)):
+            alive = [n for n in names if self.procs[n].poll() is None]
+            for n in alive:
+                self.procs[n].send_signal(sig)
+            deadline = time.monotonic() + wait
+            for n in alive:
+                try:
+                    self.procs[n].wait(max(0.0, deadline - time.monotonic()))
+                except subprocess.TimeoutExpired:
+                    pass
+        for n in names:
+            codes[n] = self.procs[n].poll()
+        return codes
+
+    def tail(self, name: str, lines: int = 15) -> str:
+        with open(os.path.join(self.log_dir, f'{name}.log'), 'rb') as fh:
+            return b''.join(fh.readlines()[-lines:]).decode(errors='replace')
+
+
+def run_experiment(config: str, output: str, duration: float | None = None,
+                   domain_id: int | None = None, timeout: float | None = None,
+                   plot: bool = True, extra_args: dict | None = None) -> dict:
+    """Run ``config`` in four processes; returns the summary (raises RuntimeError on failure)."""
+    exp = load_experiment(config)
+    duration = exp.duration if duration is None else duration
+    steps = int(round(duration * 1e9 / exp.sample_period_ns))
+    os.makedirs(output, exist_ok=True)
+    mcap_path = os.path.join(output, 'run.mcap')
+    ready_file = os.path.join(output, '.recorder_ready')
+    for stale in (mcap_path, ready_file):
+        if os.path.exists(stale):
+            os.remove(stale)
+    group = ProcessGroup(ros_env(domain_id), os.path.join(output, 'logs'))
+    common = ['--params-file', os.path.abspath(config), '-p', f'duration:={float(duration)!r}']
+    extra = extra_args or {}
+
+    def params(node):
+        out = []
+        for key, value in extra.get(node, {}).items():
+            out += ['-p', f'{key}:={value}']
+        return out
+
+    started = time.monotonic()
+    group.start('mcap_recorder', node_command(
+        'mcap_recorder', '-p', f'output:={mcap_path}', '-p', f'topics:={list(RECORDED)}',
+        '-p', f'ready_topics:={list(READY)}', '-p', f'ready_file:={ready_file}',
+        '-p', 'use_sim_time:=true'))
+    for node in ('adaptive_controller', 'reference_generator'):
+        group.start(node, node_command(node, *common, '-p', 'use_sim_time:=true',
+                                       *params(node)))
+    try:
+        _wait(lambda: os.path.exists(ready_file), group, 60.0, 'the recorder to match the '
+              'controller and reference publishers')
+        # joint_states: controller + recorder; /clock: reference generator and the
+        # time sources of the controller and the recorder.
+        group.start('plant_simulator', node_command(
+            'plant_simulator', *common, '-p', 'min_subscribers:=2',
+            '-p', 'min_clock_subscribers:=3', *params('plant_simulator')))
+        limit = timeout if timeout is not None else 60.0 + steps / 100.0
+        _wait(lambda: group.procs['plant_simulator'].poll() is not None, group, limit,
+              'the simulator to finish')
+        sim_code = group.procs['plant_simulator'].returncode
+        wall = time.monotonic() - started
+        codes = group.stop([n for n in NODES if n != 'plant_simulator'])
+        codes['plant_simulator'] = sim_code
+    except BaseException:
+        group.stop()
+        raise
+    bad = {n: c for n, c in codes.items() if c != 0}
+    if bad:
+        raise RuntimeError(f'processes failed: {bad}\n' + '\n'.join(
+            f'--- {n} ---\n{group.tail(n)}' for n in bad))
+    tr = read_trajectory(mcap_path)
+    summary = {'config': os.path.abspath(config), **tr.summary(), 'mcap': mcap_path,
+               'wall_time_s': wall, 'steps_per_s': steps / wall, 'exit_codes': codes}
+    if plot:
+        from adaptive_ros.tools.plot import plot_run
+        summary['figures'] = plot_run(mcap_path, output)
+    with open(os.path.join(output, 'summary.json'), 'w', encoding='utf-8') as fh:
+        json.dump(summary, fh, indent=2)
+    return summary
+
+
+def _wait(condition, group: ProcessGroup, limit: float, what: str) -> None:
+    deadline = time.monotonic() + limit
+    while not condition():
+        failed = group.failed()
+        if failed:
+            raise RuntimeError(f'while waiting for {what}: processes failed {failed}\n' +
+                               '\n'.join(f'--- {n} ---\n{group.tail(n)}' for n in failed))
+        if time.monotonic() > deadline:
+            raise RuntimeError(f'timed out after {limit:.0f} s waiting for {what}')
+        time.sleep(0.02)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog='adaptive-ros-experiment',
+                                 description=__doc__.splitlines()[0])
+    ap.add_argument('config', help='experiment YAML (config/*.yaml)')
+    ap.add_argument('--output', default=None, help='run directory (default runs/<config name>)')
+    ap.add_argument('--duration', type=float, help='override the duration, s')
+    ap.add_argument('--domain-id', type=int, help='ROS_DOMAIN_ID for this run')
+    ap.add_argument('--timeout', type=float, help='wall-time limit of the run, s')
+    ap.add_argument('--no-plot', action='store_true', help='do not draw the figures')
+    args = ap.parse_args(argv)
+    output = args.output or os.path.join(
+        'runs', os.path.splitext(os.path.basename(args.config))[0])
+    try:
+        summary = run_experiment(args.config, output, args.duration, args.domain_id,
+                                 args.timeout, not args.no_plot)
+    except ConfigurationError as exc:
+        print(f'adaptive-ros-experiment: {exc}', file=sys.stderr)
+        return 2
+    except (RuntimeError, OSError) as exc:
+        print(f'adaptive-ros-experiment: {exc}', file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        return 130
+    print_summary(summary)
+    for path in summary.get('figures', []):
+        print(f'  figure {path}')
+    return 0 if summary['all_finite'] else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())

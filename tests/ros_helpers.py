@@ -1,0 +1,67 @@
+"""Helpers for tests that start ROS 2 processes: own domain id, loopback discovery."""
+
+import itertools
+import os
+import subprocess
+import sys
+import threading
+
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+os.environ.setdefault('RCUTILS_LOGGING_BUFFERED_STREAM', '0')
+
+_ids = itertools.count()
+
+
+def new_domain_id() -> int:
+    """A domain id for one test, different for each test and for concurrent runs."""
+    return 1 + (os.getpid() * 7 + next(_ids)) % 100
+
+
+def ros_env(domain_id: int) -> dict:
+    env = dict(os.environ)
+    env['ROS_DOMAIN_ID'] = str(domain_id)
+    env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    return env
+
+
+def node_process(node: str, *ros_args: str, domain_id: int, **kw) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, '-m', f'adaptive_ros.nodes.{node}', '--ros-args',
+                             *ros_args], env=ros_env(domain_id), stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, **kw)
+
+
+class InProcess:
+    """An rclpy context of the test's own, spun in a thread."""
+
+    def __init__(self, domain_id: int):
+        os.environ['ROS_DOMAIN_ID'] = str(domain_id)
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context, domain_id=domain_id)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self._stop = threading.Event()
+        self._thread = None
+
+    def add(self, node):
+        self.executor.add_node(node)
+        return node
+
+    def start(self):
+        def spin():
+            while not self._stop.is_set() and self.context.ok():
+                self.executor.spin_once(timeout_sec=0.05)
+        self._thread = threading.Thread(target=spin, daemon=True)
+        self._thread.start()
+
+    def close(self):
+        self._stop.set()
+        if self._thread:
+            self._thread.join(5)
+        for node in list(self.executor.get_nodes()):
+            self.executor.remove_node(node)
+            node.destroy_node()
+        self.executor.shutdown()
+        rclpy.try_shutdown(context=self.context)

@@ -1,0 +1,105 @@
+"""The three nodes in separate processes, lock-step, launch-free (adaptive-ros-experiment).
+
+Each run has its own ROS_DOMAIN_ID and discovery stays on loopback. A collector
+node in the test process subscribes to what the nodes publish; the bounds are
+those of the offline tests, and the trajectory equals the offline runner's.
+"""
+
+import threading
+
+import numpy as np
+import pytest
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+
+from adaptive_ros.config import load_experiment
+from adaptive_ros.loop import run_closed_loop
+from adaptive_ros.nodes.common import QOS, to_ns
+from adaptive_ros.recording.run_file import read_trajectory
+from adaptive_ros.tools.experiment import run_experiment
+from adaptive_ros.tools.sim import steps_of
+from conftest import CONFIG
+from ros_helpers import InProcess, new_domain_id
+
+
+class Collector(Node):
+    """Records joint_states, reference and effort_command by stamp."""
+
+    def __init__(self, context):
+        super().__init__('test_collector', context=context)
+        self.lock = threading.Lock()
+        self.data = {'joint_states': {}, 'reference': {}, 'effort_command': {}}
+        for topic in self.data:
+            self.create_subscription(JointState, topic,
+                                     lambda msg, t=topic: self.store(t, msg), QOS)
+
+    def store(self, topic, msg):
+        with self.lock:
+            self.data[topic][to_ns(msg.header.stamp)] = msg
+
+
+def run_with_collector(name, duration, tmp_path):
+    domain = new_domain_id()
+    ros = InProcess(domain)
+    collector = ros.add(Collector(ros.context))
+    ros.start()
+    try:
+        summary = run_experiment(f'{CONFIG}/{name}.yaml', str(tmp_path), duration=duration,
+                                 domain_id=domain, plot=False,
+                                 extra_args={'plant_simulator': {'min_subscribers': 3}})
+    finally:
+        ros.close()
+    return summary, collector.data
+
+
+def offline(name, duration):
+    exp = load_experiment(f'{CONFIG}/{name}.yaml')
+    plant, reference, controller = exp.build()
+    return run_closed_loop(plant, reference, controller, exp.sample_period_ns,
+                           steps_of(duration, exp.sample_period_ns))
+
+
+CASES = {'one_link': 2.0, 'flexible_joint': 1.5, 'van_der_pol': 20.0}
+
+
+@pytest.fixture(scope='module', params=list(CASES))
+def experiment(request, tmp_path_factory):
+    name = request.param
+    summary, data = run_with_collector(name, CASES[name], tmp_path_factory.mktemp(name))
+    return name, summary, data
+
+
+def test_every_process_exits_cleanly(experiment):
+    _, summary, _ = experiment
+    assert summary['exit_codes'] == {'mcap_recorder': 0, 'adaptive_controller': 0,
+                                     'reference_generator': 0, 'plant_simulator': 0}
+
+
+def test_bounds_on_what_a_subscriber_received(experiment):
+    name, summary, data = experiment
+    js, ref, cmd = data['joint_states'], data['reference'], data['effort_command']
+    samples = steps_of(CASES[name], load_experiment(f'{CONFIG}/{name}.yaml').sample_period_ns) + 1
+    assert len(js) == samples and len(cmd) == samples
+    stamps = sorted(js)
+    u = np.array([cmd[t].effort[0] for t in stamps])
+    if name == 'one_link':
+        e = np.array([js[t].position[0] - ref[t].position[0] for t in stamps])
+        assert np.abs(e).max() <= 5e-4
+    elif name == 'flexible_joint':
+        e = np.array([js[t].position[0] - ref[t].position[0] for t in stamps])
+        assert np.abs(e).max() <= 5e-3
+        assert np.abs(u).max() <= 3.0
+    else:
+        x = np.array([[js[t].position[0], js[t].velocity[0]] for t in stamps])
+        assert np.linalg.norm(x[-1]) < 0.15 * np.linalg.norm(x[0])
+        assert np.abs(u).max() < 7.0
+
+
+def test_lock_step_equals_the_offline_runner(experiment):
+    name, summary, _ = experiment
+    recorded = read_trajectory(summary['mcap'])
+    reference = offline(name, CASES[name])
+    assert np.array_equal(recorded.t_ns, reference.t_ns)
+    assert np.abs(recorded.positions - reference.positions).max() <= 1e-9
+    assert np.abs(recorded.u - reference.u).max() <= 1e-9
+    assert np.abs(recorded.adaptive - reference.adaptive).max() <= 1e-9
