@@ -1,5 +1,7 @@
 # Set-up and the two everyday commands. The virtual environment is made on first use.
-#   make experiment   the main job: every example run, recorded to MCAP, with figures
+#   make experiment   the main job: each example in separate processes (plant simulator,
+#                     reference generator, adaptive controller, recorder), recorded to MCAP,
+#                     with its figures; EXAMPLES="one_link" picks examples
 #   make test         the test suite
 PYTHON ?= python3
 VENV := .venv
@@ -8,7 +10,9 @@ STAMP := $(VENV)/.installed
 # Discovery stays on loopback: this machine must not send DDS traffic anywhere else.
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 RUNS ?= runs
-EXAMPLES := van_der_pol one_link flexible_joint flexible_joint_paper
+EXAMPLES ?= van_der_pol one_link flexible_joint flexible_joint_paper
+# A domain of this run's own (1..100), so that two runs on one machine do not meet.
+DOMAIN_ID ?= $(shell echo $$(( $$$$ % 100 + 1 )))
 
 .PHONY: venv experiment test clean
 
@@ -24,8 +28,8 @@ $(STAMP): requirements.txt setup.py setup.cfg package.xml
 
 experiment: $(STAMP)
 	@for ex in $(EXAMPLES); do \
-	  $(BIN)/adaptive-ros-sim config/$$ex.yaml --output $(RUNS)/$$ex || exit 1; \
-	  $(BIN)/adaptive-ros-plot $(RUNS)/$$ex/run.mcap || exit 1; \
+	  $(BIN)/adaptive-ros-experiment config/$$ex.yaml --output $(RUNS)/$$ex \
+	    --domain-id $(DOMAIN_ID) || exit 1; \
 	done
 
 test: $(STAMP)

@@ -1,0 +1,175 @@
+"""Nodes as programs: bad configurations, --help, colcon build, ~/reset and ~/freeze."""
+
+import os
+import shutil
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import yaml
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from std_srvs.srv import SetBool, Trigger
+
+from adaptive_ros.nodes.common import QOS, to_ns, to_stamp
+from conftest import CONFIG, ROOT
+from ros_helpers import InProcess, new_domain_id, node_process, ros_env
+
+NODES = ['plant_simulator', 'reference_generator', 'adaptive_controller']
+
+
+def write_config(tmp_path, mutate, name='one_link'):
+    with open(f'{CONFIG}/{name}.yaml', encoding='utf-8') as fh:
+        tree = yaml.safe_load(fh)
+    mutate(tree)
+    path = tmp_path / 'bad.yaml'
+    path.write_text(yaml.safe_dump(tree))
+    return str(path)
+
+
+def section(tree, node):
+    return tree[node]['ros__parameters']
+
+
+BAD = {
+    'plant_simulator': [
+        (lambda t: section(t, 'plant_simulator').update(initial_state=[0.0, 0.0, 1.0]),
+         'initial_state'),
+        (lambda t: section(t, 'plant_simulator').update(substeps=2.5), 'substeps'),
+        (lambda t: section(t, 'plant_simulator').update(plant='pendulum'), 'plant'),
+    ],
+    'reference_generator': [
+        (lambda t: section(t, 'reference_generator')['parameters'].update(a0=-16.0), 'a0'),
+        (lambda t: section(t, 'reference_generator').update(reference='spline'), 'reference'),
+        (lambda t: section(t, 'reference_generator').update(shape=1.0), 'shape'),
+    ],
+    'adaptive_controller': [
+        (lambda t: section(t, 'adaptive_controller').update(A_c=[1.0, 2.0, 3.0]), 'A_c'),
+        (lambda t: section(t, 'adaptive_controller').update(R=[100.0, -500.0]), 'R'),
+        (lambda t: section(t, 'adaptive_controller').update(Y=[6000]), 'Y'),
+    ],
+}
+
+
+@pytest.mark.parametrize('node, case', [(n, i) for n in NODES for i in range(len(BAD[n]))])
+def test_bad_configuration_exits_nonzero_naming_the_parameter(tmp_path, node, case):
+    mutate, name = BAD[node][case]
+    path = write_config(tmp_path, mutate)
+    proc = node_process(node, '--params-file', path, domain_id=new_domain_id())
+    out, _ = proc.communicate(timeout=60)
+    text = out.decode()
+    assert proc.returncode == 2, text
+    assert 'bad configuration' in text and name in text
+    assert 'expected' in text and 'received' in text
+
+
+@pytest.mark.parametrize('node', NODES + ['mcap_recorder'])
+def test_help(node):
+    out = subprocess.run([sys.executable, '-m', f'adaptive_ros.nodes.{node}', '--help'],
+                         capture_output=True, text=True, timeout=60, env=ros_env(1))
+    assert out.returncode == 0
+    assert out.stdout.startswith(f'usage: {node}')
+    assert '--params-file' in out.stdout
+
+
+@pytest.mark.skipif(shutil.which('colcon', path=os.path.dirname(sys.executable)) is None,
+                    reason='colcon is not installed in this environment')
+def test_colcon_build_installs_executables_index_and_config(tmp_path):
+    src = tmp_path / 'ws' / 'src' / 'adaptive_ros'
+    shutil.copytree(ROOT, src, ignore=shutil.ignore_patterns(
+        '.venv', 'runs', '.git', 'build', 'install', 'log', '__pycache__', '*.egg-info'))
+    ws = tmp_path / 'ws'
+    colcon = os.path.join(os.path.dirname(sys.executable), 'colcon')
+    build = subprocess.run([colcon, 'build'], cwd=ws, capture_output=True, text=True,
+                           timeout=300, env=ros_env(1))
+    assert build.returncode == 0, build.stdout + build.stderr
+    prefix = ws / 'install' / 'adaptive_ros'
+    for exe in ['plant_simulator', 'reference_generator', 'adaptive_controller',
+                'mcap_recorder', 'adaptive-ros-experiment', 'adaptive-ros-sim']:
+        assert os.access(prefix / 'lib' / 'adaptive_ros' / exe, os.X_OK), exe
+    assert (prefix / 'share' / 'ament_index' / 'resource_index' / 'packages' /
+            'adaptive_ros').exists()
+    assert sorted(p.name for p in (prefix / 'share' / 'adaptive_ros' / 'config').iterdir()) == \
+        sorted(p for p in os.listdir(CONFIG) if p.endswith('.yaml'))
+    assert (prefix / 'share' / 'adaptive_ros' / 'package.xml').exists()
+    # The installed executable starts and imports the installed package.
+    script = (f'. "{ws}/install/setup.sh" && "{prefix}/lib/adaptive_ros/adaptive_controller" '
+              f'--help && "{prefix}/lib/adaptive_ros/adaptive-ros-sim" '
+              f'"{prefix}/share/adaptive_ros/config/one_link.yaml" --duration 0.01')
+    run = subprocess.run(['bash', '-c', script], capture_output=True, text=True, timeout=120,
+                         env=ros_env(1), cwd=tmp_path)
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert 'usage: adaptive_controller' in run.stdout and '101 samples' in run.stdout
+
+
+class Probe(Node):
+    """Feeds the controller states and references and calls its services."""
+
+    def __init__(self, context):
+        super().__init__('probe', context=context)
+        self.pub_js = self.create_publisher(JointState, 'joint_states', QOS)
+        self.pub_ref = self.create_publisher(JointState, 'reference', QOS)
+        self.states = {}
+        self.sub = self.create_subscription(
+            JointState, 'adaptive_controller/state',
+            lambda m: self.states.__setitem__(to_ns(m.header.stamp), m), QOS)
+        self.reset = self.create_client(Trigger, 'adaptive_controller/reset')
+        self.freeze = self.create_client(SetBool, 'adaptive_controller/freeze')
+
+    def send(self, k, q=0.05):
+        t = k * 100_000
+        ref = JointState(name=['q_r', 'q_r_dot', 'r'], position=[0.0, 0.0, 0.0])
+        ref.header.stamp = to_stamp(t)
+        self.pub_ref.publish(ref)
+        js = JointState(name=['link'], position=[q], velocity=[0.0], effort=[0.0])
+        js.header.stamp = to_stamp(t)
+        self.pub_js.publish(js)
+        deadline = time.monotonic() + 10
+        while t not in self.states:
+            assert time.monotonic() < deadline, f'no answer to sample {k}'
+            time.sleep(0.005)
+        msg = self.states[t]
+        return np.array([msg.position[msg.name.index('K_0_0')],
+                         msg.position[msg.name.index('K_0_1')]])
+
+    def call(self, client, request):
+        future = client.call_async(request)
+        deadline = time.monotonic() + 10
+        while not future.done():
+            assert time.monotonic() < deadline
+            time.sleep(0.005)
+        return future.result()
+
+
+def test_reset_and_freeze_on_a_running_controller():
+    domain = new_domain_id()
+    controller = node_process('adaptive_controller', '--params-file',
+                              f'{CONFIG}/one_link.yaml', domain_id=domain)
+    ros = InProcess(domain)
+    probe = ros.add(Probe(ros.context))
+    ros.start()
+    try:
+        deadline = time.monotonic() + 30
+        while not (probe.pub_js.get_subscription_count() and probe.sub.get_publisher_count()
+                   and probe.pub_ref.get_subscription_count()
+                   and probe.reset.service_is_ready() and probe.freeze.service_is_ready()):
+            assert time.monotonic() < deadline, 'controller not discovered'
+            time.sleep(0.02)
+        K = [probe.send(k) for k in range(4)]           # K used at each sample
+        assert np.array_equal(K[0], [0.0, 0.0])
+        assert not np.array_equal(K[3], K[2])            # adapting with e != 0
+        assert probe.call(probe.freeze, SetBool.Request(data=True)).success
+        frozen = [probe.send(k) for k in range(4, 8)]
+        assert all(np.array_equal(f, frozen[0]) for f in frozen[1:])
+        assert probe.call(probe.freeze, SetBool.Request(data=False)).success
+        moving = [probe.send(k) for k in range(8, 11)]
+        assert not np.array_equal(moving[-1], moving[0])
+        assert probe.call(probe.reset, Trigger.Request()).success
+        assert np.array_equal(probe.send(11), [0.0, 0.0])
+    finally:
+        ros.close()
+        controller.send_signal(2)
+        out = controller.communicate(timeout=20)[0].decode()
+    assert controller.returncode == 0, out
