@@ -19,6 +19,23 @@ class ControlSample:
     params: AdaptiveState
 
 
+def sample_period(last_ns: int | None, t_ns: int, nominal_ns: int, lock_step: bool,
+                  max_gap_factor: float = 10.0) -> tuple[float, bool]:
+    """Seconds to advance the laws at stamp ``t_ns``, and whether the timing was reset.
+
+    Lock-step and the first sample use the nominal period. In real time the gap
+    between stamps is used, unless the clock went backwards or jumped by more than
+    ``max_gap_factor`` periods: then the nominal period (a huge dt would wreck the
+    Euler step of (6)-(9)).
+    """
+    if lock_step or last_ns is None:
+        return nominal_ns * 1e-9, False
+    gap = t_ns - last_ns
+    if gap <= 0 or gap > max_gap_factor * nominal_ns:
+        return nominal_ns * 1e-9, True
+    return gap * 1e-9, False
+
+
 class AdaptiveController:
     """Structure + AdaptiveLaw. The structure is any object with ``evaluate``.
 

@@ -27,8 +27,9 @@ from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import SetBool, Trigger
 
 from adaptive_ros.config import build_controller
+from adaptive_ros.core.controller import sample_period
 from adaptive_ros.loop import adaptive_state_names
-from adaptive_ros.nodes.common import QOS, ros_parameters, run, to_ns
+from adaptive_ros.nodes.common import QOS, CountingPublisher, ros_parameters, run, to_ns
 from adaptive_ros.recording.run_file import state_labels
 
 _CACHE = 64   # stamps remembered for pending states, references and answers
@@ -59,10 +60,9 @@ class AdaptiveControllerNode(Node):
         self.last_u = np.zeros(len(self.command_joints))
         self.counts = {'answered': 0, 'rejected': 0, 'stale': 0}
 
-        self.pub_command = self.create_publisher(JointState, 'effort_command', QOS)
-        self.pub_forward = self.create_publisher(Float64MultiArray, 'effort_controller/commands',
-                                                 QOS)
-        self.pub_state = self.create_publisher(JointState, '~/state', QOS)
+        self.pub_command = CountingPublisher(self, JointState, 'effort_command')
+        self.pub_forward = CountingPublisher(self, Float64MultiArray, 'effort_controller/commands')
+        self.pub_state = CountingPublisher(self, JointState, '~/state')
         self.sub_states = self.create_subscription(JointState, 'joint_states', self.on_state, QOS)
         self.sub_reference = self.create_subscription(JointState, 'reference', self.on_reference,
                                                       QOS)
@@ -162,16 +162,14 @@ class AdaptiveControllerNode(Node):
 
     # ------------------------------------------------------------------ control
     def sample_dt(self, t_ns: int) -> float:
-        """Seconds to advance the laws: the nominal period in lock-step and after a jump."""
+        """Seconds to advance the laws (core.controller.sample_period), a jump logged."""
         last, self.last_stamp_ns = self.last_stamp_ns, t_ns
-        if self.lock_step or last is None:
-            return self.dt_ns * 1e-9
-        gap = t_ns - last
-        if gap <= 0 or gap > 10 * self.dt_ns:
-            self.get_logger().warning(f'state stamps jumped by {gap * 1e-9:.6f} s: sample timing '
-                                      'reset to the nominal period', throttle_duration_sec=1.0)
-            return self.dt_ns * 1e-9
-        return gap * 1e-9
+        dt, jumped = sample_period(last, t_ns, self.dt_ns, self.lock_step)
+        if jumped:
+            self.get_logger().warning(f'state stamps jumped by {(t_ns - last) * 1e-9:.6f} s: '
+                                      'sample timing reset to the nominal period',
+                                      throttle_duration_sec=1.0)
+        return dt
 
     def answer(self, t_ns: int, pos, vel, ref) -> None:
         out = self.controller.step(t_ns * 1e-9, pos, vel, ref, self.sample_dt(t_ns))

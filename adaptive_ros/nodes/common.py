@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import sys
 
@@ -32,7 +33,7 @@ _SELECTOR = {'plant_simulator': 'plant', 'reference_generator': 'reference',
              'adaptive_controller': 'structure'}
 
 
-def _declare(node: Node, name: str, spec) -> object:
+def declare_spec(node: Node, name: str, spec) -> object:
     if name == 'use_sim_time':           # declared by rclpy itself
         return node.get_parameter(name).value
     ptype, rtype = _TYPES[spec.type]
@@ -62,11 +63,11 @@ def ros_parameters(node: Node, kind: str) -> dict:
     ``parameters.*`` exist. A name in the parameter file that is not declared is an error.
     """
     selector = _SELECTOR[kind]
-    values = {selector: _declare(node, selector, NODE_PARAMETERS[kind][selector])}
+    values = {selector: declare_spec(node, selector, NODE_PARAMETERS[kind][selector])}
     specs = parameter_specs(kind, values)
     for name, spec in specs.items():
         if name not in values:
-            values[name] = _declare(node, name, spec)
+            values[name] = declare_spec(node, name, spec)
     # rclpy keeps the overrides of the parameter file here; it has no public accessor.
     overrides = getattr(node, '_parameter_overrides', {})
     unknown = sorted(set(overrides) - set(specs) - {'qos_overrides'})
@@ -74,6 +75,32 @@ def ros_parameters(node: Node, kind: str) -> dict:
     if unknown:
         raise ConfigurationError(unknown[0], f'one of {sorted(specs)}', unknown[0])
     return {k: v for k, v in values.items() if v is not None}
+
+
+class CountingPublisher:
+    """A publisher that counts its messages; run() logs the counts when the node ends."""
+
+    def __init__(self, node: Node, msg_type, topic: str, qos=QOS):
+        self.publisher = node.create_publisher(msg_type, topic, qos)
+        self.count = 0
+        if not hasattr(node, 'counting_publishers'):
+            node.counting_publishers = []
+        node.counting_publishers.append(self)
+
+    def publish(self, msg) -> None:
+        self.publisher.publish(msg)
+        self.count += 1
+
+    def get_subscription_count(self) -> int:
+        return self.publisher.get_subscription_count()
+
+    @property
+    def topic_name(self) -> str:
+        return self.publisher.topic_name
+
+
+def published_counts(node: Node) -> dict:
+    return {p.topic_name: p.count for p in getattr(node, 'counting_publishers', [])}
 
 
 def to_ns(stamp) -> int:
@@ -137,6 +164,10 @@ def run(node_class, argv=None) -> int:
         pass
     finally:
         if node is not None:
+            counts = published_counts(node)
+            if counts:
+                # one JSON line: the recorder's completeness is checked against it
+                print(f'published counts: {json.dumps(counts, sort_keys=True)}', flush=True)
             node.destroy_node()
         rclpy.try_shutdown()
     return code

@@ -16,6 +16,7 @@ SIGINT and SIGTERM finish the file.
 from __future__ import annotations
 
 import importlib
+import json
 import os
 import sys
 
@@ -25,8 +26,9 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from adaptive_ros import __version__
 from adaptive_ros.config import ConfigurationError, Spec
-from adaptive_ros.nodes.common import _declare, run
-from adaptive_ros.recording.mcap_io import Ros2McapWriter, qos_yaml
+from adaptive_ros.nodes.common import declare_spec, run
+from adaptive_ros.recording.mcap_io import CONFIG_METADATA, Ros2McapWriter, qos_yaml
+from adaptive_ros.recording.run_file import config_metadata
 
 PARAMETERS = {
     'output': Spec('string', '', 'path of the MCAP file to write'),
@@ -37,6 +39,7 @@ PARAMETERS = {
     'chunk_size': Spec('integer', 65536, 'bytes of messages per MCAP chunk'),
     'flush_period': Spec('double', 0.5, 'seconds between flushes: what a crash can lose'),
     'discovery_period': Spec('double', 0.1, 'seconds between graph scans for new topics'),
+    'config_file': Spec('string', '', 'experiment file to store in the metadata (for re-runs)'),
     'use_sim_time': Spec('bool', False, 'log time from /clock'),
 }
 
@@ -55,7 +58,7 @@ class McapRecorder(Node):
 
     def __init__(self):
         super().__init__(self.NODE_NAME)
-        p = {name: _declare(self, name, spec) for name, spec in PARAMETERS.items()}
+        p = {name: declare_spec(self, name, spec) for name, spec in PARAMETERS.items()}
         if not p['output']:
             raise ConfigurationError('output', 'a file path', p['output'])
         if p['chunk_size'] <= 0 or p['flush_period'] <= 0.0:
@@ -66,6 +69,8 @@ class McapRecorder(Node):
         self.ready_file = p['ready_file']
         self.writer = Ros2McapWriter(p['output'], chunk_size=p['chunk_size'],
                                      library=f'adaptive_ros mcap_recorder {__version__}')
+        if p['config_file']:
+            self.writer.add_metadata(CONFIG_METADATA, config_metadata(p['config_file']))
         self.subscriptions_by_topic = {}
         self.counts: dict[str, int] = {}
         self.is_ready = False
@@ -135,7 +140,7 @@ class McapRecorder(Node):
 
     def destroy_node(self):
         self.writer.finish()
-        self.get_logger().info(f'finished {self.writer.path}: {self.counts}')
+        print(f'recorded counts: {json.dumps(self.counts, sort_keys=True)}', flush=True)
         if self.ready_file and os.path.exists(self.ready_file):
             os.remove(self.ready_file)
         return super().destroy_node()

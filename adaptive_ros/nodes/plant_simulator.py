@@ -26,7 +26,8 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 
 from adaptive_ros.config import build_plant
-from adaptive_ros.nodes.common import QOS, ros_parameters, run, to_ns, to_stamp
+from adaptive_ros.nodes.common import (QOS, CountingPublisher, published_counts, ros_parameters,
+                                       run, to_ns, to_stamp)
 
 
 class PlantSimulator(Node):
@@ -44,7 +45,6 @@ class PlantSimulator(Node):
         self.min_subscribers = p['min_subscribers']
         self.min_clock_subscribers = p['min_clock_subscribers']
         self.done = Future()
-        self.published = {'joint_states': 0, 'clock': 0}
 
         names = self.plant.joint_names
         self.msg = JointState(name=list(names))
@@ -53,12 +53,12 @@ class PlantSimulator(Node):
         self.applied = np.zeros(len(names))
         self.k = 0
 
-        self.pub_states = self.create_publisher(JointState, 'joint_states', QOS)
+        self.pub_states = CountingPublisher(self, JointState, 'joint_states')
         self.sub_command = self.create_subscription(JointState, 'effort_command',
                                                     self.on_command, QOS)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         if self.lock_step:
-            self.pub_clock = self.create_publisher(ClockMsg, '/clock', QOS)
+            self.pub_clock = CountingPublisher(self, ClockMsg, '/clock')
             self.started = False
             self.sent_at = self.first_sent_at = 0.0
             self.timer = self.create_timer(0.01, self.on_lock_step_timer, clock=steady)
@@ -78,13 +78,11 @@ class PlantSimulator(Node):
         pos, vel = self.plant.joints(self.plant.x)
         if self.lock_step:
             self.pub_clock.publish(ClockMsg(clock=to_stamp(stamp_ns)))
-            self.published['clock'] += 1
         self.msg.header.stamp = to_stamp(stamp_ns)
         self.msg.position = pos.tolist()
         self.msg.velocity = vel.tolist()
         self.msg.effort = self.applied.tolist()
         self.pub_states.publish(self.msg)
-        self.published['joint_states'] += 1
         self.sent_at = time.monotonic()
 
     def advance(self) -> None:
@@ -96,7 +94,7 @@ class PlantSimulator(Node):
     def finish(self, code: int) -> None:
         if not self.done.done():
             self.get_logger().info(f'finished at t = {self.t_ns() * 1e-9:.4f} s, {self.k} '
-                                   f'steps, published {self.published}')
+                                   f'steps, published {published_counts(self)}')
             self.done.set_result(code)
 
     # ------------------------------------------------------------------ commands

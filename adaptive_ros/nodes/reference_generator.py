@@ -19,7 +19,7 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 
 from adaptive_ros.config import build_reference
-from adaptive_ros.nodes.common import QOS, ros_parameters, run, to_ns, to_stamp
+from adaptive_ros.nodes.common import QOS, CountingPublisher, ros_parameters, run, to_ns, to_stamp
 
 
 class ReferenceGenerator(Node):
@@ -30,8 +30,7 @@ class ReferenceGenerator(Node):
         p = ros_parameters(self, self.NODE_NAME)
         self.reference = build_reference(p)
         self.msg = JointState(name=list(self.reference.signals))
-        self.published = 0
-        self.pub = self.create_publisher(JointState, 'reference', QOS)
+        self.pub = CountingPublisher(self, JointState, 'reference')
         if p['mode'] == 'lock_step':
             self.sub_clock = self.create_subscription(ClockMsg, '/clock', self.on_clock, QOS)
         else:
@@ -45,7 +44,6 @@ class ReferenceGenerator(Node):
         self.msg.header.stamp = to_stamp(stamp_ns)
         self.msg.position = self.reference.sample(t).tolist()
         self.pub.publish(self.msg)
-        self.published += 1
 
     def on_clock(self, msg: ClockMsg) -> None:
         t_ns = to_ns(msg.clock)

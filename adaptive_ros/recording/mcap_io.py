@@ -92,6 +92,9 @@ class Ros2McapWriter:
         """Encode ``message`` for the topic's type and write it."""
         self.write_raw(topic, self.encode(self._types[topic], message), log_time)
 
+    def add_metadata(self, name: str, data: dict) -> None:
+        self._writer.add_metadata(name, {k: str(v) for k, v in data.items()})
+
     def flush(self) -> None:
         """End the chunk in progress and push everything to the file (bounds crash loss)."""
         if not self._finished:
@@ -118,6 +121,17 @@ def stamp(t_ns: int) -> dict:
 
 def stamp_ns(msg_stamp) -> int:
     return int(msg_stamp.sec) * 1_000_000_000 + int(msg_stamp.nanosec)
+
+
+#: Metadata record holding the experiment file a run was made with (adaptive-ros-rerun reads it).
+CONFIG_METADATA = 'adaptive_ros'
+
+
+def read_metadata(path: str) -> dict:
+    """Every metadata record of an MCAP file, by name."""
+    from mcap.reader import make_reader
+    with open(path, 'rb') as fh:
+        return {m.name: dict(m.metadata) for m in make_reader(fh).iter_metadata()}
 
 
 def read_messages(path: str, topics=None):

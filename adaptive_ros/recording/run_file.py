@@ -6,18 +6,25 @@ re-runs work on both.
 
 from __future__ import annotations
 
+import os
 from collections import defaultdict
 
 import numpy as np
 
 from adaptive_ros.loop import Trajectory
 from adaptive_ros.recording import topics as T
-from adaptive_ros.recording.mcap_io import Ros2McapWriter, read_messages, stamp, stamp_ns
+from adaptive_ros.recording.mcap_io import (CONFIG_METADATA, Ros2McapWriter, read_messages, stamp,
+                                            stamp_ns)
 
 
 def state_labels(adaptive_names, n: int) -> list[str]:
     """Names of the ~/state vector: adaptive parameters, V_s, then x_0..x_{n-1}."""
     return [*adaptive_names, 'V_s', *(f'x_{i}' for i in range(n))]
+
+
+def config_metadata(config_path: str) -> dict:
+    with open(config_path, encoding='utf-8') as fh:
+        return {'config_path': os.path.abspath(config_path), 'config': fh.read()}
 
 
 def joint_state(t_ns, names, position=(), velocity=(), effort=()) -> dict:
@@ -30,10 +37,15 @@ def float64_array(values) -> dict:
     return {'layout': {'dim': [], 'data_offset': 0}, 'data': [float(v) for v in values]}
 
 
-def write_trajectory(path: str, tr: Trajectory) -> dict:
-    """Write ``tr`` as the five run topics; returns the message count per topic."""
+def write_trajectory(path: str, tr: Trajectory, config_path: str | None = None) -> dict:
+    """Write ``tr`` as the five run topics; returns the message count per topic.
+
+    ``config_path``: the experiment file, stored in the file's metadata.
+    """
     labels = state_labels(tr.state_names, tr.x.shape[1])
     with Ros2McapWriter(path) as w:
+        if config_path:
+            w.add_metadata(CONFIG_METADATA, config_metadata(config_path))
         for topic, type_name in T.RUN_TOPICS.items():
             w.add_topic(topic, type_name)
         for k, t_ns in enumerate(tr.t_ns):

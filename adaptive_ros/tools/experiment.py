@@ -116,6 +116,7 @@ def run_experiment(config: str, output: str, duration: float | None = None,
     group.start('mcap_recorder', node_command(
         'mcap_recorder', '-p', f'output:={mcap_path}', '-p', f'topics:={list(RECORDED)}',
         '-p', f'ready_topics:={list(READY)}', '-p', f'ready_file:={ready_file}',
+        '-p', f'config_file:={os.path.abspath(config)}',
         '-p', 'use_sim_time:=true'))
     for node in ('adaptive_controller', 'reference_generator'):
         group.start(node, node_command(node, *common, '-p', 'use_sim_time:=true',

@@ -29,7 +29,7 @@ def simulate(config: str, duration: float | None = None, output: str | None = No
     if output:
         os.makedirs(output, exist_ok=True)
         summary['mcap'] = os.path.join(output, 'run.mcap')
-        summary['message_counts'] = write_trajectory(summary['mcap'], tr)
+        summary['message_counts'] = write_trajectory(summary['mcap'], tr, config)
         with open(os.path.join(output, 'summary.json'), 'w', encoding='utf-8') as fh:
             json.dump(summary, fh, indent=2)
     return summary

@@ -1,0 +1,236 @@
+"""Recording with mcap_recorder, replaying with mcap_replayer, re-running on a log."""
+
+import json
+import re
+import signal
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from mcap.reader import make_reader
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rosbags.highlevel import AnyReader
+from rosbags.typesys import Stores, get_typestore
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+
+from adaptive_ros.nodes.common import QOS, to_ns
+from adaptive_ros.recording import topics as T
+from adaptive_ros.recording.recover import recover
+from adaptive_ros.recording.schemas import ros2msg_schema
+from adaptive_ros.tools import plot, rerun, sim
+from adaptive_ros.tools.experiment import run_experiment
+from conftest import CONFIG
+from ros_helpers import InProcess, new_domain_id, node_process
+
+DURATION = 0.3
+
+
+@pytest.fixture(scope='module')
+def recorded(tmp_path_factory):
+    out = tmp_path_factory.mktemp('recorded')
+    domain = new_domain_id()
+    summary = run_experiment(f'{CONFIG}/one_link.yaml', str(out), duration=DURATION,
+                             domain_id=domain, plot=False)
+    return out, summary
+
+
+def counts_in_log(path, label):
+    text = Path(path).read_text()
+    found = re.findall(rf'^{label} counts: (\{{.*\}})$', text, re.M)
+    assert found, f'no "{label} counts" line in {path}'
+    return json.loads(found[-1])
+
+
+def test_recording_holds_every_published_message(recorded):
+    out, _ = recorded
+    logs = out / 'logs'
+    published = {}
+    for node in ('plant_simulator', 'reference_generator', 'adaptive_controller'):
+        published.update(counts_in_log(logs / f'{node}.log', 'published'))
+    recorded_counts = counts_in_log(logs / 'mcap_recorder.log', 'recorded')
+    assert set(recorded_counts) == set(T.RUN_TOPICS)
+    for topic, count in recorded_counts.items():
+        assert count == published[topic], topic
+    assert published[T.JOINT_STATES] >= int(DURATION * 1e4) + 1
+    # and the file says the same
+    with open(out / 'run.mcap', 'rb') as fh:
+        stats = make_reader(fh).get_summary()
+    by_topic = {c.topic: stats.statistics.channel_message_counts[c.id]
+                for c in stats.channels.values()}
+    assert by_topic == recorded_counts
+
+
+def test_recording_is_read_by_rosbags_in_rosbag2_form(recorded):
+    out, _ = recorded
+    store = get_typestore(Stores.ROS2_JAZZY)
+    n = 0
+    with AnyReader([out / 'run.mcap'], default_typestore=store) as reader:
+        for conn, _, raw in reader.messages():
+            assert reader.deserialize(raw, conn.msgtype) is not None
+            n += 1
+        assert {c.topic for c in reader.connections} == set(T.RUN_TOPICS)
+    assert n > 5 * DURATION * 1e4
+    with open(out / 'run.mcap', 'rb') as fh:
+        reader = make_reader(fh)
+        assert reader.get_header().profile == 'ros2'
+        summary = reader.get_summary()
+        for channel in summary.channels.values():
+            schema = summary.schemas[channel.schema_id]
+            assert (channel.message_encoding, schema.encoding) == ('cdr', 'ros2msg')
+            assert schema.data.decode() == ros2msg_schema(schema.name)
+            assert 'reliability: reliable' in channel.metadata['offered_qos_profiles']
+
+
+def test_rerun_reproduces_the_logged_efforts(recorded, tmp_path):
+    out, _ = recorded
+    same = rerun.rerun(str(out / 'run.mcap'))
+    assert same['samples'] == int(DURATION * 1e4) + 1
+    assert same['max_abs_difference'] <= 1e-9
+    changed = tmp_path / 'changed.yaml'
+    changed.write_text(Path(f'{CONFIG}/one_link.yaml').read_text().replace(
+        'Y: [6000.0]', 'Y: [3000.0]'))
+    other = rerun.rerun(str(out / 'run.mcap'), str(changed))
+    assert other['max_abs_difference'] > 1e-3
+    assert rerun.main([str(out / 'run.mcap')]) == 0
+
+
+def test_same_figures_from_a_recording_as_from_an_offline_run(recorded, tmp_path):
+    out, _ = recorded
+    offline = tmp_path / 'offline'
+    sim.simulate(f'{CONFIG}/one_link.yaml', duration=DURATION, output=str(offline))
+    ros_figs = plot.plot_run(str(out / 'run.mcap'), str(tmp_path / 'ros_figs'))
+    off_figs = plot.plot_run(str(offline / 'run.mcap'), str(tmp_path / 'off_figs'))
+    for a, b in zip(ros_figs, off_figs):
+        assert Path(a).name == Path(b).name
+        assert Path(a).read_bytes() == Path(b).read_bytes(), Path(a).name
+
+
+# ----------------------------------------------------------------------------- signals
+class Counter(Node):
+    def __init__(self, context):
+        super().__init__('counter_pub', context=context)
+        self.pub = self.create_publisher(Float64MultiArray, '/counter', QOS)
+        self.sent = 0
+
+    def send(self):
+        self.pub.publish(Float64MultiArray(data=[float(self.sent)]))
+        self.sent += 1
+
+
+def record_then_signal(tmp_path, sig, rate_hz=500.0, seconds=2.0, flush_period=0.2):
+    domain = new_domain_id()
+    path = tmp_path / f'{sig.name}.mcap'
+    ros = InProcess(domain)
+    counter = ros.add(Counter(ros.context))
+    ros.start()
+    recorder = node_process('mcap_recorder', '-p', f'output:={path}',
+                            '-p', "topics:=['/counter']", '-p', f'flush_period:={flush_period}',
+                            domain_id=domain)
+    try:
+        deadline = time.monotonic() + 30
+        while counter.pub.get_subscription_count() < 1:
+            assert time.monotonic() < deadline, 'recorder not discovered'
+            time.sleep(0.02)
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            counter.send()
+            time.sleep(1.0 / rate_hz)
+        time.sleep(0.05)       # the last messages are delivered before the signal
+        recorder.send_signal(sig)
+        out = recorder.communicate(timeout=20)[0].decode()
+    finally:
+        ros.close()
+    return path, counter.sent, recorder.returncode, out
+
+
+def read_counter(path):
+    with open(path, 'rb') as fh:
+        reader = make_reader(fh)
+        return [struct_value(m.data) for _, _, m in reader.iter_messages()]
+
+
+def struct_value(data):
+    # CDR of Float64MultiArray with an empty layout: the last 8 bytes are the one double.
+    return np.frombuffer(bytes(data)[-8:], dtype='<f8')[0]
+
+
+@pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])
+def test_sigint_and_sigterm_finish_the_file(tmp_path, sig):
+    path, sent, code, out = record_then_signal(tmp_path, sig)
+    assert code == 0, out
+    with open(path, 'rb') as fh:
+        summary = make_reader(fh).get_summary()          # footer and summary present
+    assert summary is not None and summary.statistics.message_count == sent
+    assert read_counter(path) == [float(i) for i in range(sent)]
+
+
+def test_sigkill_leaves_a_file_recoverable_up_to_the_flush_bound(tmp_path):
+    rate, flush = 500.0, 0.2
+    path, sent, code, _ = record_then_signal(tmp_path, signal.SIGKILL, rate, 2.0, flush)
+    assert code == -signal.SIGKILL
+    fixed = tmp_path / 'recovered.mcap'
+    result = recover(str(path), str(fixed))
+    values = read_counter(fixed)
+    # Documented bound: at most the messages of the last flush period (plus the 50 ms
+    # the test waits before the signal, which are within it).
+    assert values == [float(i) for i in range(len(values))]
+    assert len(values) >= sent - rate * flush - 1
+    assert result['messages']['/counter'] == len(values)
+
+
+# ----------------------------------------------------------------------------- replay
+class Listener(Node):
+    def __init__(self, context):
+        super().__init__('listener', context=context,
+                         parameter_overrides=[Parameter('use_sim_time', value=True)])
+        self.raw = []
+        self.clock = []
+        self.sim_now = []
+        keep_all = QoSProfile(history=HistoryPolicy.KEEP_ALL,
+                              reliability=ReliabilityPolicy.RELIABLE)
+        self.sub = self.create_subscription(JointState, T.JOINT_STATES, self.on_state, keep_all,
+                                            raw=True)
+        self.create_subscription(Clock, '/clock', lambda m: self.clock.append(to_ns(m.clock)),
+                                 keep_all)
+        self.lock = threading.Lock()
+
+    def on_state(self, data):
+        self.raw.append(bytes(data))
+
+
+def test_replay_delivers_the_same_bytes_in_order_and_the_recorded_clock(recorded):
+    out, _ = recorded
+    domain = new_domain_id()
+    ros = InProcess(domain)
+    listener = ros.add(Listener(ros.context))
+    ros.start()
+    try:
+        replayer = node_process('mcap_replayer', '-p', f"input:={out / 'run.mcap'}",
+                                '-p', f"topics:=['{T.JOINT_STATES}']", '-p', 'rate:=0.0',
+                                '-p', 'publish_clock:=true', '-p', 'wait_for_subscribers:=1',
+                                domain_id=domain)
+        text = replayer.communicate(timeout=120)[0].decode()
+        assert replayer.returncode == 0, text
+        deadline = time.monotonic() + 10
+        with open(out / 'run.mcap', 'rb') as fh:
+            expected = [(m.log_time, bytes(m.data)) for _, _, m in
+                        make_reader(fh).iter_messages(topics=[T.JOINT_STATES],
+                                                      log_time_order=True)]
+        log_times = sorted({t for t, _ in expected})
+        while (len(listener.raw) < len(expected) or len(listener.clock) < len(log_times)) \
+                and time.monotonic() < deadline:
+            time.sleep(0.05)
+        listener.final_now = listener.get_clock().now().nanoseconds
+    finally:
+        ros.close()
+    assert listener.raw == [data for _, data in expected]
+    # /clock carried the recorded log times, in order, for a node on simulated time.
+    assert listener.clock == log_times
+    # the listener runs on simulated time: its clock stands at the last recorded time.
+    assert listener.final_now == log_times[-1]
