@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 import yaml
 
-from adaptive_ros.core.adaptive_law import AdaptiveLaw
+from adaptive_ros.core.adaptive_law import AdaptiveLaw, Robustness
 from adaptive_ros.core.controller import AdaptiveController
 from adaptive_ros.core.matrices import ConfigurationError, matrix_from_flat, square_from_flat
 from adaptive_ros.core.registry import resolve
@@ -105,7 +105,17 @@ NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
         'max_input_age': Spec('double', 0.1, 'real time: largest age of an input before '
                               'stale_policy applies, s', False),
         'effort_limit': Spec('double_array', None, 'per command joint |effort| bound (none if '
-                             'not set)', False),
+                             'not set)'),
+        'anti_windup': Spec('bool', False, 'hold the adaptive parameters while the effort '
+                            'saturates'),
+        'sigma': Spec('double', 0.0, 'sigma-modification leakage (0: off)'),
+        'e_modification': Spec('double', 0.0, 'e-modification gain nu (0: off)'),
+        'projection_bound': Spec('double', 0.0, 'norm bound of each adaptive parameter (0: off)'),
+        'dead_zone': Spec('double', 0.0, 'no adaptation while |x| is at most this (0: off)'),
+        'watchdog_timeout': Spec('double', 0.5, 'wall time without a state after which zero '
+                                 'effort is commanded, s (0: off)', False),
+        'fault_error_bound': Spec('double', 0.0, '|x| above which the controller latches a '
+                                  'fault (zero effort until ~/reset; 0: off)', False),
     },
 }
 
@@ -232,7 +242,8 @@ def build_controller(params: dict) -> AdaptiveController:
         G_hat=opt('G_hat', m, m) if p['G_hat'] is not None else structure.G_hat(),
         K0=opt('K0', m, s), Phi0=opt('Phi0', m, d),
         theta1_0=opt('theta1_0', 1, pp), theta2_0=opt('theta2_0', 1, d),
-        names=name)
+        names=name,
+        robustness=_robustness(p, name))
     if p['stale_policy'] not in STALE_POLICIES:
         raise ConfigurationError(name + 'stale_policy', f'one of {list(STALE_POLICIES)}',
                                  p['stale_policy'])
@@ -240,7 +251,18 @@ def build_controller(params: dict) -> AdaptiveController:
                                           or min(p['effort_limit']) <= 0.0):
         raise ConfigurationError(name + 'effort_limit', f'{m} positive numbers',
                                  p['effort_limit'])
-    return AdaptiveController(structure, law)
+    for key in ('watchdog_timeout', 'fault_error_bound'):
+        if p[key] < 0.0:
+            raise ConfigurationError(name + key, 'a number >= 0 (0 switches it off)', p[key])
+    return AdaptiveController(structure, law, p['effort_limit'], p['anti_windup'])
+
+
+def _robustness(p: dict, prefix: str) -> Robustness:
+    try:
+        return Robustness(p['sigma'], p['e_modification'], p['projection_bound'],
+                          p['dead_zone'])
+    except ConfigurationError as exc:
+        raise ConfigurationError(prefix + exc.name, exc.expected, exc.received) from None
 
 
 # --------------------------------------------------------------------------- files

@@ -41,7 +41,12 @@ class Trajectory:
     V_s: np.ndarray              # (N+1,)
     state_names: tuple
     adaptive: np.ndarray         # (N+1, P): K, Phi, theta1_hat, theta2_hat used at t_k
+    saturated: np.ndarray = None  # (N+1,) bool: u_k was clipped to the effort limit
     wall_time: float = 0.0
+
+    def __post_init__(self):
+        if self.saturated is None:
+            self.saturated = np.zeros(len(self.t_ns), dtype=bool)
 
     @property
     def t(self) -> np.ndarray:
@@ -59,6 +64,7 @@ class Trajectory:
             'final_position_error': float(e1[-1]),
             'max_position_error': float(e1.max()),
             'max_abs_effort': float(np.abs(self.u).max()),
+            'saturated_samples': int(np.count_nonzero(self.saturated)),
             'final_effort': [float(v) for v in self.u[-1]],
             'all_finite': bool(np.all(np.isfinite(self.x)) and np.all(np.isfinite(self.u))),
             'wall_time_s': float(self.wall_time),
@@ -102,6 +108,7 @@ def run_closed_loop(plant, reference, controller, dt_ns: int, steps: int) -> Tra
         rec.positions[k], rec.velocities[k], rec.applied_effort[k] = pos, vel, applied
         rec.reference[k], rec.u[k], rec.x[k], rec.V_s[k] = ref, out.u, out.x, out.V_s
         rec.adaptive[k] = out.params.as_vector()
+        rec.saturated[k] = out.saturated
         if k < N - 1:
             u_plant = out.u[u_to_plant]
             plant.step(u_plant, dt_ns)

@@ -40,6 +40,32 @@ from adaptive_ros.core.matrices import (
 )
 
 
+@dataclass(frozen=True)
+class Robustness:
+    """Protections against parameter drift, all off by default (the paper's laws).
+
+    sigma : sigma-modification, leakage -sigma * theta added to every law
+        (Ioannou & Kokotovic, 1983).
+    e_modification : nu of e-modification, leakage -nu |B0^T V_s'^T| * theta
+        (Narendra & Annaswamy, 1987).
+    projection_bound : M > 0 projects each of K, Phi, theta1_hat, theta2_hat
+        back onto the ball of Frobenius norm M after every step (parameter
+        projection, Ioannou & Sun, Robust Adaptive Control, 1996, ch. 8).
+    dead_zone : no adaptation while |x| <= dead_zone (Peterson & Narendra, 1982).
+    """
+
+    sigma: float = 0.0
+    e_modification: float = 0.0
+    projection_bound: float = 0.0
+    dead_zone: float = 0.0
+
+    def __post_init__(self):
+        for name in ('sigma', 'e_modification', 'projection_bound', 'dead_zone'):
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value >= 0.0):
+                raise ConfigurationError(name, 'a number >= 0 (0 switches it off)', value)
+
+
 @dataclass
 class AdaptiveState:
     """The adaptive parameters; a copy can be stored and restored.
@@ -79,10 +105,12 @@ class AdaptiveLaw:
         Corollary 2.1).
     K0, Phi0, theta1_0, theta2_0 : initial adaptive parameters (zeros if None).
     names : prefix of the parameter names in error messages.
+    robustness : drift protections (:class:`Robustness`); none by default.
     """
 
     def __init__(self, A_c, R, B0, Y, Z, D0, P1, P2=None, G_hat=None,
-                 K0=None, Phi0=None, theta1_0=None, theta2_0=None, names: str = ''):
+                 K0=None, Phi0=None, theta1_0=None, theta2_0=None, names: str = '',
+                 robustness: Robustness | None = None):
         self.A_c = np.asarray(A_c, dtype=float)
         n = self.A_c.shape[0] if self.A_c.ndim == 2 else -1
         check_shape(names + 'A_c', self.A_c, (n, n))
@@ -131,6 +159,7 @@ class AdaptiveLaw:
             init.theta2_hat = np.zeros(d)
         self.initial_state = init.copy()
         self.state = init
+        self.robustness = robustness or Robustness()
 
     # ------------------------------------------------------------------ state
     def reset(self) -> None:
@@ -175,19 +204,42 @@ class AdaptiveLaw:
         theta2_dot = self._P2inv_D0tP @ x if self.use_theta2 else np.zeros(self.d)  # (9)
         return AdaptiveState(K_dot, Phi_dot, theta1_dot, theta2_dot)
 
+    def advance(self, x, F, w_bar, dt: float) -> None:
+        """Advance the parameters from t_k to t_k + dt: forward Euler on (6)-(9).
+
+        Forward Euler is the scheme the paper-notes' figures were measured with.
+        The drift protections of :class:`Robustness` apply when switched on.
+        """
+        rb = self.robustness
+        if rb.dead_zone > 0.0 and np.linalg.norm(x) <= rb.dead_zone:
+            return
+        der = self.derivatives(x, F, w_bar)
+        st = self.state
+        leak = rb.sigma + (rb.e_modification * 2.0 * np.linalg.norm(self._B0tP @ x)
+                           if rb.e_modification > 0.0 else 0.0)
+        if leak > 0.0:
+            # sigma-/e-modification: leakage towards zero, -leak * parameter.
+            der.K -= leak * st.K
+            der.Phi -= leak * st.Phi
+            der.theta1_hat -= leak * st.theta1_hat
+            der.theta2_hat -= leak * st.theta2_hat
+        st.K += dt * der.K
+        st.Phi += dt * der.Phi
+        st.theta1_hat += dt * der.theta1_hat
+        st.theta2_hat += dt * der.theta2_hat
+        if rb.projection_bound > 0.0:
+            for name in ('K', 'Phi', 'theta1_hat', 'theta2_hat'):
+                value = getattr(st, name)
+                norm = np.linalg.norm(value)
+                if norm > rb.projection_bound:
+                    value *= rb.projection_bound / norm
+
     def step(self, x, F, w_bar, dt: float, adapt: bool = True) -> np.ndarray:
         """One sampled-data step: return u(t_k), then advance the parameters.
 
-        The effort uses the parameters held at t_k; the parameters are then
-        advanced to t_k + dt by forward Euler on (6)-(9), the scheme the
-        paper-notes' figures were measured with. ``adapt=False`` holds them.
+        The effort uses the parameters held at t_k. ``adapt=False`` holds them.
         """
         u = self.effort(F, w_bar)
         if adapt:
-            der = self.derivatives(x, F, w_bar)
-            st = self.state
-            st.K += dt * der.K
-            st.Phi += dt * der.Phi
-            st.theta1_hat += dt * der.theta1_hat
-            st.theta2_hat += dt * der.theta2_hat
+            self.advance(x, F, w_bar, dt)
         return u

@@ -11,12 +11,17 @@ from adaptive_ros.core.adaptive_law import AdaptiveLaw, AdaptiveState
 
 @dataclass
 class ControlSample:
-    """What one step computed: effort u (m,), state x (n,), V_s(x), parameters used for u."""
+    """What one step computed: effort u (m,), state x (n,), V_s(x), parameters used for u.
+
+    ``saturated``: u was clipped to the effort limit; ``adapted``: the laws advanced.
+    """
 
     u: np.ndarray
     x: np.ndarray
     V_s: float
     params: AdaptiveState
+    saturated: bool = False
+    adapted: bool = True
 
 
 def sample_period(last_ns: int | None, t_ns: int, nominal_ns: int, lock_step: bool,
@@ -44,13 +49,26 @@ class AdaptiveController:
     (len(structure.reference_signals),).
     """
 
-    def __init__(self, structure, law: AdaptiveLaw):
+    def __init__(self, structure, law: AdaptiveLaw, effort_limit=None,
+                 anti_windup: bool = False):
         self.structure = structure
         self.law = law
         self.adapting = True
+        self.effort_limit = None if effort_limit is None else np.asarray(effort_limit, float)
+        self.anti_windup = anti_windup
 
     def step(self, t: float, positions, velocities, reference, dt: float) -> ControlSample:
+        """u(t_k) clipped to the effort limit; then the laws advance, unless frozen or
+        (anti-windup) the effort saturated."""
         x, F, w_bar = self.structure.evaluate(t, positions, velocities, reference)
         used = self.law.state.copy()
-        u = self.law.step(x, F, w_bar, dt, adapt=self.adapting)
-        return ControlSample(u, x, self.law.V_s(x), used)
+        u = self.law.effort(F, w_bar)
+        saturated = False
+        if self.effort_limit is not None:
+            clipped = np.clip(u, -self.effort_limit, self.effort_limit)
+            saturated = bool(np.any(clipped != u))
+            u = clipped
+        adapt = self.adapting and not (self.anti_windup and saturated)
+        if adapt:
+            self.law.advance(x, F, w_bar, dt)
+        return ControlSample(u, x, self.law.V_s(x), used, saturated, adapt)

@@ -13,14 +13,24 @@ lock_step: a state stamped t_k is answered once the reference of stamp t_k is
 held; the same stamp seen again is answered with the same command (the law
 steps once per sample). real_time: each state is answered with the latest
 reference; an input older than ``max_input_age`` gives ``stale_policy``.
+
+Safety layer (apart from the adaptive law): ``effort_limit`` clips each
+command (``saturated`` in ~/state, logged; ``anti_windup`` holds the laws
+meanwhile); a state with a missing joint or a non-finite value is rejected and
+answered with the safe output (``stale_policy``); no state for
+``watchdog_timeout`` commands zero effort; a non-finite effort or parameter, or
+|x| above ``fault_error_bound``, latches a fault (zero effort, ``fault`` in
+~/state) that only ``~/reset`` clears.
 """
 
 from __future__ import annotations
 
 import sys
+import time
 from collections import OrderedDict
 
 import numpy as np
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
@@ -29,8 +39,9 @@ from std_srvs.srv import SetBool, Trigger
 from adaptive_ros.config import build_controller
 from adaptive_ros.core.controller import sample_period
 from adaptive_ros.loop import adaptive_state_names
-from adaptive_ros.nodes.common import QOS, CountingPublisher, ros_parameters, run, to_ns
-from adaptive_ros.recording.run_file import state_labels
+from adaptive_ros.nodes.common import (QOS, CountingPublisher, ros_parameters, run, to_ns,
+                                       to_stamp)
+from adaptive_ros.recording.run_file import state_labels, state_vector
 
 _CACHE = 64   # stamps remembered for pending states, references and answers
 
@@ -47,7 +58,11 @@ class AdaptiveControllerNode(Node):
         self.dt_ns = p['sample_period_ns']
         self.stale_policy = p['stale_policy']
         self.max_input_age_ns = int(p['max_input_age'] * 1e9)
-        self.effort_limit = None if 'effort_limit' not in p else np.array(p['effort_limit'])
+        self.watchdog_timeout = p['watchdog_timeout']
+        self.fault_error_bound = p['fault_error_bound']
+        self.fault = None                     # reason, while a fault is latched
+        self.last_state_wall = None
+        self.watchdog_tripped = False
         self.joints = tuple(st.joint_names)
         self.command_joints = tuple(st.command_joints)
         self.signals = tuple(st.reference_signals)
@@ -58,7 +73,7 @@ class AdaptiveControllerNode(Node):
         self.latest_reference = None          # (stamp_ns, values)
         self.last_stamp_ns = None
         self.last_u = np.zeros(len(self.command_joints))
-        self.counts = {'answered': 0, 'rejected': 0, 'stale': 0}
+        self.counts = {'answered': 0, 'rejected': 0, 'stale': 0, 'saturated': 0, 'watchdog': 0}
 
         self.pub_command = CountingPublisher(self, JointState, 'effort_command')
         self.pub_forward = CountingPublisher(self, Float64MultiArray, 'effort_controller/commands')
@@ -69,23 +84,43 @@ class AdaptiveControllerNode(Node):
         self.srv_reset = self.create_service(Trigger, '~/reset', self.on_reset)
         self.srv_freeze = self.create_service(SetBool, '~/freeze', self.on_freeze)
         self.state_names = state_labels(adaptive_state_names(law), law.n)
+        if self.watchdog_timeout > 0.0:
+            self.watchdog = self.create_timer(
+                min(0.05, self.watchdog_timeout / 4), self.on_watchdog,
+                clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(
             f'{type(st).__name__}: n={law.n} m={law.m} s={law.s} d={law.d} p={law.p}, joints '
             f'{list(self.joints)} -> {list(self.command_joints)}, reference '
             f'{list(self.signals)}, {p["mode"]}')
 
     # ------------------------------------------------------------------ inputs
-    def _reject(self, what: str) -> None:
+    def _reject(self, what: str, t_ns: int | None = None) -> None:
+        """Log a rejected input; a rejected state is answered with the safe output."""
         self.counts['rejected'] += 1
         self.get_logger().error(what, throttle_duration_sec=1.0)
+        if t_ns is not None:
+            self.publish(t_ns, self.safe_effort(), self.state_now(), remember=False)
+
+    def safe_effort(self) -> np.ndarray:
+        """What is commanded without a valid sample: the last effort ('hold') or zero."""
+        if self.fault is None and self.stale_policy == 'hold':
+            return self.last_u
+        return np.zeros_like(self.last_u)
+
+    def state_now(self, x=None, V_s=np.nan, saturated=False) -> np.ndarray:
+        law = self.controller.law
+        return state_vector(law.state.as_vector(), V_s,
+                            np.full(law.n, np.nan) if x is None else x, saturated,
+                            self.fault is not None)
 
     def parse_state(self, msg: JointState):
         """(positions, velocities) in the structure's joint order, or None (logged)."""
+        t_ns = to_ns(msg.header.stamp)
         index = {n: i for i, n in enumerate(msg.name)}
         missing = [j for j in self.joints if j not in index]
         if missing:
             self._reject(f'joint_states without joints {missing} (has {list(msg.name)}): '
-                         'sample rejected')
+                         f'sample rejected, {self.stale_policy} effort', t_ns)
             return None
         try:
             pos = np.array([msg.position[index[j]] for j in self.joints], dtype=float)
@@ -93,10 +128,11 @@ class AdaptiveControllerNode(Node):
         except IndexError:
             self._reject(f'joint_states arrays shorter than its names ({len(msg.name)} names, '
                          f'{len(msg.position)} positions, {len(msg.velocity)} velocities): '
-                         'sample rejected')
+                         f'sample rejected, {self.stale_policy} effort', t_ns)
             return None
         if not (np.all(np.isfinite(pos)) and np.all(np.isfinite(vel))):
-            self._reject('joint_states with a non-finite value: sample rejected')
+            self._reject(f'joint_states with a non-finite value: sample rejected, '
+                         f'{self.stale_policy} effort', t_ns)
             return None
         return pos, vel
 
@@ -128,6 +164,11 @@ class AdaptiveControllerNode(Node):
 
     def on_state(self, msg: JointState) -> None:
         t_ns = to_ns(msg.header.stamp)
+        self.last_state_wall = time.monotonic()
+        self.watchdog_tripped = False
+        if self.fault is not None:
+            self.publish(t_ns, np.zeros_like(self.last_u), self.state_now(), remember=False)
+            return
         if self.lock_step and t_ns in self.answers:
             self.publish(t_ns, *self.answers[t_ns])      # a repeated sample: same answer
             return
@@ -149,8 +190,7 @@ class AdaptiveControllerNode(Node):
                 self.get_logger().warning(
                     f'reference missing or older than {self.max_input_age_ns * 1e-9} s: '
                     f'{self.stale_policy} effort', throttle_duration_sec=1.0)
-                u = self.last_u if self.stale_policy == 'hold' else np.zeros_like(self.last_u)
-                self.publish_command(t_ns, u)
+                self.publish(t_ns, self.safe_effort(), self.state_now(), remember=False)
                 return
             self.answer(t_ns, pos, vel, ref[1])
 
@@ -174,37 +214,61 @@ class AdaptiveControllerNode(Node):
     def answer(self, t_ns: int, pos, vel, ref) -> None:
         out = self.controller.step(t_ns * 1e-9, pos, vel, ref, self.sample_dt(t_ns))
         u = out.u
-        if not np.all(np.isfinite(u)):
-            self._reject(f'controller produced a non-finite effort {u.tolist()}: holding '
-                         'the last effort')
-            u = self.last_u
-        if self.effort_limit is not None:
-            u = np.clip(u, -self.effort_limit, self.effort_limit)
-        state = np.concatenate([out.params.as_vector(), [out.V_s], out.x])
+        if not (np.all(np.isfinite(u)) and np.all(np.isfinite(self.controller.law.state
+                                                               .as_vector()))):
+            self.latch_fault(f'non-finite effort or adaptive parameters at t = {t_ns * 1e-9} s')
+        elif self.fault_error_bound > 0.0 and np.linalg.norm(out.x) > self.fault_error_bound:
+            self.latch_fault(f'|x| = {np.linalg.norm(out.x):.4g} above fault_error_bound '
+                             f'{self.fault_error_bound}')
+        if self.fault is not None:
+            self.publish(t_ns, np.zeros_like(self.last_u), self.state_now(), remember=False)
+            return
+        if out.saturated:
+            self.counts['saturated'] += 1
+            self.get_logger().warning(f'effort {u.tolist()} clipped to effort_limit',
+                                      throttle_duration_sec=1.0)
         self.last_u = u
         self.counts['answered'] += 1
-        if self.lock_step:
-            self._remember(self.answers, t_ns, (u, state))
-        self.publish(t_ns, u, state)
+        self.publish(t_ns, u, state_vector(out.params.as_vector(), out.V_s, out.x,
+                                           out.saturated, False))
 
-    def publish_command(self, t_ns: int, u) -> None:
+    def latch_fault(self, reason: str) -> None:
+        if self.fault is None:
+            self.fault = reason
+            self.get_logger().error(f'FAULT latched: {reason}; zero effort until ~/reset')
+
+    def publish(self, t_ns: int, u, state, remember: bool = True) -> None:
+        if self.lock_step and remember:
+            self._remember(self.answers, t_ns, (u, state))
         msg = JointState(name=list(self.command_joints), effort=[float(v) for v in u])
-        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(t_ns, 1_000_000_000)
+        msg.header.stamp = to_stamp(t_ns)
         self.pub_command.publish(msg)
         self.pub_forward.publish(Float64MultiArray(data=[float(v) for v in u]))
-
-    def publish(self, t_ns: int, u, state) -> None:
-        self.publish_command(t_ns, u)
-        msg = JointState(name=self.state_names, position=state.tolist())
-        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(t_ns, 1_000_000_000)
+        msg = JointState(name=self.state_names, position=[float(v) for v in state])
+        msg.header.stamp = to_stamp(t_ns)
         self.pub_state.publish(msg)
+
+    def on_watchdog(self) -> None:
+        """No state for watchdog_timeout (a dead driver or simulator): command zero effort."""
+        if self.last_state_wall is None or \
+                time.monotonic() - self.last_state_wall <= self.watchdog_timeout:
+            return
+        if not self.watchdog_tripped:
+            self.watchdog_tripped = True
+            self.counts['watchdog'] += 1
+            self.get_logger().error(f'no joint_states for {self.watchdog_timeout} s: '
+                                    'commanding zero effort')
+        self.last_u = np.zeros_like(self.last_u)
+        self.publish(self.last_stamp_ns or 0, self.last_u, self.state_now(), remember=False)
 
     # ------------------------------------------------------------------ services
     def on_reset(self, request, response):
         self.controller.law.reset()
         self.answers.clear()
+        cleared, self.fault = self.fault, None
         response.success = True
-        response.message = 'adaptive parameters reset to their initial values'
+        response.message = 'adaptive parameters reset to their initial values' + (
+            f'; fault cleared ({cleared})' if cleared else '')
         self.get_logger().info(response.message)
         return response
 

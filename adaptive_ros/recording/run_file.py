@@ -17,9 +17,18 @@ from adaptive_ros.recording.mcap_io import (CONFIG_METADATA, Ros2McapWriter, rea
                                             stamp_ns)
 
 
+#: Flags at the end of ~/state: 1.0 when the effort was clipped / a fault is latched.
+STATE_FLAGS = ('saturated', 'fault')
+
+
 def state_labels(adaptive_names, n: int) -> list[str]:
-    """Names of the ~/state vector: adaptive parameters, V_s, then x_0..x_{n-1}."""
-    return [*adaptive_names, 'V_s', *(f'x_{i}' for i in range(n))]
+    """Names of the ~/state vector: adaptive parameters, V_s, x_0..x_{n-1}, then the flags."""
+    return [*adaptive_names, 'V_s', *(f'x_{i}' for i in range(n)), *STATE_FLAGS]
+
+
+def state_vector(adaptive, V_s: float, x, saturated: bool, fault: bool) -> np.ndarray:
+    """The ~/state values in the order of :func:`state_labels`."""
+    return np.concatenate([adaptive, [V_s], x, [float(saturated), float(fault)]])
 
 
 def config_metadata(config_path: str) -> dict:
@@ -56,7 +65,8 @@ def write_trajectory(path: str, tr: Trajectory, config_path: str | None = None) 
             w.write(T.EFFORT_COMMAND, joint_state(t_ns, tr.command_joints, effort=tr.u[k]), t_ns)
             w.write(T.FORWARD_COMMANDS, float64_array(tr.u[k]), t_ns)
             w.write(T.CONTROLLER_STATE, joint_state(
-                t_ns, labels, np.concatenate([tr.adaptive[k], [tr.V_s[k]], tr.x[k]])), t_ns)
+                t_ns, labels, state_vector(tr.adaptive[k], tr.V_s[k], tr.x[k], tr.saturated[k],
+                                           False)), t_ns)
         return dict(w.counts)
 
 
@@ -77,7 +87,8 @@ def read_trajectory(path: str) -> Trajectory:
     first_js, first_cs = js[stamps[0]], cs[stamps[0]]
     labels = list(first_cs.name)
     iv = labels.index('V_s')
-    n = len(labels) - iv - 1
+    x_cols = [i for i, name in enumerate(labels) if name.startswith('x_')]
+    sat = labels.index('saturated') if 'saturated' in labels else None
     ref = by_topic.get(T.REFERENCE, {})
     ref_names = tuple(next(iter(ref.values())).name) if ref else ()
     cmd = by_topic.get(T.EFFORT_COMMAND, {})
@@ -100,5 +111,6 @@ def read_trajectory(path: str) -> Trajectory:
         command_joints=cmd_names,
         u=rows(lambda t: cmd[t].effort if t in cmd else [np.nan] * len(cmd_names),
                len(cmd_names)),
-        x=cvals[:, iv + 1:], V_s=cvals[:, iv], state_names=tuple(labels[:iv]),
-        adaptive=cvals[:, :iv])
+        x=cvals[:, x_cols], V_s=cvals[:, iv], state_names=tuple(labels[:iv]),
+        adaptive=cvals[:, :iv],
+        saturated=cvals[:, sat] > 0.5 if sat is not None else np.zeros(len(stamps), bool))
