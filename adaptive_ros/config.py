@@ -20,7 +20,7 @@ from adaptive_ros.core.adaptive_law import AdaptiveLaw, Robustness
 from adaptive_ros.core.controller import AdaptiveController
 from adaptive_ros.core.matrices import ConfigurationError, matrix_from_flat, square_from_flat
 from adaptive_ros.core.registry import resolve
-from adaptive_ros.models import PLANTS, ParameterEvent
+from adaptive_ros.models import PLANTS, InputDisturbance, MeasurementNoise, ParameterEvent
 from adaptive_ros.references import REFERENCES
 from adaptive_ros.structures import STRUCTURES
 
@@ -63,6 +63,14 @@ NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
         'events.time': Spec('double_array', None, 'times of scheduled parameter changes, s'),
         'events.parameter': Spec('string_array', None, 'plant parameter changed at each time'),
         'events.value': Spec('double_array', None, 'new value at each time'),
+        'noise.position_std': Spec('double', 0.0, 'std of Gaussian noise on published positions'),
+        'noise.velocity_std': Spec('double', 0.0, 'std of Gaussian noise on published '
+                                   'velocities'),
+        'noise.seed': Spec('integer', 0, 'seed of the measurement noise'),
+        'disturbance.constant': Spec('double', 0.0, 'unmodelled constant input torque'),
+        'disturbance.amplitude': Spec('double', 0.0, 'amplitude of an unmodelled sinusoidal '
+                                      'input torque'),
+        'disturbance.frequency': Spec('double', 0.0, 'its frequency, Hz'),
         'command_timeout': Spec('double', 10.0, 'lock-step: wall time without the command of a '
                                 'sample before the simulator gives up (exit 1), s'),
         'retry_period': Spec('double', 0.05, 'lock-step: wall time after which an unanswered '
@@ -192,7 +200,14 @@ def build_plant(params: dict):
         raise ConfigurationError('plant_simulator.events', 'time, parameter and value lists of '
                                  'equal length', (len(times), len(names), len(values)))
     events = [ParameterEvent(int(round(t * 1e9)), n, v) for t, n, v in zip(times, names, values)]
-    plant = cls(_class_parameters(p), p['initial_state'], p['substeps'], events)
+    if p['noise.position_std'] < 0.0 or p['noise.velocity_std'] < 0.0:
+        raise ConfigurationError('plant_simulator.noise', 'standard deviations >= 0',
+                                 (p['noise.position_std'], p['noise.velocity_std']))
+    noise = MeasurementNoise(p['noise.position_std'], p['noise.velocity_std'], p['noise.seed'])
+    disturbance = InputDisturbance(p['disturbance.constant'], p['disturbance.amplitude'],
+                                   p['disturbance.frequency'])
+    plant = cls(_class_parameters(p), p['initial_state'], p['substeps'], events, noise,
+                disturbance)
     if p['joint_names'] is not None:
         if len(p['joint_names']) != len(cls.joint_names):
             raise ConfigurationError('plant_simulator.joint_names',

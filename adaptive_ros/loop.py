@@ -102,7 +102,7 @@ def run_closed_loop(plant, reference, controller, dt_ns: int, steps: int) -> Tra
     start = time.perf_counter()
     for k in range(N):
         t_ns = k * int(dt_ns)
-        pos, vel = plant.joints(plant.x)
+        pos, vel = plant.measure()
         ref = reference.sample(t_ns * 1e-9)
         out = controller.step(t_ns * 1e-9, pos[j_idx], vel[j_idx], ref[r_idx], dt)
         rec.positions[k], rec.velocities[k], rec.applied_effort[k] = pos, vel, applied

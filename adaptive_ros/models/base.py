@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -20,6 +21,38 @@ class ParameterEvent:
     value: float
 
 
+@dataclass(frozen=True)
+class MeasurementNoise:
+    """Gaussian noise on the published joint positions and velocities, seeded."""
+
+    position_std: float = 0.0
+    velocity_std: float = 0.0
+    seed: int = 0
+
+    @property
+    def active(self) -> bool:
+        return self.position_std > 0.0 or self.velocity_std > 0.0
+
+
+@dataclass(frozen=True)
+class InputDisturbance:
+    """An unmodelled torque on the plant inputs, constant + amplitude sin(2 pi f t).
+
+    No regressor of the controller describes it: it tests robustness, not adaptation.
+    """
+
+    constant: float = 0.0
+    amplitude: float = 0.0
+    frequency: float = 0.0
+
+    @property
+    def active(self) -> bool:
+        return self.constant != 0.0 or self.amplitude != 0.0
+
+    def value(self, t: float) -> float:
+        return self.constant + self.amplitude * math.sin(2.0 * math.pi * self.frequency * t)
+
+
 class Plant:
     """x' = f(t, x, u) with x (n,), u (m,), and a map from x to named joints.
 
@@ -34,7 +67,8 @@ class Plant:
     PARAMETERS: dict = {}
 
     def __init__(self, parameters: dict | None = None, initial_state=None,
-                 substeps: int = 4, events=()):
+                 substeps: int = 4, events=(), noise: 'MeasurementNoise | None' = None,
+                 disturbance: 'InputDisturbance | None' = None):
         self.params = merge_parameters('plant', self.PARAMETERS, parameters or {})
         x0 = np.zeros(self.state_size) if initial_state is None or len(initial_state) == 0 \
             else np.asarray(initial_state, dtype=float)
@@ -50,11 +84,15 @@ class Plant:
                                          ev.name)
         self.substeps = int(substeps)
         self.events = sorted(events, key=lambda e: e.t_ns)
+        self.noise = noise if noise is not None and noise.active else None
+        self.disturbance = disturbance if disturbance is not None and disturbance.active \
+            else None
         self._initial = (dict(self.params), x0.copy())
         self.reset()
 
     def reset(self) -> None:
         self.params = dict(self._initial[0])
+        self._rng = np.random.default_rng(self.noise.seed) if self.noise else None
         self.x = self._initial[1].copy()
         self.t_ns = 0
         self._next_event = 0
@@ -74,12 +112,24 @@ class Plant:
         """Joint positions and velocities, each (len(joint_names),), from x."""
         raise NotImplementedError
 
+    def measure(self) -> tuple[np.ndarray, np.ndarray]:
+        """Joint positions and velocities as a sensor reports them (with seeded noise, if any)."""
+        pos, vel = self.joints(self.x)
+        if self.noise is not None:
+            pos = pos + self.noise.position_std * self._rng.standard_normal(pos.shape)
+            vel = vel + self.noise.velocity_std * self._rng.standard_normal(vel.shape)
+        return pos, vel
+
+    def _disturbed(self, t, x, u):
+        return self.f(t, x, u + self.disturbance.value(t))
+
     def step(self, u, dt_ns: int) -> None:
         """Hold u over [t, t + dt) and integrate; parameter events apply at sample times."""
         u = np.asarray(u, dtype=float).reshape(self.input_size)
-        self.x = rk4_zoh(self.f, self.t_ns * 1e-9, self.x, u, dt_ns * 1e-9, self.substeps)
+        f = self.f if self.disturbance is None else self._disturbed
+        self.x = rk4_zoh(f, self.t_ns * 1e-9, self.x, u, dt_ns * 1e-9, self.substeps)
         self.t_ns += int(dt_ns)
         self._apply_events()
 
 
-__all__ = ['Parameter', 'ParameterEvent', 'Plant']
+__all__ = ['InputDisturbance', 'MeasurementNoise', 'Parameter', 'ParameterEvent', 'Plant']

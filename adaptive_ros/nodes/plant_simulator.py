@@ -52,6 +52,7 @@ class PlantSimulator(Node):
         self.u = np.zeros(len(self.plant.input_joints))
         self.applied = np.zeros(len(names))
         self.k = 0
+        self.measured = self.plant.measure()
 
         self.pub_states = CountingPublisher(self, JointState, 'joint_states')
         self.sub_command = self.create_subscription(JointState, 'effort_command',
@@ -75,7 +76,7 @@ class PlantSimulator(Node):
         return self.k * self.dt_ns
 
     def publish_sample(self, stamp_ns: int) -> None:
-        pos, vel = self.plant.joints(self.plant.x)
+        pos, vel = self.measured          # measured once per sample: a repeat is identical
         if self.lock_step:
             self.pub_clock.publish(ClockMsg(clock=to_stamp(stamp_ns)))
         self.msg.header.stamp = to_stamp(stamp_ns)
@@ -90,6 +91,7 @@ class PlantSimulator(Node):
         self.applied = np.zeros(len(self.plant.joint_names))
         self.applied[self.input_index] = self.u
         self.k += 1
+        self.measured = self.plant.measure()
 
     def finish(self, code: int) -> None:
         if not self.done.done():

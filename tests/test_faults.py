@@ -1,0 +1,131 @@
+"""Faults injected into running processes: nothing hangs, the loop resumes, the watchdog acts."""
+
+import re
+import signal
+import time
+
+import numpy as np
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+
+from adaptive_ros.nodes.common import QOS, to_ns
+from conftest import CONFIG
+from ros_helpers import InProcess, new_domain_id, node_process
+
+PARAMS = ['--params-file', f'{CONFIG}/one_link.yaml']
+
+
+def start_ring(domain, duration='1.0', command_timeout='4.0'):
+    sim_time = ['-p', 'use_sim_time:=true', '-p', f'duration:={duration}']
+    controller = node_process('adaptive_controller', *PARAMS, *sim_time, domain_id=domain)
+    reference = node_process('reference_generator', *PARAMS, *sim_time, domain_id=domain)
+    simulator = node_process('plant_simulator', *PARAMS, '-p', f'duration:={duration}',
+                             '-p', 'min_clock_subscribers:=2',
+                             '-p', f'command_timeout:={command_timeout}', domain_id=domain)
+    return controller, reference, simulator
+
+
+class Watcher(Node):
+    def __init__(self, context):
+        super().__init__('watcher', context=context)
+        self.states, self.commands = [], []
+        self.create_subscription(JointState, 'joint_states',
+                                 lambda m: self.states.append(to_ns(m.header.stamp)), QOS)
+        self.create_subscription(JointState, 'effort_command',
+                                 lambda m: self.commands.append((time.monotonic(),
+                                                                 list(m.effort))), QOS)
+
+
+def wait_for(condition, limit, what):
+    deadline = time.monotonic() + limit
+    while not condition():
+        assert time.monotonic() < deadline, f'timed out waiting for {what}'
+        time.sleep(0.02)
+
+
+def stop(*procs):
+    outs = []
+    for p in procs:
+        if p.poll() is None:
+            p.send_signal(signal.SIGINT)
+    for p in procs:
+        outs.append(p.communicate(timeout=30)[0].decode())
+    return outs
+
+
+def test_controller_killed_then_restarted_the_loop_resumes():
+    domain = new_domain_id()
+    ros = InProcess(domain)
+    watcher = ros.add(Watcher(ros.context))
+    ros.start()
+    controller, reference, simulator = start_ring(domain, duration='1.0', command_timeout='8.0')
+    try:
+        wait_for(lambda: len(watcher.states) > 500, 60, 'the loop to run')
+        controller.send_signal(signal.SIGKILL)
+        controller.wait(10)
+        stalled_at = len(set(watcher.states))
+        time.sleep(1.0)                      # the simulator waits (retrying), it does not crash
+        assert simulator.poll() is None
+        assert len(set(watcher.states)) <= stalled_at + 1
+        controller = node_process('adaptive_controller', *PARAMS, '-p', 'use_sim_time:=true',
+                                  domain_id=domain)
+        sim_out = simulator.communicate(timeout=120)[0].decode()
+        assert simulator.returncode == 0, sim_out
+        assert 'finished at t = 1.0000 s, 10000 steps' in sim_out
+        assert max(watcher.states) == 1_000_000_000     # the last sample, t = 1 s
+    finally:
+        outs = stop(controller, reference, simulator)
+        ros.close()
+    assert controller.returncode == 0 and reference.returncode == 0, outs
+
+
+def test_controller_killed_for_good_the_simulator_gives_up_instead_of_hanging():
+    domain = new_domain_id()
+    controller, reference, simulator = start_ring(domain, duration='5.0', command_timeout='2.0')
+    try:
+        # Let the loop start, then kill the controller.
+        deadline = time.monotonic() + 60
+        while True:
+            line = simulator.stdout.readline().decode()
+            if 'starting' in line or time.monotonic() > deadline:
+                break
+        time.sleep(0.5)
+        controller.send_signal(signal.SIGKILL)
+        killed = time.monotonic()
+        out = simulator.communicate(timeout=30)[0].decode()
+        assert time.monotonic() - killed < 2.0 + 5.0
+        assert simulator.returncode == 1
+        assert re.search(r'no effort_command for t = [\d.]+ s in 2.0 s: giving up', out)
+    finally:
+        stop(reference, simulator)
+
+
+def test_simulator_killed_watchdog_commands_zero_effort():
+    domain = new_domain_id()
+    ros = InProcess(domain)
+    watcher = ros.add(Watcher(ros.context))
+    ros.start()
+    sim_time = ['-p', 'use_sim_time:=true', '-p', 'duration:=30.0']
+    controller = node_process('adaptive_controller', *PARAMS, *sim_time,
+                              '-p', 'watchdog_timeout:=0.3', domain_id=domain)
+    reference = node_process('reference_generator', *PARAMS, *sim_time, domain_id=domain)
+    simulator = node_process('plant_simulator', *PARAMS, '-p', 'duration:=30.0',
+                             '-p', 'min_clock_subscribers:=2', domain_id=domain)
+    try:
+        wait_for(lambda: len(watcher.states) > 2000, 60, 'the loop to run')
+        simulator.send_signal(signal.SIGKILL)
+        simulator.wait(10)
+        killed = time.monotonic()
+        wait_for(lambda: watcher.commands and watcher.commands[-1][1] == [0.0]
+                 and watcher.commands[-1][0] > killed, 5, 'a zero command')
+        last_state_command = max(t for t, u in watcher.commands if t <= killed)
+        first_zero = min(t for t, u in watcher.commands if t > killed and u == [0.0])
+        # within the configured age (0.3 s) plus one watchdog period and delivery
+        assert first_zero - last_state_command < 0.3 + 0.1 + 0.2
+        before = [u for t, u in watcher.commands if t <= killed]
+        assert np.abs(before[-1][0]) > 1.0       # it was holding the link against gravity
+    finally:
+        outs = stop(controller, reference)
+        ros.close()
+    assert 'commanding zero effort' in outs[0]
+    assert controller.returncode == 0
