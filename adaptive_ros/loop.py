@@ -42,11 +42,14 @@ class Trajectory:
     state_names: tuple
     adaptive: np.ndarray         # (N+1, P): K, Phi, theta1_hat, theta2_hat used at t_k
     saturated: np.ndarray = None  # (N+1,) bool: u_k was clipped to the effort limit
+    true_positions: np.ndarray = None  # (N+1, joints): the plant's, before measurement noise
     wall_time: float = 0.0
 
     def __post_init__(self):
         if self.saturated is None:
             self.saturated = np.zeros(len(self.t_ns), dtype=bool)
+        if self.true_positions is None:
+            self.true_positions = self.positions
 
     @property
     def t(self) -> np.ndarray:
@@ -96,12 +99,14 @@ def run_closed_loop(plant, reference, controller, dt_ns: int, steps: int) -> Tra
         reference=np.zeros((N, len(reference.signals))),
         command_joints=tuple(st.command_joints), u=np.zeros((N, law.m)),
         x=np.zeros((N, law.n)), V_s=np.zeros(N), state_names=adaptive_state_names(law),
-        adaptive=np.zeros((N, len(adaptive_state_names(law)))))
+        adaptive=np.zeros((N, len(adaptive_state_names(law)))), saturated=np.zeros(N, bool),
+        true_positions=np.zeros((N, nj)))
     dt = dt_ns * 1e-9
     applied = np.zeros(nj)
     start = time.perf_counter()
     for k in range(N):
         t_ns = k * int(dt_ns)
+        rec.true_positions[k] = plant.joints(plant.x)[0]
         pos, vel = plant.measure()
         ref = reference.sample(t_ns * 1e-9)
         out = controller.step(t_ns * 1e-9, pos[j_idx], vel[j_idx], ref[r_idx], dt)

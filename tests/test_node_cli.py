@@ -65,6 +65,40 @@ def test_bad_configuration_exits_nonzero_naming_the_parameter(tmp_path, node, ca
     assert 'expected' in text and 'received' in text
 
 
+# The offline loader's table, run against the node that owns each parameter. Left out: the
+# checks that need two nodes' files at once (a controller joint the plant lacks, a reference
+# that lacks a signal), which a single node cannot see; the experiment runner makes them.
+from test_config import MALFORMED  # noqa: E402
+
+CROSS_NODE = {'unknown joint', 'wrong reference for the structure', 'missing section',
+              'unknown node'}
+OWNER = {'adaptive_controller': 'adaptive_controller', 'plant_simulator': 'plant_simulator',
+         'reference_generator': 'reference_generator', '/**': 'plant_simulator'}
+
+
+def _owner(mutate):
+    import copy
+    tree = yaml.safe_load(open(f'{CONFIG}/one_link.yaml', encoding='utf-8'))
+    before = copy.deepcopy(tree)
+    mutate(tree)
+    return next(OWNER[k] for k in tree
+                if yaml.safe_dump(tree.get(k)) != yaml.safe_dump(before.get(k)))
+
+
+NODE_TABLE = [(label, mutate, name) for label, mutate, name in MALFORMED
+              if label not in CROSS_NODE]
+
+
+@pytest.mark.parametrize('label, mutate, name', NODE_TABLE, ids=[c[0] for c in NODE_TABLE])
+def test_malformed_table_on_the_owning_node(tmp_path, label, mutate, name):
+    node = _owner(mutate)
+    path = write_config(tmp_path, mutate)
+    proc = node_process(node, '--params-file', path, domain_id=new_domain_id())
+    text = proc.communicate(timeout=60)[0].decode()
+    assert proc.returncode != 0, text
+    assert name in text and 'expected' in text, text
+
+
 @pytest.mark.parametrize('node', NODES + ['mcap_recorder'])
 def test_help(node):
     out = subprocess.run([sys.executable, '-m', f'adaptive_ros.nodes.{node}', '--help'],

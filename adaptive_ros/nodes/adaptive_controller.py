@@ -49,8 +49,8 @@ _CACHE = 64   # stamps remembered for pending states, references and answers
 class AdaptiveControllerNode(Node):
     NODE_NAME = 'adaptive_controller'
 
-    def __init__(self):
-        super().__init__(self.NODE_NAME)
+    def __init__(self, **kwargs):
+        super().__init__(self.NODE_NAME, **kwargs)
         p = ros_parameters(self, self.NODE_NAME)
         self.controller = build_controller(p)
         st, law = self.controller.structure, self.controller.law

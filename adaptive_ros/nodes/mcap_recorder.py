@@ -56,8 +56,8 @@ def _resolve(node: Node, topic: str) -> str:
 class McapRecorder(Node):
     NODE_NAME = 'mcap_recorder'
 
-    def __init__(self):
-        super().__init__(self.NODE_NAME)
+    def __init__(self, **kwargs):
+        super().__init__(self.NODE_NAME, **kwargs)
         p = {name: declare_spec(self, name, spec) for name, spec in PARAMETERS.items()}
         if not p['output']:
             raise ConfigurationError('output', 'a file path', p['output'])

@@ -62,8 +62,8 @@ def qos_from_metadata(metadata: dict) -> QoSProfile:
 class McapReplayer(Node):
     NODE_NAME = 'mcap_replayer'
 
-    def __init__(self):
-        super().__init__(self.NODE_NAME)
+    def __init__(self, **kwargs):
+        super().__init__(self.NODE_NAME, **kwargs)
         p = {name: declare_spec(self, name, spec) for name, spec in PARAMETERS.items()}
         if not p['input']:
             raise ConfigurationError('input', 'an MCAP file path', p['input'])

@@ -33,8 +33,8 @@ from adaptive_ros.nodes.common import (QOS, CountingPublisher, published_counts,
 class PlantSimulator(Node):
     NODE_NAME = 'plant_simulator'
 
-    def __init__(self):
-        super().__init__(self.NODE_NAME)
+    def __init__(self, **kwargs):
+        super().__init__(self.NODE_NAME, **kwargs)
         p = ros_parameters(self, self.NODE_NAME)
         self.plant = build_plant(p)
         self.dt_ns = p['sample_period_ns']

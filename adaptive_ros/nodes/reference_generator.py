@@ -25,8 +25,8 @@ from adaptive_ros.nodes.common import QOS, CountingPublisher, ros_parameters, ru
 class ReferenceGenerator(Node):
     NODE_NAME = 'reference_generator'
 
-    def __init__(self):
-        super().__init__(self.NODE_NAME)
+    def __init__(self, **kwargs):
+        super().__init__(self.NODE_NAME, **kwargs)
         p = ros_parameters(self, self.NODE_NAME)
         self.reference = build_reference(p)
         self.msg = JointState(name=list(self.reference.signals))

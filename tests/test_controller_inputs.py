@@ -1,0 +1,96 @@
+"""Property-based: the controller node's message handling never raises, never publishes a
+non-finite effort and never exceeds its limits, whatever arrives on its topics."""
+
+import math
+
+import numpy as np
+import pytest
+import rclpy
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from sensor_msgs.msg import JointState
+from std_srvs.srv import Trigger
+
+from adaptive_ros.nodes.adaptive_controller import AdaptiveControllerNode
+from adaptive_ros.nodes.common import to_stamp
+from conftest import CONFIG
+from ros_helpers import new_domain_id
+
+LIMIT = 5.0
+
+floats = st.one_of(st.floats(allow_nan=True, allow_infinity=True, width=64),
+                   st.sampled_from([math.nan, math.inf, -math.inf, 0.0, 1e300, -1e300]))
+names = st.lists(st.sampled_from(['link', 'motor', 'wrist', 'q_r', 'q_r_dot', 'r', '']),
+                 max_size=5)
+stamps = st.integers(min_value=0, max_value=2**40)
+
+
+@st.composite
+def joint_state(draw):
+    msg = JointState(name=draw(names), position=draw(st.lists(floats, max_size=5)),
+                     velocity=draw(st.lists(floats, max_size=5)),
+                     effort=draw(st.lists(floats, max_size=5)))
+    msg.header.stamp = to_stamp(draw(stamps))
+    return msg
+
+
+class Captured:
+    def __init__(self):
+        self.efforts = []
+
+    def publish(self, msg):
+        values = list(msg.effort) if hasattr(msg, 'effort') else list(msg.data)
+        self.efforts.append(values)
+
+
+@pytest.fixture(scope='module', params=['lock_step', 'real_time'])
+def controller(request):
+    context = rclpy.Context()
+    rclpy.init(context=context, domain_id=new_domain_id(), args=[
+        '--ros-args', '--params-file', f'{CONFIG}/one_link.yaml', '-p',
+        f'mode:={request.param}', '-p', f'effort_limit:=[{LIMIT}]', '-p',
+        'watchdog_timeout:=0.0', '-p', 'fault_error_bound:=100.0'])
+    node = AdaptiveControllerNode(context=context)
+    node.captured_command, node.captured_forward = Captured(), Captured()
+    node.pub_command.publish = node.captured_command.publish
+    node.pub_forward.publish = node.captured_forward.publish
+    node.pub_state.publish = lambda msg: None
+    yield node
+    node.destroy_node()
+    rclpy.try_shutdown(context=context)
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+                                                                  HealthCheck.function_scoped_fixture])
+@given(st.lists(st.tuples(st.booleans(), joint_state()), min_size=1, max_size=20))
+def test_arbitrary_messages(controller, messages):
+    controller.on_reset(Trigger.Request(), Trigger.Response())   # no fault left from before
+    controller.last_stamp_ns = None
+    controller.captured_command.efforts.clear()
+    controller.captured_forward.efforts.clear()
+    for is_reference, msg in messages:
+        if is_reference:
+            controller.on_reference(msg)
+        else:
+            controller.on_state(msg)
+    for efforts in (controller.captured_command.efforts, controller.captured_forward.efforts):
+        for u in efforts:
+            assert len(u) == 1
+            assert np.all(np.isfinite(u))
+            assert np.all(np.abs(u) <= LIMIT)
+
+
+def test_valid_samples_are_answered_and_bad_ones_get_the_safe_output(controller):
+    controller.on_reset(Trigger.Request(), Trigger.Response())
+    controller.captured_command.efforts.clear()
+    ref = JointState(name=['r', 'q_r', 'q_r_dot'], position=[0.0, 0.0, 0.0])
+    for k, q in enumerate([0.01, math.nan, 0.01]):
+        t = (10**9 + k) * 100_000
+        ref.header.stamp = to_stamp(t)
+        controller.on_reference(ref)
+        js = JointState(name=['wrist', 'link'], position=[0.0, q], velocity=[0.0, 0.0])
+        js.header.stamp = to_stamp(t)
+        controller.on_state(js)
+    # every state answered once: the NaN one with the safe (held) effort
+    assert len(controller.captured_command.efforts) == 3
+    assert controller.captured_command.efforts[1] == controller.captured_command.efforts[0]
