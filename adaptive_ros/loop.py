@@ -112,7 +112,7 @@ def run_closed_loop(plant, reference, controller, dt_ns: int, steps: int) -> Tra
         out = controller.step(t_ns * 1e-9, pos[j_idx], vel[j_idx], ref[r_idx], dt)
         rec.positions[k], rec.velocities[k], rec.applied_effort[k] = pos, vel, applied
         rec.reference[k], rec.u[k], rec.x[k], rec.V_s[k] = ref, out.u, out.x, out.V_s
-        rec.adaptive[k] = out.params.as_vector()
+        rec.adaptive[k] = out.params
         rec.saturated[k] = out.saturated
         if k < N - 1:
             u_plant = out.u[u_to_plant]

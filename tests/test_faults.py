@@ -129,3 +129,18 @@ def test_simulator_killed_watchdog_commands_zero_effort():
         ros.close()
     assert 'commanding zero effort' in outs[0]
     assert controller.returncode == 0
+
+
+def test_experiment_runner_stops_everything_when_a_process_fails(tmp_path):
+    import pytest
+    from adaptive_ros.tools.experiment import run_experiment
+    with pytest.raises(RuntimeError) as err:
+        run_experiment(f'{CONFIG}/one_link.yaml', str(tmp_path), duration=0.1,
+                       domain_id=new_domain_id(), plot=False,
+                       extra_args={'adaptive_controller': {'bogus_gain': 1.0}})
+    text = str(err.value)
+    assert "'adaptive_controller': 2" in text and 'bogus_gain' in text
+    # no orphan: every child has exited
+    import subprocess
+    ps = subprocess.run(['pgrep', '-f', f'output:={tmp_path}'], capture_output=True, text=True)
+    assert ps.stdout.strip() == ''

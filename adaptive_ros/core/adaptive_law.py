@@ -135,6 +135,7 @@ class AdaptiveLaw:
         check_spd(names + 'P2', self.P2)
         self.G_hat = np.eye(m) if G_hat is None else np.asarray(G_hat, dtype=float).reshape(m, m)
         self.n, self.m, self.s, self.d, self.p = n, m, s, d, p
+        self._g_hat = float(self.G_hat[0, 0]) if m == 1 else None
 
         # (25): A_c^T P + P A_c + R = 0.
         P = solve_continuous_lyapunov(self.A_c.T, -self.R)
@@ -147,6 +148,7 @@ class AdaptiveLaw:
         self._B0tP = self.B0.T @ self.P                      # (m, n)
         self._D0tP = self.D0.T @ self.P                      # (d, n)
         self._P2inv_D0tP = self.P2_inv @ self._D0tP          # (d, n)
+        self._BD0tP = np.vstack([self._B0tP, self._D0tP])    # (m + d, n)
 
         zeros = AdaptiveState(np.zeros((m, s)), np.zeros((m, d)), np.zeros(p), np.zeros(d))
         init = AdaptiveState(
@@ -186,11 +188,18 @@ class AdaptiveLaw:
         st = self.state if state is None else state
         return w_bar @ st.theta1_hat + st.theta2_hat
 
-    def effort(self, F: np.ndarray, w_bar: np.ndarray,
-               state: AdaptiveState | None = None) -> np.ndarray:
-        """Control (5)/(15): u = G_hat (K F + Phi w_hat), (m,)."""
+    def effort(self, F: np.ndarray, w_bar: np.ndarray, state: AdaptiveState | None = None,
+               w_hat: np.ndarray | None = None) -> np.ndarray:
+        """Control (5)/(15): u = G_hat (K F + Phi w_hat), (m,).
+
+        ``w_hat``: the disturbance estimate if already computed for this state.
+        """
         st = self.state if state is None else state
-        return self.G_hat @ (st.K @ F + st.Phi @ self.w_hat(w_bar, st))
+        if w_hat is None:
+            w_hat = w_bar @ st.theta1_hat + st.theta2_hat
+        if self.m == 1:      # one input: scalar arithmetic, no small-matrix overhead
+            return np.array([self._g_hat * (st.K[0] @ F + st.Phi[0] @ w_hat)])
+        return self.G_hat @ (st.K @ F + st.Phi @ w_hat)
 
     def derivatives(self, x, F, w_bar, state: AdaptiveState | None = None) -> AdaptiveState:
         """Right-hand sides of (6)-(9) at (x, F, w_bar), as an AdaptiveState."""
@@ -204,29 +213,41 @@ class AdaptiveLaw:
         theta2_dot = self._P2inv_D0tP @ x if self.use_theta2 else np.zeros(self.d)  # (9)
         return AdaptiveState(K_dot, Phi_dot, theta1_dot, theta2_dot)
 
-    def advance(self, x, F, w_bar, dt: float) -> None:
+    def advance(self, x, F, w_bar, dt: float, w_hat: np.ndarray | None = None) -> None:
         """Advance the parameters from t_k to t_k + dt: forward Euler on (6)-(9).
 
         Forward Euler is the scheme the paper-notes' figures were measured with.
-        The drift protections of :class:`Robustness` apply when switched on.
+        The drift protections of :class:`Robustness` apply when switched on. The
+        same numbers as ``state + dt * derivatives(...)``, computed in place with
+        the constant products formed once (this is the hot path of every node).
         """
         rb = self.robustness
         if rb.dead_zone > 0.0 and np.linalg.norm(x) <= rb.dead_zone:
             return
-        der = self.derivatives(x, F, w_bar)
         st = self.state
-        leak = rb.sigma + (rb.e_modification * 2.0 * np.linalg.norm(self._B0tP @ x)
+        bg = self._BD0tP @ x                                 # [B0^T P x; D0^T P x]
+        b, g = bg[:self.m], bg[self.m:]
+        if w_hat is None:
+            w_hat = w_bar @ st.theta1_hat + st.theta2_hat
+        leak = rb.sigma + (rb.e_modification * 2.0 * np.linalg.norm(b)
                            if rb.e_modification > 0.0 else 0.0)
         if leak > 0.0:
-            # sigma-/e-modification: leakage towards zero, -leak * parameter.
-            der.K -= leak * st.K
-            der.Phi -= leak * st.Phi
-            der.theta1_hat -= leak * st.theta1_hat
-            der.theta2_hat -= leak * st.theta2_hat
-        st.K += dt * der.K
-        st.Phi += dt * der.Phi
-        st.theta1_hat += dt * der.theta1_hat
-        st.theta2_hat += dt * der.theta2_hat
+            # sigma-/e-modification: leakage -leak * parameter added to every law.
+            keep = 1.0 - dt * leak
+            st.K *= keep
+            st.Phi *= keep
+            st.theta1_hat *= keep
+            st.theta2_hat *= keep
+        if self.m == 1:
+            c = dt * float(b[0])
+            st.K[0] -= c * (F @ self.Y)                      # (6)
+            st.Phi[0] -= c * (w_hat @ self.Z)                # (7)
+        else:
+            st.K -= np.outer(dt * b, F @ self.Y)             # (6)
+            st.Phi -= np.outer(dt * b, w_hat @ self.Z)       # (7)
+        st.theta1_hat += self.P1_inv @ (w_bar.T @ (dt * g))  # (8)
+        if self.use_theta2:
+            st.theta2_hat += dt * (self.P2_inv @ g)          # (9)
         if rb.projection_bound > 0.0:
             for name in ('K', 'Phi', 'theta1_hat', 'theta2_hat'):
                 value = getattr(st, name)
@@ -239,7 +260,8 @@ class AdaptiveLaw:
 
         The effort uses the parameters held at t_k. ``adapt=False`` holds them.
         """
-        u = self.effort(F, w_bar)
+        w_hat = w_bar @ self.state.theta1_hat + self.state.theta2_hat
+        u = self.effort(F, w_bar, w_hat=w_hat)
         if adapt:
-            self.advance(x, F, w_bar, dt)
+            self.advance(x, F, w_bar, dt, w_hat)
         return u

@@ -19,7 +19,7 @@ class ControlSample:
     u: np.ndarray
     x: np.ndarray
     V_s: float
-    params: AdaptiveState
+    params: np.ndarray            # AdaptiveState.as_vector() of the parameters used for u
     saturated: bool = False
     adapted: bool = True
 
@@ -61,8 +61,10 @@ class AdaptiveController:
         """u(t_k) clipped to the effort limit; then the laws advance, unless frozen or
         (anti-windup) the effort saturated."""
         x, F, w_bar = self.structure.evaluate(t, positions, velocities, reference)
-        used = self.law.state.copy()
-        u = self.law.effort(F, w_bar)
+        law = self.law
+        used = law.state.as_vector()
+        w_hat = w_bar @ law.state.theta1_hat + law.state.theta2_hat
+        u = law.effort(F, w_bar, w_hat=w_hat)
         saturated = False
         if self.effort_limit is not None:
             clipped = np.clip(u, -self.effort_limit, self.effort_limit)
@@ -70,5 +72,5 @@ class AdaptiveController:
             u = clipped
         adapt = self.adapting and not (self.anti_windup and saturated)
         if adapt:
-            self.law.advance(x, F, w_bar, dt)
-        return ControlSample(u, x, self.law.V_s(x), used, saturated, adapt)
+            law.advance(x, F, w_bar, dt, w_hat)
+        return ControlSample(u, x, law.V_s(x), used, saturated, adapt)

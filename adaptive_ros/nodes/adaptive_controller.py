@@ -229,7 +229,7 @@ class AdaptiveControllerNode(Node):
                                       throttle_duration_sec=1.0)
         self.last_u = u
         self.counts['answered'] += 1
-        self.publish(t_ns, u, state_vector(out.params.as_vector(), out.V_s, out.x,
+        self.publish(t_ns, u, state_vector(out.params, out.V_s, out.x,
                                            out.saturated, False))
 
     def latch_fault(self, reason: str) -> None:
