@@ -31,6 +31,7 @@ setup(
             'mcap_recorder = adaptive_ros.nodes.mcap_recorder:main',
             'mcap_replayer = adaptive_ros.nodes.mcap_replayer:main',
             'adaptive-ros-rerun = adaptive_ros.tools.rerun:main',
+            'adaptive-ros-bench = adaptive_ros.tools.bench:main',
             'adaptive-ros-recover = adaptive_ros.recording.recover:main',
             'adaptive-ros-experiment = adaptive_ros.tools.experiment:main',
         ],

@@ -94,3 +94,35 @@ def test_valid_samples_are_answered_and_bad_ones_get_the_safe_output(controller)
     # every state answered once: the NaN one with the safe (held) effort
     assert len(controller.captured_command.efforts) == 3
     assert controller.captured_command.efforts[1] == controller.captured_command.efforts[0]
+
+
+def _sample(controller, k, q):
+    t = (2 * 10**9 + k) * 100_000
+    ref = JointState(name=['q_r', 'q_r_dot', 'r'], position=[0.0, 0.0, 0.0])
+    ref.header.stamp = to_stamp(t)
+    controller.on_reference(ref)
+    js = JointState(name=['link'], position=[q], velocity=[0.0])
+    js.header.stamp = to_stamp(t)
+    states = []
+    controller.pub_state.publish = states.append
+    controller.on_state(js)
+    controller.pub_state.publish = lambda msg: None
+    return controller.captured_command.efforts[-1], dict(zip(states[-1].name,
+                                                             states[-1].position))
+
+
+def test_saturation_is_reported_and_a_fault_latches_until_reset(controller):
+    controller.on_reset(Trigger.Request(), Trigger.Response())
+    # q = -1 rad: the effort to hold and return the link is far above the 5 N m limit
+    for k in range(50):
+        u, state = _sample(controller, k, -1.0)
+    assert abs(u[0]) == LIMIT and state['saturated'] == 1.0 and state['fault'] == 0.0
+    # |x| above fault_error_bound (100) latches the fault: zero effort, flagged
+    u, state = _sample(controller, 60, 1000.0)
+    assert u == [0.0] and state['fault'] == 1.0
+    u, state = _sample(controller, 61, 0.0)              # a good sample does not clear it
+    assert u == [0.0] and state['fault'] == 1.0
+    response = controller.on_reset(Trigger.Request(), Trigger.Response())
+    assert response.success and 'fault cleared' in response.message
+    u, state = _sample(controller, 62, 0.0)
+    assert state['fault'] == 0.0 and state['K_0_0'] == 0.0

@@ -144,3 +144,28 @@ def test_experiment_runner_stops_everything_when_a_process_fails(tmp_path):
     import subprocess
     ps = subprocess.run(['pgrep', '-f', f'output:={tmp_path}'], capture_output=True, text=True)
     assert ps.stdout.strip() == ''
+
+
+def test_every_node_stops_cleanly_on_sigint_and_sigterm(tmp_path):
+    import pytest  # noqa: F401
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        domain = new_domain_id()
+        procs = {
+            'plant_simulator': node_process('plant_simulator', *PARAMS, domain_id=domain),
+            'reference_generator': node_process('reference_generator', *PARAMS,
+                                                domain_id=domain),
+            'adaptive_controller': node_process('adaptive_controller', *PARAMS,
+                                                domain_id=domain),
+            'mcap_recorder': node_process('mcap_recorder', '-p',
+                                          f'output:={tmp_path}/{sig.name}.mcap',
+                                          domain_id=domain),
+        }
+        time.sleep(2.0)              # running (the simulator waits for subscribers)
+        for p in procs.values():
+            p.send_signal(sig)
+        for name, p in procs.items():
+            out = p.communicate(timeout=30)[0].decode()
+            assert p.returncode == 0, f'{name} on {sig.name}: {out}'
+        from mcap.reader import make_reader
+        with open(tmp_path / f'{sig.name}.mcap', 'rb') as fh:
+            assert make_reader(fh).get_summary() is not None

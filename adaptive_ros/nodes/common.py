@@ -152,10 +152,15 @@ def run(node_class, argv=None) -> int:
         done = getattr(node, 'done', None)
         # Short spins so that a shutdown (SIGINT, SIGTERM) is seen whatever the executor.
         while rclpy.ok() and not (done is not None and done.done()):
-            if done is None:
-                executor.spin_once(timeout_sec=0.1)
-            else:
-                executor.spin_until_future_complete(done, timeout_sec=0.1)
+            try:
+                if done is None:
+                    executor.spin_once(timeout_sec=0.1)
+                else:
+                    executor.spin_until_future_complete(done, timeout_sec=0.1)
+            except Exception:
+                if rclpy.ok():
+                    raise
+                break        # a callback raced the shutdown (its publisher is gone): done
         code = int(done.result()) if done is not None and done.done() else 0
     except ConfigurationError as exc:
         rclpy.logging.get_logger(name).error(f'bad configuration: {exc}')

@@ -15,6 +15,7 @@ real_time: steps on a wall-clock timer with the latest command.
 
 from __future__ import annotations
 
+import json
 import sys
 import time
 
@@ -53,6 +54,12 @@ class PlantSimulator(Node):
         self.applied = np.zeros(len(names))
         self.k = 0
         self.measured = self.plant.measure()
+        self.first_command_wall = None
+        self.loop_started = None
+        self.delays_ns: list[int] = []
+        self.sent_wall_ns: dict[int, int] = {}
+        self.missed_periods = 0
+        self.last_tick = None
 
         self.pub_states = CountingPublisher(self, JointState, 'joint_states')
         self.sub_command = self.create_subscription(JointState, 'effort_command',
@@ -64,9 +71,8 @@ class PlantSimulator(Node):
             self.sent_at = self.first_sent_at = 0.0
             self.timer = self.create_timer(0.01, self.on_lock_step_timer, clock=steady)
         else:
-            self.t0_ns = self.get_clock().now().nanoseconds
-            self.timer = self.create_timer(self.dt_ns * 1e-9, self.on_real_time_timer,
-                                           clock=steady)
+            # the wall clock starts once the controller is there (min_subscribers)
+            self.timer = self.create_timer(0.01, self.on_real_time_start, clock=steady)
         self.get_logger().info(
             f'{type(self.plant).__name__}, joints {list(names)}, dt {self.dt_ns} ns, '
             f"{p['mode']}, {self.steps if self.steps is not None else 'endless'} steps")
@@ -85,6 +91,10 @@ class PlantSimulator(Node):
         self.msg.effort = self.applied.tolist()
         self.pub_states.publish(self.msg)
         self.sent_at = time.monotonic()
+        if not self.lock_step:
+            self.sent_wall_ns[stamp_ns] = time.monotonic_ns()
+            if len(self.sent_wall_ns) > 1000:
+                self.sent_wall_ns.pop(next(iter(self.sent_wall_ns)))
 
     def advance(self) -> None:
         self.plant.step(self.u, self.dt_ns)
@@ -93,8 +103,18 @@ class PlantSimulator(Node):
         self.k += 1
         self.measured = self.plant.measure()
 
+    def report_real_time(self) -> None:
+        d = sorted(self.delays_ns)
+        stats = {'samples': self.k, 'commands': len(d), 'missed_periods': self.missed_periods,
+                 'delay_median_ms': d[len(d) // 2] * 1e-6 if d else None,
+                 'delay_p99_ms': d[min(len(d) - 1, int(0.99 * len(d)))] * 1e-6 if d else None}
+        print(f'real-time stats: {json.dumps(stats)}', flush=True)
+
     def finish(self, code: int) -> None:
         if not self.done.done():
+            if self.loop_started is not None:
+                seconds = time.monotonic() - self.loop_started
+                print(f'loop: {json.dumps({"steps": self.k, "seconds": seconds})}', flush=True)
             self.get_logger().info(f'finished at t = {self.t_ns() * 1e-9:.4f} s, {self.k} '
                                    f'steps, published {published_counts(self)}')
             self.done.set_result(code)
@@ -118,6 +138,15 @@ class PlantSimulator(Node):
         return u
 
     def on_command(self, msg: JointState) -> None:
+        if self.first_command_wall is None:
+            self.first_command_wall = time.time()
+            print(f'first command: {json.dumps({"wall_time": self.first_command_wall})}',
+                  flush=True)
+        if not self.lock_step:
+            # delay from publishing a state to its command's arrival
+            sent = self.sent_wall_ns.pop(to_ns(msg.header.stamp), None)
+            if sent is not None:
+                self.delays_ns.append(time.monotonic_ns() - sent)
         u = self.command_effort(msg)
         if self.lock_step:
             if not self.started or self.done.done() or to_ns(msg.header.stamp) != self.t_ns():
@@ -143,6 +172,7 @@ class PlantSimulator(Node):
                     self.pub_clock.get_subscription_count() >= self.min_clock_subscribers and \
                     self.sub_command.get_publisher_count() >= 1:
                 self.started = True
+                self.loop_started = now
                 self.first_sent_at = now
                 self.get_logger().info('subscribers matched: starting')
                 self.publish_sample(self.t_ns())
@@ -161,8 +191,24 @@ class PlantSimulator(Node):
         elif now - self.sent_at > self.retry_period:
             self.publish_sample(self.t_ns())
 
+    def on_real_time_start(self) -> None:
+        if self.pub_states.get_subscription_count() < self.min_subscribers or \
+                self.sub_command.get_publisher_count() < 1:
+            return
+        self.timer.cancel()
+        self.get_logger().info('subscribers matched: starting the wall clock')
+        self.t0_ns = self.get_clock().now().nanoseconds
+        self.loop_started = time.monotonic()
+        self.timer = self.create_timer(self.dt_ns * 1e-9, self.on_real_time_timer,
+                                       clock=Clock(clock_type=ClockType.STEADY_TIME))
+
     def on_real_time_timer(self) -> None:
+        now = time.monotonic()
+        if self.last_tick is not None and now - self.last_tick > 1.5 * self.dt_ns * 1e-9:
+            self.missed_periods += 1
+        self.last_tick = now
         if self.steps is not None and self.k >= self.steps:
+            self.report_real_time()
             self.finish(0)
             return
         self.publish_sample(self.t0_ns + self.t_ns())

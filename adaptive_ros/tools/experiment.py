@@ -91,8 +91,13 @@ class ProcessGroup:
 
 def run_experiment(config: str, output: str, duration: float | None = None,
                    domain_id: int | None = None, timeout: float | None = None,
-                   plot: bool = True, extra_args: dict | None = None) -> dict:
-    """Run ``config`` in four processes; returns the summary (raises RuntimeError on failure)."""
+                   plot: bool = True, extra_args: dict | None = None,
+                   record: bool = True) -> dict:
+    """Run ``config`` in four processes; returns the summary (raises RuntimeError on failure).
+
+    ``record=False`` runs the three loop processes only (no recording, no summary of the
+    trajectory; for benchmarks).
+    """
     exp = load_experiment(config)
     duration = exp.duration if duration is None else duration
     steps = int(round(duration * 1e9 / exp.sample_period_ns))
@@ -113,28 +118,31 @@ def run_experiment(config: str, output: str, duration: float | None = None,
         return out
 
     started = time.monotonic()
-    group.start('mcap_recorder', node_command(
-        'mcap_recorder', '-p', f'output:={mcap_path}', '-p', f'topics:={list(RECORDED)}',
-        '-p', f'ready_topics:={list(READY)}', '-p', f'ready_file:={ready_file}',
-        '-p', f'config_file:={os.path.abspath(config)}',
-        '-p', 'use_sim_time:=true'))
+    started_wall = time.time()
+    if record:
+        group.start('mcap_recorder', node_command(
+            'mcap_recorder', '-p', f'output:={mcap_path}', '-p', f'topics:={list(RECORDED)}',
+            '-p', f'ready_topics:={list(READY)}', '-p', f'ready_file:={ready_file}',
+            '-p', f'config_file:={os.path.abspath(config)}',
+            '-p', 'use_sim_time:=true'))
     for node in ('adaptive_controller', 'reference_generator'):
         group.start(node, node_command(node, *common, '-p', 'use_sim_time:=true',
                                        *params(node)))
     try:
-        _wait(lambda: os.path.exists(ready_file), group, 60.0, 'the recorder to match the '
-              'controller and reference publishers')
-        # joint_states: controller + recorder; /clock: reference generator and the
-        # time sources of the controller and the recorder.
+        if record:
+            _wait(lambda: os.path.exists(ready_file), group, 60.0, 'the recorder to match the '
+                  'controller and reference publishers')
+        # joint_states: controller (+ recorder); /clock: reference generator and the
+        # time sources of the controller (and the recorder).
         group.start('plant_simulator', node_command(
-            'plant_simulator', *common, '-p', 'min_subscribers:=2',
-            '-p', 'min_clock_subscribers:=3', *params('plant_simulator')))
+            'plant_simulator', *common, '-p', f'min_subscribers:={2 if record else 1}',
+            '-p', f'min_clock_subscribers:={3 if record else 2}', *params('plant_simulator')))
         limit = timeout if timeout is not None else 60.0 + steps / 100.0
         _wait(lambda: group.procs['plant_simulator'].poll() is not None, group, limit,
               'the simulator to finish')
         sim_code = group.procs['plant_simulator'].returncode
         wall = time.monotonic() - started
-        codes = group.stop([n for n in NODES if n != 'plant_simulator'])
+        codes = group.stop([n for n in group.procs if n != 'plant_simulator'])
         codes['plant_simulator'] = sim_code
     except BaseException:
         group.stop()
@@ -143,15 +151,26 @@ def run_experiment(config: str, output: str, duration: float | None = None,
     if bad:
         raise RuntimeError(f'processes failed: {bad}\n' + '\n'.join(
             f'--- {n} ---\n{group.tail(n)}' for n in bad))
+    first = _first_command_wall(group.tail('plant_simulator', 10_000))
+    timing = {'wall_time_s': wall, 'steps_per_s': steps / wall, 'exit_codes': codes,
+              'startup_to_first_command_s': None if first is None else first - started_wall}
+    if not record:
+        return {'config': os.path.abspath(config), 'steps': steps, **timing}
     tr = read_trajectory(mcap_path)
-    summary = {'config': os.path.abspath(config), **tr.summary(), 'mcap': mcap_path,
-               'wall_time_s': wall, 'steps_per_s': steps / wall, 'exit_codes': codes}
+    summary = {'config': os.path.abspath(config), **tr.summary(), 'mcap': mcap_path, **timing}
     if plot:
         from adaptive_ros.tools.plot import plot_run
         summary['figures'] = plot_run(mcap_path, output)
     with open(os.path.join(output, 'summary.json'), 'w', encoding='utf-8') as fh:
         json.dump(summary, fh, indent=2)
     return summary
+
+
+def _first_command_wall(log: str) -> float | None:
+    for line in log.splitlines():
+        if line.startswith('first command: '):
+            return json.loads(line[len('first command: '):])['wall_time']
+    return None
 
 
 def _wait(condition, group: ProcessGroup, limit: float, what: str) -> None:

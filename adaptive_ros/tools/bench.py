@@ -1,0 +1,241 @@
+"""adaptive-ros-bench: every performance figure, each beside its baseline in the same run.
+
+1. controller step (effort + update of K, Phi, theta1_hat, theta2_hat) per example,
+   median and p99, beside a plain NumPy implementation written as the paper reads;
+2. offline closed loop, steps/s, beside the same loop on that baseline;
+3. lock-step across processes (with and without the recorder), steps/s, beside a bare
+   rclpy ring of three processes passing the same messages with no control math;
+4. real time at 1 kHz: stamp-to-command delay at the simulator and missed periods;
+5. start-up: from starting the experiment runner to the first command.
+
+Prints a table and writes JSON (``--output``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import re
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+from adaptive_ros.config import load_experiment
+from adaptive_ros.loop import run_closed_loop
+from adaptive_ros.tools.experiment import ProcessGroup, node_command, ros_env, run_experiment
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+CONFIG = os.path.join(ROOT, 'config')
+EXAMPLES = ('van_der_pol', 'one_link', 'flexible_joint')
+
+
+class PaperLaw:
+    """(5)-(9) as directly as the paper reads: column vectors, P1^-1 and P2^-1 each step."""
+
+    def __init__(self, law):
+        self.law = law
+        self.K, self.Phi = np.zeros((law.m, law.s)), np.zeros((law.m, law.d))
+        self.theta1, self.theta2 = np.zeros((law.p, 1)), np.zeros((law.d, 1))
+
+    def step(self, x, F, w_bar, dt):
+        L = self.law
+        x, F = x.reshape(-1, 1), F.reshape(-1, 1)
+        Vs_T = 2.0 * L.P @ x                                          # V_s'^T
+        w = w_bar @ self.theta1 + self.theta2
+        u = L.G_hat @ (self.K @ F + self.Phi @ w)                     # (5)
+        K_dot = -0.5 * L.B0.T @ Vs_T @ F.T @ L.Y                      # (6)
+        Phi_dot = -0.5 * L.B0.T @ Vs_T @ w.T @ L.Z                    # (7)
+        th1_dot = 0.5 * np.linalg.inv(L.P1) @ w_bar.T @ L.D0.T @ Vs_T  # (8)
+        th2_dot = 0.5 * np.linalg.inv(L.P2) @ L.D0.T @ Vs_T if L.use_theta2 \
+            else np.zeros_like(self.theta2)                           # (9)
+        self.K = self.K + dt * K_dot
+        self.Phi = self.Phi + dt * Phi_dot
+        self.theta1 = self.theta1 + dt * th1_dot
+        self.theta2 = self.theta2 + dt * th2_dot
+        return u.ravel()
+
+
+class PaperController:
+    """The offline loop's controller interface on PaperLaw."""
+
+    def __init__(self, controller):
+        self.structure, self.law = controller.structure, controller.law
+        self.paper = PaperLaw(controller.law)
+
+    def step(self, t, positions, velocities, reference, dt):
+        from adaptive_ros.core.controller import ControlSample
+        x, F, w_bar = self.structure.evaluate(t, positions, velocities, reference)
+        p = self.paper
+        params = np.concatenate([p.K.ravel(), p.Phi.ravel(), p.theta1.ravel(),
+                                 p.theta2.ravel()])
+        u = p.step(x, F, w_bar, dt)
+        return ControlSample(u, x, float(x @ self.law.P @ x), params)
+
+
+def _inputs(law, n, seed=0):
+    rng = np.random.default_rng(seed)
+    return [(0.01 * rng.standard_normal(law.n), rng.standard_normal(law.s),
+             rng.standard_normal((law.d, law.p))) for _ in range(n)]
+
+
+def bench_step(name, n=5000):
+    exp = load_experiment(os.path.join(CONFIG, f'{name}.yaml'))
+    _, _, controller = exp.build()
+    law = controller.law
+    dt = exp.sample_period_ns * 1e-9
+    data = _inputs(law, n)
+    paper = PaperLaw(law)
+    ours, base = np.empty(n), np.empty(n)
+    u_ours, u_base = [], []
+    for k, (x, F, w) in enumerate(data):
+        t0 = time.perf_counter_ns()
+        u_ours.append(law.step(x, F, w, dt))
+        t1 = time.perf_counter_ns()
+        u_base.append(paper.step(x, F, w, dt))
+        t2 = time.perf_counter_ns()
+        ours[k], base[k] = t1 - t0, t2 - t1
+    diff = np.abs(np.array(u_ours) - np.array(u_base)).max()
+    scale = max(np.abs(np.array(u_base)).max(), 1e-300)
+    params = np.abs(law.state.K - paper.K).max()
+    return {'example': name, 'dims': f'n={law.n} s={law.s} d={law.d} p={law.p}',
+            'median_us': float(np.median(ours)) / 1e3, 'p99_us': float(np.percentile(ours, 99)) / 1e3,
+            'baseline_median_us': float(np.median(base)) / 1e3,
+            'baseline_p99_us': float(np.percentile(base, 99)) / 1e3,
+            'speedup': float(np.median(base) / np.median(ours)),
+            'max_rel_effort_difference': float(diff / scale), 'max_K_difference': float(params)}
+
+
+def bench_offline(name, steps=4000):
+    exp = load_experiment(os.path.join(CONFIG, f'{name}.yaml'))
+    rates = {}
+    for label in ('ours', 'baseline'):
+        plant, reference, controller = exp.build()
+        if label == 'baseline':
+            controller = PaperController(controller)
+        tr = run_closed_loop(plant, reference, controller, exp.sample_period_ns, steps)
+        rates[label] = steps / tr.wall_time
+        if label == 'ours':
+            u_ours = tr.u
+        else:
+            u_diff = float(np.abs(tr.u - u_ours).max())
+    return {'example': name, 'steps_per_s': rates['ours'],
+            'baseline_steps_per_s': rates['baseline'],
+            'speedup': rates['ours'] / rates['baseline'], 'max_effort_difference': u_diff}
+
+
+def _loop_line(text):
+    found = re.findall(r'^loop: (\{.*\})$', text, re.M)
+    return json.loads(found[-1]) if found else None
+
+
+def bench_ring(steps, domain):
+    with tempfile.TemporaryDirectory() as tmp:
+        group = ProcessGroup(ros_env(domain), tmp)
+        module = [sys.executable, '-m', 'adaptive_ros.tools.bench_ring']
+        group.start('ctl', module + ['ctl'])
+        group.start('ref', module + ['ref'])
+        group.start('sim', module + ['sim', str(steps)])
+        try:
+            group.procs['sim'].wait(600)
+        finally:
+            group.stop()
+        loop = _loop_line(group.tail('sim', 50))
+    return steps / loop['seconds']
+
+
+def bench_lock_step(name, domain, record):
+    with tempfile.TemporaryDirectory() as tmp:
+        summary = run_experiment(os.path.join(CONFIG, f'{name}.yaml'), tmp, domain_id=domain,
+                                 plot=False, record=record)
+        with open(os.path.join(tmp, 'logs', 'plant_simulator.log'), encoding='utf-8') as fh:
+            loop = _loop_line(fh.read())
+    return {'steps': loop['steps'], 'loop_seconds': loop['seconds'],
+            'steps_per_s': loop['steps'] / loop['seconds'],
+            'runner_wall_s': summary['wall_time_s'],
+            'startup_to_first_command_s': summary['startup_to_first_command_s']}
+
+
+def bench_real_time(domain, seconds=10.0):
+    cfg = os.path.join(CONFIG, 'van_der_pol.yaml')
+    with tempfile.TemporaryDirectory() as tmp:
+        group = ProcessGroup(ros_env(domain), tmp)
+        args = ['--params-file', cfg, '-p', 'mode:=real_time', '-p', f'duration:={seconds}']
+        group.start('adaptive_controller', node_command('adaptive_controller', *args))
+        # the simulator starts its wall clock once the controller is matched
+        group.start('plant_simulator', node_command('plant_simulator', *args))
+        try:
+            group.procs['plant_simulator'].wait(seconds + 60)
+        finally:
+            group.stop()
+        text = group.tail('plant_simulator', 100)
+    found = re.findall(r'^real-time stats: (\{.*\})$', text, re.M)
+    return json.loads(found[-1]) if found else {'error': text[-500:]}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog='adaptive-ros-bench', description=__doc__.splitlines()[0])
+    ap.add_argument('--output', help='write the figures as JSON to this file')
+    ap.add_argument('--domain-id', type=int, default=int(os.environ.get('ROS_DOMAIN_ID', 0))
+                    or (os.getpid() % 100 + 1))
+    ap.add_argument('--quick', action='store_true', help='offline parts only')
+    args = ap.parse_args(argv)
+    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    result = {'machine': {'python': platform.python_version(), 'cpu': platform.processor() or
+                          platform.machine(), 'cores': os.cpu_count(),
+                          'date': time.strftime('%Y-%m-%d')}}
+    print('1. controller step (effort + laws), microseconds')
+    print(f"   {'example':<16}{'dims':<22}{'median':>8}{'p99':>8}{'paper':>8}{'p99':>8}"
+          f"{'speedup':>9}{'rel diff':>10}")
+    result['step'] = []
+    for name in EXAMPLES:
+        r = bench_step(name)
+        result['step'].append(r)
+        print(f"   {name:<16}{r['dims']:<22}{r['median_us']:>8.1f}{r['p99_us']:>8.1f}"
+              f"{r['baseline_median_us']:>8.1f}{r['baseline_p99_us']:>8.1f}{r['speedup']:>8.2f}x"
+              f"{r['max_rel_effort_difference']:>10.1e}")
+    print('2. offline closed loop, steps/s')
+    result['offline'] = []
+    for name in EXAMPLES:
+        r = bench_offline(name)
+        result['offline'].append(r)
+        print(f"   {name:<16}{r['steps_per_s']:>10.0f}  baseline {r['baseline_steps_per_s']:>8.0f}"
+              f"  {r['speedup']:.2f}x  max |du| {r['max_effort_difference']:.1e}")
+    if not args.quick:
+        d = args.domain_id
+        ring = bench_ring(15000, d)
+        bare = bench_lock_step('flexible_joint', d, record=False)
+        rec = bench_lock_step('flexible_joint', d, record=True)
+        result['lock_step'] = {'bare_ring_steps_per_s': ring, 'three_processes': bare,
+                               'with_recorder': rec,
+                               'ratio_to_bare_ring': bare['steps_per_s'] / ring,
+                               'ratio_with_recorder': rec['steps_per_s'] / ring}
+        print('3. lock-step across processes (flexible joint, 15 000 steps)')
+        print(f"   bare rclpy ring       {ring:>8.0f} steps/s")
+        print(f"   three processes       {bare['steps_per_s']:>8.0f} steps/s "
+              f"({bare['steps_per_s'] / ring:.0%} of the ring), loop {bare['loop_seconds']:.1f} s")
+        print(f"   with the recorder     {rec['steps_per_s']:>8.0f} steps/s "
+              f"({rec['steps_per_s'] / ring:.0%}), loop {rec['loop_seconds']:.1f} s, runner wall "
+              f"{rec['runner_wall_s']:.1f} s")
+        rt = bench_real_time(d)
+        result['real_time'] = rt
+        print('4. real time at 1 kHz, 10 s (van der Pol)')
+        print(f"   stamp-to-command delay median {rt.get('delay_median_ms')} ms, p99 "
+              f"{rt.get('delay_p99_ms')} ms, missed periods {rt.get('missed_periods')} of "
+              f"{rt.get('samples')}")
+        result['startup_to_first_command_s'] = rec['startup_to_first_command_s']
+        print(f"5. start-up to the first command: {rec['startup_to_first_command_s']:.2f} s")
+    text = json.dumps(result, indent=2)
+    if args.output:
+        with open(args.output, 'w', encoding='utf-8') as fh:
+            fh.write(text)
+    print(text)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
