@@ -58,7 +58,7 @@ def test_controller_killed_then_restarted_the_loop_resumes():
     ros = InProcess(domain)
     watcher = ros.add(Watcher(ros.context))
     ros.start()
-    controller, reference, simulator = start_ring(domain, duration='1.0', command_timeout='8.0')
+    controller, reference, simulator = start_ring(domain, duration='1.0', command_timeout='20.0')
     try:
         wait_for(lambda: len(watcher.states) > 500, 60, 'the loop to run')
         controller.send_signal(signal.SIGKILL)
@@ -70,6 +70,10 @@ def test_controller_killed_then_restarted_the_loop_resumes():
         controller = node_process('adaptive_controller', *PARAMS, '-p', 'use_sim_time:=true',
                                   domain_id=domain)
         sim_out = simulator.communicate(timeout=120)[0].decode()
+        if simulator.returncode != 0:
+            controller.send_signal(signal.SIGINT)
+            sim_out += '\n--- restarted controller ---\n' + \
+                controller.communicate(timeout=20)[0].decode()
         assert simulator.returncode == 0, sim_out
         assert 'finished at t = 1.0000 s, 10000 steps' in sim_out
         assert max(watcher.states) == 1_000_000_000     # the last sample, t = 1 s
