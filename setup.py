@@ -32,7 +32,7 @@ setup(
             'mcap_replayer = adaptive_ros.nodes.mcap_replayer:main',
             'adaptive-ros-rerun = adaptive_ros.tools.rerun:main',
             'adaptive-ros-bench = adaptive_ros.tools.bench:main',
-            'adaptive-ros-recover = adaptive_ros.recording.recover:main',
+            'adaptive-ros-recover = adaptive_ros.tools.recover:main',
             'adaptive-ros-experiment = adaptive_ros.tools.experiment:main',
         ],
     },

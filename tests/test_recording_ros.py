@@ -234,3 +234,14 @@ def test_replay_delivers_the_same_bytes_in_order_and_the_recorded_clock(recorded
     assert listener.clock == log_times
     # the listener runs on simulated time: its clock stands at the last recorded time.
     assert listener.final_now == log_times[-1]
+
+
+def test_recover_cli_on_a_truncated_file(recorded, tmp_path):
+    from adaptive_ros.tools import recover as recover_cli
+    data = (recorded[0] / 'run.mcap').read_bytes()
+    cut = tmp_path / 'cut.mcap'
+    cut.write_bytes(data[: len(data) // 2])
+    assert recover_cli.main([str(cut), str(tmp_path / 'fixed.mcap')]) == 0
+    with open(tmp_path / 'fixed.mcap', 'rb') as fh:
+        summary = make_reader(fh).get_summary()
+    assert 0 < summary.statistics.message_count
