@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import sys
 
 import rclpy
 from builtin_interfaces.msg import Time
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.signals import SignalHandlerOptions
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -142,25 +144,28 @@ def run(node_class, argv=None) -> int:
     name = node_class.NODE_NAME
     if wants_help(argv, name, sys.modules[node_class.__module__].__doc__ or ''):
         return 0
-    rclpy.init(args=argv)
+    # Our own SIGINT/SIGTERM handlers only raise a flag: the loop below then stops spinning
+    # and tears down in order (executor, node, context). Letting rclpy shut the context down
+    # from its signal handler while the EventsExecutor's timer thread still fires callbacks
+    # crashed the process now and then (SIGSEGV at exit, seen here).
+    rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
+    stop = []
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda signum, frame: stop.append(signum))
     node = None
+    executor = None
     code = 0
     try:
         node = node_class()
         executor = make_executor()
         executor.add_node(node)
         done = getattr(node, 'done', None)
-        # Short spins so that a shutdown (SIGINT, SIGTERM) is seen whatever the executor.
-        while rclpy.ok() and not (done is not None and done.done()):
-            try:
-                if done is None:
-                    executor.spin_once(timeout_sec=0.1)
-                else:
-                    executor.spin_until_future_complete(done, timeout_sec=0.1)
-            except Exception:
-                if rclpy.ok():
-                    raise
-                break        # a callback raced the shutdown (its publisher is gone): done
+        # Short spins, so that the stop flag is seen within 0.1 s whatever the executor.
+        while not stop and rclpy.ok() and not (done is not None and done.done()):
+            if done is None:
+                executor.spin_once(timeout_sec=0.1)
+            else:
+                executor.spin_until_future_complete(done, timeout_sec=0.1)
         code = int(done.result()) if done is not None and done.done() else 0
     except ConfigurationError as exc:
         rclpy.logging.get_logger(name).error(f'bad configuration: {exc}')
@@ -168,6 +173,8 @@ def run(node_class, argv=None) -> int:
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
+        if executor is not None:
+            executor.shutdown(timeout_sec=1.0)
         if node is not None:
             counts = published_counts(node)
             if counts:
