@@ -126,3 +126,24 @@ def test_saturation_is_reported_and_a_fault_latches_until_reset(controller):
     assert response.success and 'fault cleared' in response.message
     u, state = _sample(controller, 62, 0.0)
     assert state['fault'] == 0.0 and state['K_0_0'] == 0.0
+
+
+def test_watchdog_trips_at_its_age_and_not_before(controller, monkeypatch):
+    import adaptive_ros.nodes.adaptive_controller as module
+    controller.on_reset(Trigger.Request(), Trigger.Response())
+    now = [1000.0]
+    monkeypatch.setattr(module.time, 'monotonic', lambda: now[0])
+    controller.watchdog_timeout = 0.3
+    for k in range(100, 105):                              # states arrive at t = 1000 s
+        u, _ = _sample(controller, k, -0.5)
+    assert u != [0.0]
+    sent = len(controller.captured_command.efforts)
+    for now[0] in (1000.1, 1000.2, 1000.3):
+        controller.on_watchdog()
+    assert len(controller.captured_command.efforts) == sent      # still within the age
+    now[0] = 1000.31
+    controller.on_watchdog()
+    assert controller.captured_command.efforts[-1] == [0.0]
+    assert controller.watchdog_tripped
+    _sample(controller, 105, 0.001)                         # a new state re-arms it
+    assert not controller.watchdog_tripped
