@@ -45,6 +45,14 @@ class Trajectory:
     true_positions: np.ndarray = None  # (N+1, joints): the plant's, before measurement noise
     wall_time: float = 0.0
 
+    diverged_at_ns: int | None = None
+
+    def truncate(self, n: int) -> None:
+        """Keep the first n samples."""
+        for name in ('t_ns', 'positions', 'velocities', 'applied_effort', 'reference', 'u', 'x',
+                     'V_s', 'adaptive', 'saturated', 'true_positions'):
+            setattr(self, name, getattr(self, name)[:n])
+
     def __post_init__(self):
         if self.saturated is None:
             self.saturated = np.zeros(len(self.t_ns), dtype=bool)
@@ -69,7 +77,9 @@ class Trajectory:
             'max_abs_effort': float(np.abs(self.u).max()),
             'saturated_samples': int(np.count_nonzero(self.saturated)),
             'final_effort': [float(v) for v in self.u[-1]],
-            'all_finite': bool(np.all(np.isfinite(self.x)) and np.all(np.isfinite(self.u))),
+            'all_finite': bool(np.all(np.isfinite(self.x)) and np.all(np.isfinite(self.u))
+                               and self.diverged_at_ns is None),
+            'diverged_at_s': None if self.diverged_at_ns is None else self.diverged_at_ns * 1e-9,
             'wall_time_s': float(self.wall_time),
             'steps_per_s': float(steps / self.wall_time) if self.wall_time > 0 else None,
         }
@@ -116,8 +126,20 @@ def run_closed_loop(plant, reference, controller, dt_ns: int, steps: int) -> Tra
         rec.saturated[k] = out.saturated
         if k < N - 1:
             u_plant = out.u[u_to_plant]
-            plant.step(u_plant, dt_ns)
+            if not step_plant(plant, u_plant, dt_ns):
+                rec.truncate(k + 1)          # diverged: the record ends at the last good sample
+                rec.diverged_at_ns = (k + 1) * int(dt_ns)
+                break
             applied = np.zeros(nj)
             applied[in_idx] = u_plant
     rec.wall_time = time.perf_counter() - start
     return rec
+
+
+def step_plant(plant, u, dt_ns: int) -> bool:
+    """Step the plant; False if it diverged (a non-finite state, or math that overflowed)."""
+    try:
+        plant.step(u, dt_ns)
+    except (ValueError, OverflowError, FloatingPointError):
+        return False
+    return bool(np.all(np.isfinite(plant.x)))

@@ -105,3 +105,14 @@ def test_flexible_joint_paper_gains_run_to_the_end(config_path):
     assert np.all(np.isfinite(tr.x)) and np.all(np.isfinite(tr.u))
     # Measured outcome (README): with the paper's gains the link barely moves.
     assert np.abs(tr.positions[:, 0]).max() < 0.05
+
+
+def test_one_link_gains_need_the_fast_loop(config_path):
+    """At 1 kHz the paper's one-link gains diverge; the runner reports it instead of crashing."""
+    from adaptive_ros.config import load_experiment as load
+    exp = load(config_path('one_link'), overrides={'/**': {'sample_period_ns': 1_000_000}})
+    plant, reference, controller = exp.build()
+    tr = run_closed_loop(plant, reference, controller, 1_000_000, 2000)
+    summary = tr.summary()
+    assert summary['all_finite'] is False and 0.0 < summary['diverged_at_s'] < 2.0
+    assert len(tr.t_ns) < 2001 and np.all(np.isfinite(tr.positions))

@@ -27,6 +27,7 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 
 from adaptive_ros.config import build_plant
+from adaptive_ros.loop import step_plant
 from adaptive_ros.nodes.common import (QOS, CountingPublisher, published_counts, ros_parameters,
                                        run, to_ns, to_stamp)
 
@@ -97,7 +98,11 @@ class PlantSimulator(Node):
                 self.sent_wall_ns.pop(next(iter(self.sent_wall_ns)))
 
     def advance(self) -> None:
-        self.plant.step(self.u, self.dt_ns)
+        if not step_plant(self.plant, self.u, self.dt_ns):
+            self.get_logger().error(f'the plant diverged at t = {self.t_ns() * 1e-9:.4f} s '
+                                    f'(effort {self.u.tolist()}): stopping')
+            self.finish(1)
+            return
         self.applied = np.zeros(len(self.plant.joint_names))
         self.applied[self.input_index] = self.u
         self.k += 1
@@ -157,6 +162,8 @@ class PlantSimulator(Node):
                 self.finish(0)
                 return
             self.advance()
+            if self.done.done():
+                return
             self.first_sent_at = time.monotonic()
             self.publish_sample(self.t_ns())
         elif u is not None:
