@@ -122,10 +122,8 @@ def test_simulator_killed_watchdog_commands_zero_effort():
         killed = time.monotonic()
         wait_for(lambda: watcher.commands and watcher.commands[-1][1] == [0.0]
                  and watcher.commands[-1][0] > killed, 5, 'a zero command')
-        last_state_command = max(t for t, u in watcher.commands if t <= killed)
-        first_zero = min(t for t, u in watcher.commands if t > killed and u == [0.0])
-        # within the configured age (0.3 s) plus one watchdog period and delivery
-        assert first_zero - last_state_command < 0.3 + 0.1 + 0.2
+        # The age at which it trips is tested in test_controller_inputs.py on a clock of the
+        # test's own: arrival times here include this process's own lag behind the loop.
         before = [u for t, u in watcher.commands if t <= killed]
         assert np.abs(before[-1][0]) > 1.0       # it was holding the link against gravity
     finally:
