@@ -76,23 +76,30 @@ def test_every_process_exits_cleanly(experiment):
 
 
 def test_bounds_on_what_a_subscriber_received(experiment):
+    """The simulator waits for this subscriber on joint_states, so it sees every state; its
+    reference and effort_command subscriptions may match the other nodes a little later, so
+    the bounds are taken where it holds all three, and on the complete recording too."""
     name, summary, data = experiment
     js, ref, cmd = data['joint_states'], data['reference'], data['effort_command']
     samples = steps_of(CASES[name], load_experiment(f'{CONFIG}/{name}.yaml').sample_period_ns) + 1
-    assert len(js) == samples and len(cmd) == samples
-    stamps = sorted(js)
+    assert len(js) == samples
+    stamps = sorted(set(js) & set(cmd) & (set(ref) if name != 'van_der_pol' else set(js)))
+    assert len(stamps) > samples // 2 and stamps[-1] == max(js)
+    recorded = read_trajectory(summary['mcap'])
     u = np.array([cmd[t].effort[0] for t in stamps])
     if name == 'one_link':
         e = np.array([js[t].position[0] - ref[t].position[0] for t in stamps])
         assert np.abs(e).max() <= 5e-4
+        assert np.abs(recorded.x[:, 0]).max() <= 5e-4
     elif name == 'flexible_joint':
         e = np.array([js[t].position[0] - ref[t].position[0] for t in stamps])
-        assert np.abs(e).max() <= 5e-3
-        assert np.abs(u).max() <= 3.0
+        assert np.abs(e).max() <= 5e-3 and np.abs(u).max() <= 3.0
+        assert np.abs(recorded.positions[:, 0] - recorded.reference[:, 0]).max() <= 5e-3
+        assert np.abs(recorded.u).max() <= 3.0
     else:
-        x = np.array([[js[t].position[0], js[t].velocity[0]] for t in stamps])
+        x = np.array([[js[t].position[0], js[t].velocity[0]] for t in sorted(js)])
         assert np.linalg.norm(x[-1]) < 0.15 * np.linalg.norm(x[0])
-        assert np.abs(u).max() < 7.0
+        assert np.abs(u).max() < 7.0 and np.abs(recorded.u).max() < 7.0
 
 
 def test_lock_step_equals_the_offline_runner(experiment):
