@@ -149,7 +149,6 @@ def test_experiment_runner_stops_everything_when_a_process_fails(tmp_path):
 
 
 def test_every_node_stops_cleanly_on_sigint_and_sigterm(tmp_path):
-    import pytest  # noqa: F401
     for sig in (signal.SIGINT, signal.SIGTERM):
         domain = new_domain_id()
         procs = {

@@ -3,7 +3,6 @@
 import json
 import re
 import signal
-import threading
 import time
 from pathlib import Path
 
@@ -191,14 +190,12 @@ class Listener(Node):
                          parameter_overrides=[Parameter('use_sim_time', value=True)])
         self.raw = []
         self.clock = []
-        self.sim_now = []
         keep_all = QoSProfile(history=HistoryPolicy.KEEP_ALL,
                               reliability=ReliabilityPolicy.RELIABLE)
         self.sub = self.create_subscription(JointState, T.JOINT_STATES, self.on_state, keep_all,
                                             raw=True)
         self.create_subscription(Clock, '/clock', lambda m: self.clock.append(to_ns(m.clock)),
                                  keep_all)
-        self.lock = threading.Lock()
 
     def on_state(self, data):
         self.raw.append(bytes(data))

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from adaptive_ros.core.adaptive_law import AdaptiveLaw, AdaptiveState
+from adaptive_ros.core.adaptive_law import AdaptiveLaw
 
 
 @dataclass

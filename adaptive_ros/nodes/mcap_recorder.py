@@ -49,10 +49,6 @@ def message_class(type_name: str):
     return getattr(importlib.import_module(f'{pkg}.msg'), name)
 
 
-def _resolve(node: Node, topic: str) -> str:
-    return node.resolve_topic_name(topic)
-
-
 class McapRecorder(Node):
     NODE_NAME = 'mcap_recorder'
 
@@ -64,8 +60,8 @@ class McapRecorder(Node):
         if p['chunk_size'] <= 0 or p['flush_period'] <= 0.0:
             raise ConfigurationError('chunk_size/flush_period', 'positive values',
                                      (p['chunk_size'], p['flush_period']))
-        self.wanted = None if p['topics'] is None else {_resolve(self, t) for t in p['topics']}
-        self.ready_topics = {_resolve(self, t) for t in (p['ready_topics'] or [])}
+        self.wanted = None if p['topics'] is None else {self.resolve_topic_name(t) for t in p['topics']}
+        self.ready_topics = {self.resolve_topic_name(t) for t in (p['ready_topics'] or [])}
         self.ready_file = p['ready_file']
         self.writer = Ros2McapWriter(p['output'], chunk_size=p['chunk_size'],
                                      library=f'adaptive_ros mcap_recorder {__version__}')

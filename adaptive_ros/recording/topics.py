@@ -23,6 +23,3 @@ RUN_TOPICS = {
     FORWARD_COMMANDS: FLOAT64_ARRAY,
     CONTROLLER_STATE: JOINT_STATE,
 }
-
-#: The extra labels of ~/state beyond the adaptive parameters (see loop.adaptive_state_names).
-STATE_EXTRA = ('V_s',)
