@@ -68,7 +68,7 @@ def test_bad_configuration_exits_nonzero_naming_the_parameter(tmp_path, node, ca
 # The offline loader's table, run against the node that owns each parameter. Left out: the
 # checks that need two nodes' files at once (a controller joint the plant lacks, a reference
 # that lacks a signal), which a single node cannot see; the experiment runner makes them.
-from test_config import MALFORMED  # noqa: E402
+from test_config import MALFORMED, base  # noqa: E402
 
 CROSS_NODE = {'unknown joint', 'wrong reference for the structure', 'missing section',
               'unknown node'}
@@ -77,9 +77,7 @@ OWNER = {'adaptive_controller': 'adaptive_controller', 'plant_simulator': 'plant
 
 
 def _owner(mutate):
-    import copy
-    tree = yaml.safe_load(open(f'{CONFIG}/one_link.yaml', encoding='utf-8'))
-    before = copy.deepcopy(tree)
+    tree, before = base(), base()
     mutate(tree)
     return next(OWNER[k] for k in tree
                 if yaml.safe_dump(tree.get(k)) != yaml.safe_dump(before.get(k)))

@@ -196,7 +196,7 @@ class AdaptiveLaw:
         """
         st = self.state if state is None else state
         if w_hat is None:
-            w_hat = w_bar @ st.theta1_hat + st.theta2_hat
+            w_hat = self.w_hat(w_bar, st)
         if self.m == 1:      # one input: scalar arithmetic, no small-matrix overhead
             return np.array([self._g_hat * (st.K[0] @ F + st.Phi[0] @ w_hat)])
         return self.G_hat @ (st.K @ F + st.Phi @ w_hat)
@@ -205,7 +205,7 @@ class AdaptiveLaw:
         """Right-hand sides of (6)-(9) at (x, F, w_bar), as an AdaptiveState."""
         st = self.state if state is None else state
         b = self._B0tP @ x                                   # = 1/2 B0^T V_s'^T, (m,)
-        w_hat = w_bar @ st.theta1_hat + st.theta2_hat
+        w_hat = self.w_hat(w_bar, st)
         K_dot = -np.outer(b, F @ self.Y)                     # (6): Y symmetric
         Phi_dot = -np.outer(b, w_hat @ self.Z)               # (7)
         g = self._D0tP @ x                                   # = 1/2 D0^T V_s'^T, (d,)
@@ -228,7 +228,7 @@ class AdaptiveLaw:
         bg = self._BD0tP @ x                                 # [B0^T P x; D0^T P x]
         b, g = bg[:self.m], bg[self.m:]
         if w_hat is None:
-            w_hat = w_bar @ st.theta1_hat + st.theta2_hat
+            w_hat = self.w_hat(w_bar, st)
         leak = rb.sigma + (rb.e_modification * 2.0 * np.linalg.norm(b)
                            if rb.e_modification > 0.0 else 0.0)
         if leak > 0.0:
@@ -260,7 +260,7 @@ class AdaptiveLaw:
 
         The effort uses the parameters held at t_k. ``adapt=False`` holds them.
         """
-        w_hat = w_bar @ self.state.theta1_hat + self.state.theta2_hat
+        w_hat = self.w_hat(w_bar)
         u = self.effort(F, w_bar, w_hat=w_hat)
         if adapt:
             self.advance(x, F, w_bar, dt, w_hat)

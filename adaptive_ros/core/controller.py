@@ -63,7 +63,7 @@ class AdaptiveController:
         x, F, w_bar = self.structure.evaluate(t, positions, velocities, reference)
         law = self.law
         used = law.state.as_vector()
-        w_hat = w_bar @ law.state.theta1_hat + law.state.theta2_hat
+        w_hat = law.w_hat(w_bar)
         u = law.effort(F, w_bar, w_hat=w_hat)
         saturated = False
         if self.effort_limit is not None:

@@ -27,7 +27,6 @@ from adaptive_ros.recording import topics as T
 from adaptive_ros.recording.run_file import read_trajectory
 from adaptive_ros.tools.sim import print_summary
 
-NODES = ('mcap_recorder', 'adaptive_controller', 'reference_generator', 'plant_simulator')
 RECORDED = (T.JOINT_STATES, T.REFERENCE, T.EFFORT_COMMAND, T.FORWARD_COMMANDS,
             T.CONTROLLER_STATE)
 #: what the recorder must have matched before the simulator may start
