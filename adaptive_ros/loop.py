@@ -113,13 +113,19 @@ def run_closed_loop(plant, reference, controller, dt_ns: int, steps: int) -> Tra
         true_positions=np.zeros((N, nj)))
     dt = dt_ns * 1e-9
     applied = np.zeros(nj)
+    # Identity maps are common (the structure reads the plant's joints in its order).
+    j_sel = None if np.array_equal(j_idx, np.arange(nj)) else j_idx
+    r_sel = None if np.array_equal(r_idx, np.arange(len(reference.signals))) else r_idx
     start = time.perf_counter()
     for k in range(N):
         t_ns = k * int(dt_ns)
-        rec.true_positions[k] = plant.joints(plant.x)[0]
+        t = t_ns * 1e-9
         pos, vel = plant.measure()
-        ref = reference.sample(t_ns * 1e-9)
-        out = controller.step(t_ns * 1e-9, pos[j_idx], vel[j_idx], ref[r_idx], dt)
+        rec.true_positions[k] = pos if plant.noise is None else plant.joints(plant.x)[0]
+        ref = reference.sample(t)
+        out = controller.step(t, pos if j_sel is None else pos[j_sel],
+                              vel if j_sel is None else vel[j_sel],
+                              ref if r_sel is None else ref[r_sel], dt)
         rec.positions[k], rec.velocities[k], rec.applied_effort[k] = pos, vel, applied
         rec.reference[k], rec.u[k], rec.x[k], rec.V_s[k] = ref, out.u, out.x, out.V_s
         rec.adaptive[k] = out.params
@@ -130,7 +136,6 @@ def run_closed_loop(plant, reference, controller, dt_ns: int, steps: int) -> Tra
                 rec.truncate(k + 1)          # diverged: the record ends at the last good sample
                 rec.diverged_at_ns = (k + 1) * int(dt_ns)
                 break
-            applied = np.zeros(nj)
             applied[in_idx] = u_plant
     rec.wall_time = time.perf_counter() - start
     return rec
@@ -142,4 +147,4 @@ def step_plant(plant, u, dt_ns: int) -> bool:
         plant.step(u, dt_ns)
     except (ValueError, OverflowError, FloatingPointError):
         return False
-    return bool(np.all(np.isfinite(plant.x)))
+    return bool(np.isfinite(plant.x).all())

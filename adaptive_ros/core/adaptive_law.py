@@ -27,10 +27,10 @@ with ``A_c^T P + P A_c + R = 0`` (25).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.linalg import solve_continuous_lyapunov
+from scipy.linalg import block_diag, solve_continuous_lyapunov
 
 from adaptive_ros.core.matrices import (
     ConfigurationError,
@@ -70,20 +70,38 @@ class Robustness:
 class AdaptiveState:
     """The adaptive parameters; a copy can be stored and restored.
 
-    K (m, s), Phi (m, d), theta1_hat (p,), theta2_hat (d,).
+    K (m, s), Phi (m, d), theta1_hat (p,), theta2_hat (d,). In the law's own
+    state the four are views into one vector (see :meth:`packed`), so a copy of
+    all of them is one array copy.
     """
 
     K: np.ndarray
     Phi: np.ndarray
     theta1_hat: np.ndarray
     theta2_hat: np.ndarray
+    vector: np.ndarray | None = field(default=None, repr=False, compare=False)
+
+    @classmethod
+    def packed(cls, m: int, s: int, d: int, p: int, values=None) -> 'AdaptiveState':
+        """A state whose fields are views into one vector [K, Phi, theta1_hat, theta2_hat]."""
+        vec = np.zeros(m * s + m * d + p + d)
+        if values is not None:
+            vec[:] = values
+        a, b, c = m * s, m * s + m * d, m * s + m * d + p
+        return cls(vec[:a].reshape(m, s), vec[a:b].reshape(m, d), vec[b:c], vec[c:], vec)
 
     def copy(self) -> 'AdaptiveState':
+        if self.vector is not None:
+            m, s = self.K.shape
+            return AdaptiveState.packed(m, s, self.Phi.shape[1], self.theta1_hat.shape[0],
+                                        self.vector)
         return AdaptiveState(self.K.copy(), self.Phi.copy(),
                              self.theta1_hat.copy(), self.theta2_hat.copy())
 
     def as_vector(self) -> np.ndarray:
-        """All parameters in one vector: K, Phi row-major, then theta1_hat, theta2_hat."""
+        """All parameters in one new vector: K, Phi row-major, then theta1_hat, theta2_hat."""
+        if self.vector is not None:
+            return self.vector.copy()
         return np.concatenate([self.K.ravel(), self.Phi.ravel(),
                                self.theta1_hat, self.theta2_hat])
 
@@ -149,16 +167,19 @@ class AdaptiveLaw:
         self._D0tP = self.D0.T @ self.P                      # (d, n)
         self._P2inv_D0tP = self.P2_inv @ self._D0tP          # (d, n)
         self._BD0tP = np.vstack([self._B0tP, self._D0tP])    # (m + d, n)
+        # One-input hot path, all of (6)-(9) as one product theta += G z with
+        # G = blockdiag(Y, Z, P1^-1, P2^-1) (the P2^-1 block zero if theta2 is off) and
+        # z = [-dt b F; -dt b w_hat; w_bar^T dt g; dt g], b = B0^T P x, g = D0^T P x.
+        self._G = block_diag(self.Y, self.Z, self.P1_inv,
+                             self.P2_inv if self.use_theta2 else np.zeros((d, d)))
+        self._z = np.zeros(s + d + p + d)
 
-        zeros = AdaptiveState(np.zeros((m, s)), np.zeros((m, d)), np.zeros(p), np.zeros(d))
-        init = AdaptiveState(
-            zeros.K if K0 is None else np.asarray(K0, dtype=float).reshape(m, s),
-            zeros.Phi if Phi0 is None else np.asarray(Phi0, dtype=float).reshape(m, d),
-            zeros.theta1_hat if theta1_0 is None else np.asarray(theta1_0, dtype=float).reshape(p),
-            zeros.theta2_hat if theta2_0 is None else np.asarray(theta2_0, dtype=float).reshape(d),
-        )
-        if not self.use_theta2:
-            init.theta2_hat = np.zeros(d)
+        init = AdaptiveState.packed(m, s, d, p)
+        for name, value, shape in (('K', K0, (m, s)), ('Phi', Phi0, (m, d)),
+                                   ('theta1_hat', theta1_0, (p,)),
+                                   ('theta2_hat', theta2_0, (d,))):
+            if value is not None and (name != 'theta2_hat' or self.use_theta2):
+                getattr(init, name)[...] = np.asarray(value, dtype=float).reshape(shape)
         self.initial_state = init.copy()
         self.state = init
         self.robustness = robustness or Robustness()
@@ -166,11 +187,11 @@ class AdaptiveLaw:
     # ------------------------------------------------------------------ state
     def reset(self) -> None:
         """Adaptive parameters back to their initial values."""
-        self.state = self.initial_state.copy()
+        self.state.vector[:] = self.initial_state.vector
 
     def restore(self, state: AdaptiveState) -> None:
         """Set the adaptive parameters to a stored copy."""
-        self.state = state.copy()
+        self.state.vector[:] = state.as_vector()
 
     # ------------------------------------------------------------------- math
     def check_regressors(self, x, F, w_bar) -> None:
@@ -181,12 +202,12 @@ class AdaptiveLaw:
 
     def V_s(self, x: np.ndarray) -> float:
         """Lyapunov function of the nominal closed loop, V_s = x^T P x."""
-        return float(x @ self.P @ x)
+        return float(x.dot(self.P.dot(x)))
 
     def w_hat(self, w_bar: np.ndarray, state: AdaptiveState | None = None) -> np.ndarray:
         """Disturbance estimate w_bar theta1_hat + theta2_hat, (d,)."""
         st = self.state if state is None else state
-        return w_bar @ st.theta1_hat + st.theta2_hat
+        return w_bar.dot(st.theta1_hat) + st.theta2_hat
 
     def effort(self, F: np.ndarray, w_bar: np.ndarray, state: AdaptiveState | None = None,
                w_hat: np.ndarray | None = None) -> np.ndarray:
@@ -197,9 +218,9 @@ class AdaptiveLaw:
         st = self.state if state is None else state
         if w_hat is None:
             w_hat = self.w_hat(w_bar, st)
-        if self.m == 1:      # one input: scalar arithmetic, no small-matrix overhead
-            return np.array([self._g_hat * (st.K[0] @ F + st.Phi[0] @ w_hat)])
-        return self.G_hat @ (st.K @ F + st.Phi @ w_hat)
+        if self.m == 1:      # one input: two dot products, no small-matrix overhead
+            return np.array([self._g_hat * (st.K[0].dot(F) + st.Phi[0].dot(w_hat))])
+        return self.G_hat.dot(st.K.dot(F) + st.Phi.dot(w_hat))
 
     def derivatives(self, x, F, w_bar, state: AdaptiveState | None = None) -> AdaptiveState:
         """Right-hand sides of (6)-(9) at (x, F, w_bar), as an AdaptiveState."""
@@ -218,36 +239,39 @@ class AdaptiveLaw:
 
         Forward Euler is the scheme the paper-notes' figures were measured with.
         The drift protections of :class:`Robustness` apply when switched on. The
-        same numbers as ``state + dt * derivatives(...)``, computed in place with
-        the constant products formed once (this is the hot path of every node).
+        same numbers as ``state + dt * derivatives(...)`` to rounding, computed in
+        place with the constant products formed once (the hot path of every node).
         """
         rb = self.robustness
         if rb.dead_zone > 0.0 and np.linalg.norm(x) <= rb.dead_zone:
             return
         st = self.state
-        bg = self._BD0tP @ x                                 # [B0^T P x; D0^T P x]
-        b, g = bg[:self.m], bg[self.m:]
+        m, s, d = self.m, self.s, self.d
+        bg = self._BD0tP.dot(x)                              # [B0^T P x; D0^T P x]
+        g = bg[m:]
         if w_hat is None:
             w_hat = self.w_hat(w_bar, st)
-        leak = rb.sigma + (rb.e_modification * 2.0 * np.linalg.norm(b)
+        leak = rb.sigma + (rb.e_modification * 2.0 * np.linalg.norm(bg[:m])
                            if rb.e_modification > 0.0 else 0.0)
         if leak > 0.0:
             # sigma-/e-modification: leakage -leak * parameter added to every law.
-            keep = 1.0 - dt * leak
-            st.K *= keep
-            st.Phi *= keep
-            st.theta1_hat *= keep
-            st.theta2_hat *= keep
-        if self.m == 1:
-            c = dt * float(b[0])
-            st.K[0] -= c * (F @ self.Y)                      # (6)
-            st.Phi[0] -= c * (w_hat @ self.Z)                # (7)
+            st.vector *= 1.0 - dt * leak
+        if m == 1:
+            bg *= dt
+            z, sd = self._z, s + d
+            z[:s] = F
+            z[s:sd] = w_hat
+            z[:sd] *= -float(bg[0])
+            z[sd:sd + self.p] = w_bar.T.dot(g)
+            z[sd + self.p:] = g
+            st.vector += self._G.dot(z)                              # (6)-(9)
         else:
-            st.K -= np.outer(dt * b, F @ self.Y)             # (6)
-            st.Phi -= np.outer(dt * b, w_hat @ self.Z)       # (7)
-        st.theta1_hat += self.P1_inv @ (w_bar.T @ (dt * g))  # (8)
-        if self.use_theta2:
-            st.theta2_hat += dt * (self.P2_inv @ g)          # (9)
+            b = dt * bg[:m]
+            st.K -= np.outer(b, self.Y.dot(F))                       # (6): Y symmetric
+            st.Phi -= np.outer(b, self.Z.dot(w_hat))                 # (7)
+            st.theta1_hat += self.P1_inv.dot(w_bar.T.dot(dt * g))    # (8)
+            if self.use_theta2:
+                st.theta2_hat += self.P2_inv.dot(dt * g)             # (9)
         if rb.projection_bound > 0.0:
             for name in ('K', 'Phi', 'theta1_hat', 'theta2_hat'):
                 value = getattr(st, name)

@@ -56,6 +56,7 @@ class AdaptiveController:
         self.adapting = True
         self.effort_limit = None if effort_limit is None else np.asarray(effort_limit, float)
         self.anti_windup = anti_windup
+        self._limit0 = None if effort_limit is None else float(self.effort_limit.ravel()[0])
 
     def step(self, t: float, positions, velocities, reference, dt: float) -> ControlSample:
         """u(t_k) clipped to the effort limit; then the laws advance, unless frozen or
@@ -67,9 +68,17 @@ class AdaptiveController:
         u = law.effort(F, w_bar, w_hat=w_hat)
         saturated = False
         if self.effort_limit is not None:
-            clipped = np.clip(u, -self.effort_limit, self.effort_limit)
-            saturated = bool(np.any(clipped != u))
-            u = clipped
+            if law.m == 1:       # one input: a float comparison, not np.clip
+                lim, u0 = self._limit0, float(u[0])
+                if u0 > lim or u0 < -lim:
+                    u[0] = lim if u0 > lim else -lim
+                    saturated = True
+                elif u0 != u0:                    # NaN passes, flagged, as with np.clip
+                    saturated = True
+            else:
+                clipped = np.clip(u, -self.effort_limit, self.effort_limit)
+                saturated = bool(np.any(clipped != u))
+                u = clipped
         adapt = self.adapting and not (self.anti_windup and saturated)
         if adapt:
             law.advance(x, F, w_bar, dt, w_hat)

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from adaptive_ros.core.integrate import rk4_zoh
+from adaptive_ros.core.integrate import rk4_zoh, rk4_zoh_floats
 from adaptive_ros.core.matrices import ConfigurationError, check_finite
 from adaptive_ros.core.registry import Parameter, merge_parameters
 
@@ -57,7 +57,7 @@ class Plant:
     """x' = f(t, x, u) with x (n,), u (m,), and a map from x to named joints.
 
     Subclasses set ``joint_names``, ``state_size``, ``input_size`` and
-    ``PARAMETERS`` and implement :meth:`f` and :meth:`joints`.
+    ``PARAMETERS`` and implement :meth:`rhs` (or :meth:`f`) and :meth:`joints`.
     """
 
     joint_names: tuple = ()
@@ -83,6 +83,7 @@ class Plant:
                 raise ConfigurationError('plant.events.parameter', f'one of {sorted(self.params)}',
                                          ev.name)
         self.substeps = int(substeps)
+        self._use_floats = True           # False: always the NumPy path (reference, benchmark)
         self.events = sorted(events, key=lambda e: e.t_ns)
         self.noise = noise if noise is not None and noise.active else None
         self.disturbance = disturbance if disturbance is not None and disturbance.active \
@@ -105,8 +106,17 @@ class Plant:
             self.params[ev.name] = ev.value
             self._next_event += 1
 
-    def f(self, t: float, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+    def rhs(self, t: float, x, u) -> tuple:
+        """x' = f(t, x, u) in scalar form: x (n floats), u (m floats) -> n floats.
+
+        A plant that gives ``rhs`` (and not its own :meth:`f`) is integrated on
+        floats (:func:`rk4_zoh_floats`), bit-for-bit as :meth:`f` would be.
+        """
         raise NotImplementedError
+
+    def f(self, t: float, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """x' = f(t, x, u): x (n,), u (m,) -> (n,). Defaults to :meth:`rhs`."""
+        return np.array(self.rhs(t, x, u))
 
     def joints(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Joint positions and velocities, each (len(joint_names),), from x."""
@@ -123,11 +133,27 @@ class Plant:
     def _disturbed(self, t, x, u):
         return self.f(t, x, u + self.disturbance.value(t))
 
+    def _disturbed_rhs(self, t, x, u):
+        d = self.disturbance.value(t)
+        return self.rhs(t, x, [v + d for v in u])
+
+    @property
+    def float_path(self) -> bool:
+        """True if :meth:`step` integrates on floats (the plant gives rhs, not its own f)."""
+        cls = type(self)
+        return self._use_floats and cls.rhs is not Plant.rhs and cls.f is Plant.f
+
     def step(self, u, dt_ns: int) -> None:
         """Hold u over [t, t + dt) and integrate; parameter events apply at sample times."""
         u = np.asarray(u, dtype=float).reshape(self.input_size)
-        f = self.f if self.disturbance is None else self._disturbed
-        self.x = rk4_zoh(f, self.t_ns * 1e-9, self.x, u, dt_ns * 1e-9, self.substeps)
+        t, dt = self.t_ns * 1e-9, dt_ns * 1e-9
+        if self.float_path:
+            rhs = self.rhs if self.disturbance is None else self._disturbed_rhs
+            self.x = np.array(rk4_zoh_floats(rhs, t, self.x.tolist(), u.tolist(), dt,
+                                             self.substeps))
+        else:
+            f = self.f if self.disturbance is None else self._disturbed
+            self.x = rk4_zoh(f, t, self.x, u, dt, self.substeps)
         self.t_ns += int(dt_ns)
         self._apply_events()
 

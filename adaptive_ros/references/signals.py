@@ -9,7 +9,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.linalg import expm
 
 from adaptive_ros.core.matrices import ConfigurationError
 from adaptive_ros.core.registry import Parameter, merge_parameters
@@ -84,7 +83,8 @@ class ReferenceModel(Reference):
     """Second-order reference model (27), q_r'' = -a0 q_r - a1 q_r' + r, r = A sin(omega t).
 
     Solved exactly: x_r(t) = e^{A t} (x_r(0) - x_p(0)) + x_p(t), with x_p the
-    sinusoidal steady state. Publishes q_r, q_r_dot and r.
+    sinusoidal steady state and e^{A t} of A = [[0, 1], [-a0, -a1]] in closed form
+    (:func:`expm_companion`). Publishes q_r, q_r_dot and r.
     """
 
     signals = ('q_r', 'q_r_dot', 'r')
@@ -103,7 +103,6 @@ class ReferenceModel(Reference):
         if p['a0'] <= 0.0 or p['a1'] <= 0.0:
             raise ConfigurationError('reference.a0/a1', 'positive numbers (a stable model)',
                                      (p['a0'], p['a1']))
-        self._A = np.array([[0.0, 1.0], [-p['a0'], -p['a1']]])
         w = p['r_omega']
         self._H = p['r_amplitude'] / complex(p['a0'] - w * w, p['a1'] * w)
         self._x0 = np.array([p['q_r0'], p['q_r_dot0']]) - self._particular(0.0)
@@ -115,8 +114,33 @@ class ReferenceModel(Reference):
 
     def sample(self, t):
         p = self.params
-        x = expm(self._A * t) @ self._x0 + self._particular(t)
-        return np.array([x[0], x[1], p['r_amplitude'] * math.sin(p['r_omega'] * t)])
+        E = expm_companion(p['a0'], p['a1'], t)
+        xp = self._particular(t)
+        x0, x1 = self._x0
+        return np.array([E[0][0] * x0 + E[0][1] * x1 + xp[0],
+                         E[1][0] * x0 + E[1][1] * x1 + xp[1],
+                         p['r_amplitude'] * math.sin(p['r_omega'] * t)])
+
+
+def expm_companion(a0: float, a1: float, t: float) -> tuple:
+    """e^{A t} for A = [[0, 1], [-a0, -a1]], as rows ((e00, e01), (e10, e11)).
+
+    With lam = -a1/2 and delta^2 = a1^2/4 - a0, e^{A t} = e^{lam t} (c I + s (A - lam I)),
+    c = cosh(delta t), s = sinh(delta t)/delta (overdamped), c = cos, s = sin/|delta|
+    (underdamped), c = 1, s = t (critically damped, the paper's a0 = 16, a1 = 8).
+    """
+    h = 0.5 * a1
+    disc = h * h - a0
+    if disc > 0.0:
+        dl = math.sqrt(disc)
+        c, s = math.cosh(dl * t), math.sinh(dl * t) / dl
+    elif disc < 0.0:
+        dl = math.sqrt(-disc)
+        c, s = math.cos(dl * t), math.sin(dl * t) / dl
+    else:
+        c, s = 1.0, t
+    e = math.exp(-h * t)
+    return ((e * (c + s * h), e * s), (-e * s * a0, e * (c - s * h)))
 
 
 class FlexibleJointTrajectory(Reference):

@@ -130,22 +130,22 @@ class FlexibleJointStructure(Structure):
 
     def evaluate(self, t, positions, velocities, reference):
         p = self.params
-        th1, th2 = positions[0], positions[1]
-        w1, w2 = velocities[0], velocities[1]
+        th1, th2 = float(positions[0]), float(positions[1])
+        w1, w2 = float(velocities[0]), float(velocities[1])
         s1, c1 = math.sin(th1), math.cos(th1)
         x3 = (p['K'] * (th2 - th1) - p['mgl'] * s1) / p['I']
         x4 = (p['K'] * (w2 - w1) - p['mgl'] * c1 * w1) / p['I']
-        x = np.array([th1, w1, x3, x4])
-        e = x - reference[:4]
-        F = np.array([e[0], e[1], e[2], e[3], s1, x3 * c1, w1 * c1, w1 * w1 * s1])
+        r = reference.tolist()
+        e = [th1 - r[0], w1 - r[1], x3 - r[2], x4 - r[3]]
+        F = np.array(e + [s1, x3 * c1, w1 * c1, w1 * w1 * s1])
         if self._linear:
-            w_bar = np.diag(reference[1:5])
+            w_bar = np.zeros((4, 4))
+            w_bar.flat[::5] = r[1:5]                     # the diagonal
         else:
-            r, r1, r2 = reference[0], reference[1], reference[2]
-            sr, cr = math.sin(r), math.cos(r)
+            sr, cr = math.sin(r[0]), math.cos(r[0])
             w_bar = np.zeros((4, 5))
-            w_bar[3] = [-sr, r1 * cr, -r2 * cr, r1 * r1 * sr, sr]
-        return e, F, w_bar
+            w_bar[3] = [-sr, r[1] * cr, -r[2] * cr, r[1] * r[1] * sr, sr]
+        return np.array(e), F, w_bar
 
 
 STRUCTURES = {

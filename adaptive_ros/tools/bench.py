@@ -109,22 +109,32 @@ def bench_step(name, n=5000):
             'max_rel_effort_difference': float(diff / scale), 'max_K_difference': float(params)}
 
 
-def bench_offline(name, steps=4000):
+def bench_offline(name, steps=2000, rounds=5):
+    """Steps/s of the offline runner, beside the same runner on the baselines.
+
+    ``baseline``: the paper-direct controller (:class:`PaperController`) and the plant
+    on its NumPy path (the generic RK4 over ``f``), both as plainly as they read;
+    ``baseline_controller_only``: only the controller swapped.
+    """
     exp = load_experiment(os.path.join(CONFIG, f'{name}.yaml'))
-    rates = {}
-    for label in ('ours', 'baseline'):
-        plant, reference, controller = exp.build()
-        if label == 'baseline':
-            controller = PaperController(controller)
-        tr = run_closed_loop(plant, reference, controller, exp.sample_period_ns, steps)
-        rates[label] = steps / tr.wall_time
-        if label == 'ours':
-            u_ours = tr.u
-        else:
-            u_diff = float(np.abs(tr.u - u_ours).max())
+    rates, efforts = {}, {}
+    for _ in range(rounds):          # interleaved rounds, best of each: load here comes and goes
+        for label in ('ours', 'baseline', 'baseline_controller_only'):
+            plant, reference, controller = exp.build()
+            if label != 'ours':
+                controller = PaperController(controller)
+            if label == 'baseline':
+                plant._use_floats = False
+            tr = run_closed_loop(plant, reference, controller, exp.sample_period_ns, steps)
+            rates[label] = max(rates.get(label, 0.0), steps / tr.wall_time)
+            efforts[label] = tr.u
+    u_diff = max(float(np.abs(efforts[k] - efforts['ours']).max()) for k in efforts)
     return {'example': name, 'steps_per_s': rates['ours'],
             'baseline_steps_per_s': rates['baseline'],
-            'speedup': rates['ours'] / rates['baseline'], 'max_effort_difference': u_diff}
+            'speedup': rates['ours'] / rates['baseline'],
+            'baseline_controller_only_steps_per_s': rates['baseline_controller_only'],
+            'speedup_controller_only': rates['ours'] / rates['baseline_controller_only'],
+            'max_effort_difference': u_diff}
 
 
 def _loop_line(text):
@@ -203,7 +213,8 @@ def main(argv=None) -> int:
         r = bench_offline(name)
         result['offline'].append(r)
         print(f"   {name:<16}{r['steps_per_s']:>10.0f}  baseline {r['baseline_steps_per_s']:>8.0f}"
-              f"  {r['speedup']:.2f}x  max |du| {r['max_effort_difference']:.1e}")
+              f"  {r['speedup']:.2f}x  (controller only {r['speedup_controller_only']:.2f}x)"
+              f"  max |du| {r['max_effort_difference']:.1e}")
     if not args.quick:
         d = args.domain_id
         ring = bench_ring(15000, d)
