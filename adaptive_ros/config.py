@@ -49,6 +49,9 @@ _COMMON = {
     'mode': Spec('string', 'lock_step', "'lock_step' (the simulator owns time) or 'real_time' "
                  '(wall-clock sampling, for a robot)'),
     'use_sim_time': Spec('bool', False, 'follow /clock (set by the experiment runner)'),
+    'thread_priority': Spec('integer', 0, 'SCHED_FIFO priority 1-99 of every thread of the '
+                            'process, for real time (needs the right to: root, or rtprio in '
+                            'limits.conf; 0: normal scheduling)'),
 }
 
 NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
@@ -182,6 +185,9 @@ def validate_node(node: str, params: dict) -> dict:
         raise ConfigurationError(f'{node}.duration', 'a number >= 0', out['duration'])
     if out['mode'] not in MODES:
         raise ConfigurationError(f'{node}.mode', f'one of {list(MODES)}', out['mode'])
+    if not 0 <= out['thread_priority'] <= 99:
+        raise ConfigurationError(f'{node}.thread_priority', 'an integer 0-99',
+                                 out['thread_priority'])
     return out
 
 

@@ -147,3 +147,12 @@ def test_watchdog_trips_at_its_age_and_not_before(controller, monkeypatch):
     assert controller.watchdog_tripped
     _sample(controller, 105, 0.001)                         # a new state re-arms it
     assert not controller.watchdog_tripped
+
+
+def test_the_last_stamp_seen_again_gets_the_same_answer_and_no_second_step(controller):
+    controller.on_reset(Trigger.Request(), Trigger.Response())
+    u1, state1 = _sample(controller, 200, -0.3)
+    u2, state2 = _sample(controller, 200, -0.3)        # a retry: same stamp
+    assert u2 == u1 and state2 == state1
+    u3, state3 = _sample(controller, 201, -0.3)        # the next sample steps the law once
+    assert state3['K_0_0'] != state1['K_0_0']

@@ -1,5 +1,6 @@
 """Faults injected into running processes: nothing hangs, the loop resumes, the watchdog acts."""
 
+import json
 import re
 import signal
 import time
@@ -170,3 +171,22 @@ def test_every_node_stops_cleanly_on_sigint_and_sigterm(tmp_path):
         from mcap.reader import make_reader
         with open(tmp_path / f'{sig.name}.mcap', 'rb') as fh:
             assert make_reader(fh).get_summary() is not None
+
+
+def test_real_time_simulator_closes_the_loop_before_its_clock_starts():
+    domain = new_domain_id()
+    args = ['--params-file', f'{CONFIG}/van_der_pol.yaml', '-p', 'mode:=real_time',
+            '-p', 'duration:=0.5']
+    controller = node_process('adaptive_controller', *args, domain_id=domain)
+    simulator = node_process('plant_simulator', *args, domain_id=domain)
+    try:
+        out = simulator.communicate(timeout=60)[0].decode()
+    finally:
+        stop(controller)
+    assert simulator.returncode == 0, out
+    # sample 0 is answered before the wall clock runs; then every period is a sample
+    assert out.index('sample 0 until it is answered') < out.index('loop closed') < \
+        out.index('real-time stats')
+    stats = json.loads(re.search(r'^real-time stats: (\{.*\})$', out, re.M).group(1))
+    assert stats['samples'] == 500
+    assert stats['commands'] >= 0.9 * stats['samples']

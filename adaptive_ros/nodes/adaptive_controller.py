@@ -12,7 +12,8 @@ initial values) and ``~/freeze`` (std_srvs/SetBool: hold them while true).
 lock_step: a state stamped t_k is answered once the reference of stamp t_k is
 held; the same stamp seen again is answered with the same command (the law
 steps once per sample). real_time: each state is answered with the latest
-reference; an input older than ``max_input_age`` gives ``stale_policy``.
+reference; an input older than ``max_input_age`` gives ``stale_policy``; the
+last stamp seen again (a driver's retry) gets the same command.
 
 Safety layer (apart from the adaptive law): ``effort_limit`` clips each
 command (``saturated`` in ~/state, logged; ``anti_windup`` holds the laws
@@ -55,6 +56,7 @@ class AdaptiveControllerNode(Node):
         self.controller = build_controller(p)
         st, law = self.controller.structure, self.controller.law
         self.lock_step = p['mode'] == 'lock_step'
+        self.thread_priority = p['thread_priority']
         self.dt_ns = p['sample_period_ns']
         self.stale_policy = p['stale_policy']
         self.max_input_age_ns = int(p['max_input_age'] * 1e9)
@@ -169,7 +171,7 @@ class AdaptiveControllerNode(Node):
         if self.fault is not None:
             self.publish(t_ns, np.zeros_like(self.last_u), self.state_now(), remember=False)
             return
-        if self.lock_step and t_ns in self.answers:
+        if t_ns in self.answers and (self.lock_step or t_ns == self.last_stamp_ns):
             self.publish(t_ns, *self.answers[t_ns])      # a repeated sample: same answer
             return
         parsed = self.parse_state(msg)
@@ -238,7 +240,7 @@ class AdaptiveControllerNode(Node):
             self.get_logger().error(f'FAULT latched: {reason}; zero effort until ~/reset')
 
     def publish(self, t_ns: int, u, state, remember: bool = True) -> None:
-        if self.lock_step and remember:
+        if remember:
             self._remember(self.answers, t_ns, (u, state))
         msg = JointState(name=list(self.command_joints), effort=[float(v) for v in u])
         msg.header.stamp = to_stamp(t_ns)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import json
 import os
 import signal
@@ -125,6 +126,24 @@ def make_executor():
     return EventsExecutor()
 
 
+def set_thread_priority(node: Node, priority: int) -> bool:
+    """SCHED_FIFO ``priority`` for every thread of this process (0: leave as is).
+
+    Threads inherit the policy of their creator, but rclpy and the DDS layer have
+    made theirs by now, so each is set by its id. Without the right to, a warning.
+    """
+    if priority <= 0:
+        return False
+    try:
+        for tid in os.listdir('/proc/self/task'):
+            os.sched_setscheduler(int(tid), os.SCHED_FIFO, os.sched_param(priority))
+    except (OSError, AttributeError) as exc:
+        node.get_logger().warning(f'thread_priority {priority} not applied: {exc}')
+        return False
+    node.get_logger().info(f'SCHED_FIFO priority {priority} on every thread')
+    return True
+
+
 def wants_help(argv, name: str, doc: str) -> bool:
     user_args = argv[1:argv.index('--ros-args')] if '--ros-args' in argv else argv[1:]
     if '-h' in user_args or '--help' in user_args:
@@ -159,6 +178,11 @@ def run(node_class, argv=None) -> int:
         node = node_class()
         executor = make_executor()
         executor.add_node(node)
+        set_thread_priority(node, getattr(node, 'thread_priority', 0))
+        # What start-up allocated stays: out of the collector's sight, so that a full
+        # collection in the loop does not walk it (pauses of milliseconds otherwise).
+        gc.collect()
+        gc.freeze()
         done = getattr(node, 'done', None)
         # Short spins, so that the stop flag is seen within 0.1 s whatever the executor.
         while not stop and rclpy.ok() and not (done is not None and done.done()):

@@ -10,7 +10,8 @@ integrates. A sample that is not answered within ``retry_period`` is published
 again (a lost message is not a lost step); after ``command_timeout`` without
 an answer it gives up with exit code 1. It ends by itself after ``duration``.
 
-real_time: steps on a wall-clock timer with the latest command.
+real_time: once sample 0 is answered (the loop is closed both ways), steps on a
+wall-clock timer, holding the latest command over each period.
 """
 
 from __future__ import annotations
@@ -42,6 +43,7 @@ class PlantSimulator(Node):
         self.dt_ns = p['sample_period_ns']
         self.steps = int(round(p['duration'] * 1e9 / self.dt_ns)) if p['duration'] > 0 else None
         self.lock_step = p['mode'] == 'lock_step'
+        self.thread_priority = p['thread_priority']
         self.command_timeout = p['command_timeout']
         self.retry_period = p['retry_period']
         self.min_subscribers = p['min_subscribers']
@@ -60,6 +62,7 @@ class PlantSimulator(Node):
         self.delays_ns: list[int] = []
         self.sent_wall_ns: dict[int, int] = {}
         self.missed_periods = 0
+        self.max_gap = 0.0
         self.last_tick = None
 
         self.pub_states = CountingPublisher(self, JointState, 'joint_states')
@@ -72,7 +75,10 @@ class PlantSimulator(Node):
             self.sent_at = self.first_sent_at = 0.0
             self.timer = self.create_timer(0.01, self.on_lock_step_timer, clock=steady)
         else:
-            # the wall clock starts once the controller is there (min_subscribers)
+            # the wall clock starts once the loop is closed (on_real_time_start)
+            self.warmup_stamp = None
+            self.running = False
+            self.sent_at = 0.0
             self.timer = self.create_timer(0.01, self.on_real_time_start, clock=steady)
         self.get_logger().info(
             f'{type(self.plant).__name__}, joints {list(names)}, dt {self.dt_ns} ns, '
@@ -112,7 +118,9 @@ class PlantSimulator(Node):
         d = sorted(self.delays_ns)
         stats = {'samples': self.k, 'commands': len(d), 'missed_periods': self.missed_periods,
                  'delay_median_ms': d[len(d) // 2] * 1e-6 if d else None,
-                 'delay_p99_ms': d[min(len(d) - 1, int(0.99 * len(d)))] * 1e-6 if d else None}
+                 'delay_p99_ms': d[min(len(d) - 1, int(0.99 * len(d)))] * 1e-6 if d else None,
+                 'delay_max_ms': d[-1] * 1e-6 if d else None,
+                 'max_period_ms': self.max_gap * 1e3}
         print(f'real-time stats: {json.dumps(stats)}', flush=True)
 
     def finish(self, code: int) -> None:
@@ -148,9 +156,9 @@ class PlantSimulator(Node):
             print(f'first command: {json.dumps({"wall_time": self.first_command_wall})}',
                   flush=True)
         if not self.lock_step:
-            # delay from publishing a state to its command's arrival
+            # delay from publishing a state to its command's arrival (not the hand-shake's)
             sent = self.sent_wall_ns.pop(to_ns(msg.header.stamp), None)
-            if sent is not None:
+            if sent is not None and self.running:
                 self.delays_ns.append(time.monotonic_ns() - sent)
         u = self.command_effort(msg)
         if self.lock_step:
@@ -168,6 +176,8 @@ class PlantSimulator(Node):
             self.publish_sample(self.t_ns())
         elif u is not None:
             self.u = u
+            if not self.running and to_ns(msg.header.stamp) == self.warmup_stamp:
+                self.start_wall_clock()
 
     # ------------------------------------------------------------------ timers
     def on_lock_step_timer(self) -> None:
@@ -199,27 +209,47 @@ class PlantSimulator(Node):
             self.publish_sample(self.t_ns())
 
     def on_real_time_start(self) -> None:
-        if self.pub_states.get_subscription_count() < self.min_subscribers or \
+        """Close the loop before the wall clock runs: sample 0, again every retry_period.
+
+        Matched counts on this side do not prove that the controller's side has matched
+        too; a sample published before it has would reach it late (by some 150 ms here)
+        and every delay after would carry that start. The answer to sample 0 proves both.
+        """
+        if self.running or self.pub_states.get_subscription_count() < self.min_subscribers or \
                 self.sub_command.get_publisher_count() < 1:
             return
+        if self.warmup_stamp is None:
+            self.warmup_stamp = self.get_clock().now().nanoseconds
+            self.get_logger().info('subscribers matched: sample 0 until it is answered')
+        elif time.monotonic() - self.sent_at < self.retry_period:
+            return
+        self.publish_sample(self.warmup_stamp)
+
+    def start_wall_clock(self) -> None:
+        self.running = True
         self.timer.cancel()
-        self.get_logger().info('subscribers matched: starting the wall clock')
+        self.get_logger().info('loop closed: starting the wall clock')
         self.t0_ns = self.get_clock().now().nanoseconds
         self.loop_started = time.monotonic()
         self.timer = self.create_timer(self.dt_ns * 1e-9, self.on_real_time_timer,
                                        clock=Clock(clock_type=ClockType.STEADY_TIME))
 
     def on_real_time_timer(self) -> None:
+        """One period: hold the latest command over it, then publish the new sample."""
         now = time.monotonic()
-        if self.last_tick is not None and now - self.last_tick > 1.5 * self.dt_ns * 1e-9:
-            self.missed_periods += 1
+        if self.last_tick is not None:
+            gap = now - self.last_tick
+            self.max_gap = max(self.max_gap, gap)
+            if gap > 1.5 * self.dt_ns * 1e-9:
+                self.missed_periods += 1
         self.last_tick = now
         if self.steps is not None and self.k >= self.steps:
             self.report_real_time()
             self.finish(0)
             return
-        self.publish_sample(self.t0_ns + self.t_ns())
         self.advance()
+        if not self.done.done():
+            self.publish_sample(self.t0_ns + self.t_ns())
 
 
 def main(args=None) -> int:

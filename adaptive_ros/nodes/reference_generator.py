@@ -29,6 +29,7 @@ class ReferenceGenerator(Node):
         super().__init__(self.NODE_NAME, **kwargs)
         p = ros_parameters(self, self.NODE_NAME)
         self.reference = build_reference(p)
+        self.thread_priority = p['thread_priority']
         self.msg = JointState(name=list(self.reference.signals))
         self.pub = CountingPublisher(self, JointState, 'reference')
         if p['mode'] == 'lock_step':

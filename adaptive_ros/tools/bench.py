@@ -169,11 +169,13 @@ def bench_lock_step(name, domain, record):
             'startup_to_first_command_s': summary['startup_to_first_command_s']}
 
 
-def bench_real_time(domain, seconds=10.0):
+def bench_real_time(domain, seconds=10.0, priority=0):
+    """Simulator and controller at 1 kHz on the wall clock; ``priority``: thread_priority."""
     cfg = os.path.join(CONFIG, 'van_der_pol.yaml')
     with tempfile.TemporaryDirectory() as tmp:
         group = ProcessGroup(ros_env(domain), tmp)
-        args = ['--params-file', cfg, '-p', 'mode:=real_time', '-p', f'duration:={seconds}']
+        args = ['--params-file', cfg, '-p', 'mode:=real_time', '-p', f'duration:={seconds}',
+                '-p', f'thread_priority:={priority}']
         group.start('adaptive_controller', node_command('adaptive_controller', *args))
         # the simulator starts its wall clock once the controller is matched
         group.start('plant_simulator', node_command('plant_simulator', *args))
@@ -184,6 +186,10 @@ def bench_real_time(domain, seconds=10.0):
         text = group.tail('plant_simulator', 100)
     found = re.findall(r'^real-time stats: (\{.*\})$', text, re.M)
     return json.loads(found[-1]) if found else {'error': text[-500:]}
+
+
+def _ms(value) -> str:
+    return 'n/a' if value is None else f'{value:.3f} ms'
 
 
 def main(argv=None) -> int:
@@ -231,12 +237,15 @@ def main(argv=None) -> int:
         print(f"   with the recorder     {rec['steps_per_s']:>8.0f} steps/s "
               f"({rec['steps_per_s'] / ring:.0%}), loop {rec['loop_seconds']:.1f} s, runner wall "
               f"{rec['runner_wall_s']:.1f} s")
-        rt = bench_real_time(d)
-        result['real_time'] = rt
         print('4. real time at 1 kHz, 10 s (van der Pol)')
-        print(f"   stamp-to-command delay median {rt.get('delay_median_ms')} ms, p99 "
-              f"{rt.get('delay_p99_ms')} ms, missed periods {rt.get('missed_periods')} of "
-              f"{rt.get('samples')}")
+        result['real_time'] = {}
+        for label, priority in (('normal scheduling', 0), ('thread_priority 50', 50)):
+            rt = bench_real_time(d, priority=priority)
+            result['real_time'][label] = rt
+            print(f"   {label:<18} stamp-to-command delay median "
+                  f"{_ms(rt.get('delay_median_ms'))}, p99 {_ms(rt.get('delay_p99_ms'))}, "
+                  f"max {_ms(rt.get('delay_max_ms'))}; missed periods "
+                  f"{rt.get('missed_periods')} of {rt.get('samples')}")
         result['startup_to_first_command_s'] = rec['startup_to_first_command_s']
         print(f"5. start-up to the first command: {rec['startup_to_first_command_s']:.2f} s")
     text = json.dumps(result, indent=2)
