@@ -30,7 +30,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.linalg import block_diag, solve_continuous_lyapunov
 
 from adaptive_ros.core.matrices import (
     ConfigurationError,
@@ -154,6 +153,11 @@ class AdaptiveLaw:
         self.G_hat = np.eye(m) if G_hat is None else np.asarray(G_hat, dtype=float).reshape(m, m)
         self.n, self.m, self.s, self.d, self.p = n, m, s, d, p
         self._g_hat = float(self.G_hat[0, 0]) if m == 1 else None
+
+        # scipy.linalg here, not at the top: the simulator, the reference generator and the
+        # recorder import this module (through config) without building a law, and the
+        # import is a fifth of their start-up.
+        from scipy.linalg import block_diag, solve_continuous_lyapunov
 
         # (25): A_c^T P + P A_c + R = 0.
         P = solve_continuous_lyapunov(self.A_c.T, -self.R)

@@ -11,6 +11,11 @@ Loss bound: the writer ends its chunk and flushes the file every
 a SIGKILL loses at most the messages of the last ``flush_period`` (or one
 chunk). ``adaptive-ros-recover`` turns such a file into a complete one.
 SIGINT and SIGTERM finish the file.
+
+Start-up without a sleep: ``gate_topics`` (the experiment runner gives
+joint_states) are subscribed to only ``gate_delay`` after every ``ready_topics``
+publisher is matched. The simulator waits for its joint_states subscribers, so
+all processes can start at once and the loop still begins with the recording.
 """
 
 from __future__ import annotations
@@ -19,6 +24,7 @@ import importlib
 import json
 import os
 import sys
+import time
 
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
@@ -36,6 +42,12 @@ PARAMETERS = {
     'ready_topics': Spec('string_array', None, 'topics whose publishers must be matched before '
                          'ready_file is written'),
     'ready_file': Spec('string', '', 'written once every ready_topics subscription is matched'),
+    'gate_topics': Spec('string_array', None, 'topics subscribed to only once ready: a publisher '
+                        'that waits for its subscribers (the simulator) then starts only when '
+                        'the recording is ready'),
+    'gate_delay': Spec('double', 0.25, 'seconds from ready to the gate_topics subscriptions: a '
+                       "reader that has matched a writer does not prove the writer's side has "
+                       'matched it yet'),
     'chunk_size': Spec('integer', 65536, 'bytes of messages per MCAP chunk'),
     'flush_period': Spec('double', 0.5, 'seconds between flushes: what a crash can lose'),
     'discovery_period': Spec('double', 0.1, 'seconds between graph scans for new topics'),
@@ -57,19 +69,23 @@ class McapRecorder(Node):
         p = {name: declare_spec(self, name, spec) for name, spec in PARAMETERS.items()}
         if not p['output']:
             raise ConfigurationError('output', 'a file path', p['output'])
+        if p['gate_delay'] < 0.0:
+            raise ConfigurationError('gate_delay', 'a number >= 0', p['gate_delay'])
         if p['chunk_size'] <= 0 or p['flush_period'] <= 0.0:
             raise ConfigurationError('chunk_size/flush_period', 'positive values',
                                      (p['chunk_size'], p['flush_period']))
         self.wanted = None if p['topics'] is None else {self.resolve_topic_name(t) for t in p['topics']}
         self.ready_topics = {self.resolve_topic_name(t) for t in (p['ready_topics'] or [])}
         self.ready_file = p['ready_file']
+        self.gate_topics = {self.resolve_topic_name(t) for t in (p['gate_topics'] or [])}
+        self.gate_delay = p['gate_delay']
         self.writer = Ros2McapWriter(p['output'], chunk_size=p['chunk_size'],
                                      library=f'adaptive_ros mcap_recorder {__version__}')
         if p['config_file']:
             self.writer.add_metadata(CONFIG_METADATA, config_metadata(p['config_file']))
         self.subscriptions_by_topic = {}
         self.counts: dict[str, int] = {}
-        self.is_ready = False
+        self.ready_at = None                  # monotonic time every ready topic matched
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.discover_timer = self.create_timer(p['discovery_period'], self.discover,
                                                 clock=steady)
@@ -79,8 +95,23 @@ class McapRecorder(Node):
         self.discover()
 
     def discover(self) -> None:
+        gated = self.ready_at is None or time.monotonic() - self.ready_at < self.gate_delay
+        self.subscribe_new(skip=self.gate_topics if gated else set())
+        if self.ready_at is None and all(
+                t in self.subscriptions_by_topic and
+                self.subscriptions_by_topic[t].get_publisher_count() > 0
+                for t in self.ready_topics):
+            self.ready_at = time.monotonic()
+            if self.ready_file:
+                with open(self.ready_file, 'w', encoding='utf-8') as fh:
+                    fh.write('ready\n')
+            if self.ready_topics:
+                self.get_logger().info('every ready topic matched')
+
+    def subscribe_new(self, skip: set) -> None:
+        """Subscribe to every wanted topic with a publisher that is not yet recorded."""
         for topic, types in self.get_topic_names_and_types():
-            if topic in self.subscriptions_by_topic or \
+            if topic in self.subscriptions_by_topic or topic in skip or \
                     (self.wanted is not None and topic not in self.wanted):
                 continue
             if len(types) != 1:
@@ -91,15 +122,6 @@ class McapRecorder(Node):
             if not infos:
                 continue
             self.subscribe(topic, types[0], infos)
-        if not self.is_ready and self.ready_topics and all(
-                t in self.subscriptions_by_topic and
-                self.subscriptions_by_topic[t].get_publisher_count() > 0
-                for t in self.ready_topics):
-            self.is_ready = True
-            if self.ready_file:
-                with open(self.ready_file, 'w', encoding='utf-8') as fh:
-                    fh.write('ready\n')
-            self.get_logger().info('every ready topic matched')
 
     def subscribe(self, topic: str, type_name: str, infos) -> None:
         offered = infos[0].qos_profile

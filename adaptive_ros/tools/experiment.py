@@ -102,10 +102,8 @@ def run_experiment(config: str, output: str, duration: float | None = None,
     steps = int(round(duration * 1e9 / exp.sample_period_ns))
     os.makedirs(output, exist_ok=True)
     mcap_path = os.path.join(output, 'run.mcap')
-    ready_file = os.path.join(output, '.recorder_ready')
-    for stale in (mcap_path, ready_file):
-        if os.path.exists(stale):
-            os.remove(stale)
+    if os.path.exists(mcap_path):
+        os.remove(mcap_path)
     group = ProcessGroup(ros_env(domain_id), os.path.join(output, 'logs'))
     common = ['--params-file', os.path.abspath(config), '-p', f'duration:={float(duration)!r}']
     extra = extra_args or {}
@@ -118,19 +116,20 @@ def run_experiment(config: str, output: str, duration: float | None = None,
 
     started = time.monotonic()
     started_wall = time.time()
-    if record:
-        group.start('mcap_recorder', node_command(
-            'mcap_recorder', '-p', f'output:={mcap_path}', '-p', f'topics:={list(RECORDED)}',
-            '-p', f'ready_topics:={list(READY)}', '-p', f'ready_file:={ready_file}',
-            '-p', f'config_file:={os.path.abspath(config)}',
-            '-p', 'use_sim_time:=true'))
-    for node in ('adaptive_controller', 'reference_generator'):
-        group.start(node, node_command(node, *common, '-p', 'use_sim_time:=true',
-                                       *params(node)))
+    # All four start at once. The recorder subscribes to joint_states only once it has
+    # matched the controller's and the reference's publishers (gate_topics), and the
+    # simulator starts the loop only once joint_states has every subscriber it waits
+    # for: so the first sample is published when the recording is ready.
     try:
         if record:
-            _wait(lambda: os.path.exists(ready_file), group, 60.0, 'the recorder to match the '
-                  'controller and reference publishers')
+            group.start('mcap_recorder', node_command(
+                'mcap_recorder', '-p', f'output:={mcap_path}', '-p', f'topics:={list(RECORDED)}',
+                '-p', f'ready_topics:={list(READY)}', '-p', f'gate_topics:={[T.JOINT_STATES]}',
+                '-p', f'config_file:={os.path.abspath(config)}',
+                '-p', 'use_sim_time:=true'))
+        for node in ('adaptive_controller', 'reference_generator'):
+            group.start(node, node_command(node, *common, '-p', 'use_sim_time:=true',
+                                           *params(node)))
         # joint_states: controller (+ recorder); /clock: reference generator and the
         # time sources of the controller (and the recorder).
         group.start('plant_simulator', node_command(
