@@ -87,9 +87,6 @@ NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
         **_COMMON,
         'reference': Spec('string', 'none', f'reference: one of {sorted(REFERENCES)} or '
                           "'module:Class'"),
-        'lookahead': Spec('integer', 1, 'lock-step: samples published ahead of /clock (the '
-                          'reference is a function of time), so that r(t_k) is there before '
-                          'the state of t_k; 0: each sample on its own tick'),
     },
     'adaptive_controller': {
         **_COMMON,

@@ -40,8 +40,8 @@ from std_srvs.srv import SetBool, Trigger
 from adaptive_ros.config import build_controller
 from adaptive_ros.core.controller import sample_period
 from adaptive_ros.loop import adaptive_state_names
-from adaptive_ros.nodes.common import (QOS, CountingPublisher, ros_parameters, run, to_ns,
-                                       to_stamp)
+from adaptive_ros.nodes.common import (QOS, CountingPublisher, NameIndex, doubles,
+                                       ros_parameters, run, set_stamp, to_ns)
 from adaptive_ros.recording.run_file import state_labels, state_vector
 
 _CACHE = 64   # stamps remembered for pending states, references and answers
@@ -68,6 +68,7 @@ class AdaptiveControllerNode(Node):
         self.joints = tuple(st.joint_names)
         self.command_joints = tuple(st.command_joints)
         self.signals = tuple(st.reference_signals)
+        self.joint_index, self.signal_index = NameIndex(self.joints), NameIndex(self.signals)
 
         self.references: OrderedDict[int, np.ndarray] = OrderedDict()
         self.pending: OrderedDict[int, tuple] = OrderedDict()
@@ -86,6 +87,9 @@ class AdaptiveControllerNode(Node):
         self.srv_reset = self.create_service(Trigger, '~/reset', self.on_reset)
         self.srv_freeze = self.create_service(SetBool, '~/freeze', self.on_freeze)
         self.state_names = state_labels(adaptive_state_names(law), law.n)
+        self.msg_command = JointState(name=list(self.command_joints))
+        self.msg_forward = Float64MultiArray()
+        self.msg_state = JointState(name=list(self.state_names))
         if self.watchdog_timeout > 0.0:
             self.watchdog = self.create_timer(
                 min(0.05, self.watchdog_timeout / 4), self.on_watchdog,
@@ -118,35 +122,37 @@ class AdaptiveControllerNode(Node):
     def parse_state(self, msg: JointState):
         """(positions, velocities) in the structure's joint order, or None (logged)."""
         t_ns = to_ns(msg.header.stamp)
-        index = {n: i for i, n in enumerate(msg.name)}
-        missing = [j for j in self.joints if j not in index]
-        if missing:
-            self._reject(f'joint_states without joints {missing} (has {list(msg.name)}): '
-                         f'sample rejected, {self.stale_policy} effort', t_ns)
+        try:
+            index = self.joint_index(msg.name)
+        except KeyError:
+            self._reject(f'joint_states without joints {self.joint_index.missing(msg.name)} '
+                         f'(has {list(msg.name)}): sample rejected, {self.stale_policy} effort',
+                         t_ns)
             return None
         try:
-            pos = np.array([msg.position[index[j]] for j in self.joints], dtype=float)
-            vel = np.array([msg.velocity[index[j]] for j in self.joints], dtype=float)
+            position, velocity = msg.position, msg.velocity
+            pos = np.array([position[i] for i in index], dtype=float)
+            vel = np.array([velocity[i] for i in index], dtype=float)
         except IndexError:
             self._reject(f'joint_states arrays shorter than its names ({len(msg.name)} names, '
                          f'{len(msg.position)} positions, {len(msg.velocity)} velocities): '
                          f'sample rejected, {self.stale_policy} effort', t_ns)
             return None
-        if not (np.all(np.isfinite(pos)) and np.all(np.isfinite(vel))):
+        if not (np.isfinite(pos).all() and np.isfinite(vel).all()):
             self._reject(f'joint_states with a non-finite value: sample rejected, '
                          f'{self.stale_policy} effort', t_ns)
             return None
         return pos, vel
 
     def parse_reference(self, msg: JointState):
-        index = {n: i for i, n in enumerate(msg.name)}
         try:
-            values = np.array([msg.position[index[s]] for s in self.signals], dtype=float)
+            position = msg.position
+            values = np.array([position[i] for i in self.signal_index(msg.name)], dtype=float)
         except (KeyError, IndexError):
             self._reject(f'reference without signals {list(self.signals)} '
                          f'(has {list(msg.name)}): ignored')
             return None
-        if not np.all(np.isfinite(values)):
+        if not np.isfinite(values).all():
             self._reject('reference with a non-finite value: ignored')
             return None
         return values
@@ -216,8 +222,7 @@ class AdaptiveControllerNode(Node):
     def answer(self, t_ns: int, pos, vel, ref) -> None:
         out = self.controller.step(t_ns * 1e-9, pos, vel, ref, self.sample_dt(t_ns))
         u = out.u
-        if not (np.all(np.isfinite(u)) and np.all(np.isfinite(self.controller.law.state
-                                                               .as_vector()))):
+        if not (np.isfinite(u).all() and np.isfinite(self.controller.law.state.vector).all()):
             self.latch_fault(f'non-finite effort or adaptive parameters at t = {t_ns * 1e-9} s')
         elif self.fault_error_bound > 0.0 and np.linalg.norm(out.x) > self.fault_error_bound:
             self.latch_fault(f'|x| = {np.linalg.norm(out.x):.4g} above fault_error_bound '
@@ -242,12 +247,17 @@ class AdaptiveControllerNode(Node):
     def publish(self, t_ns: int, u, state, remember: bool = True) -> None:
         if remember:
             self._remember(self.answers, t_ns, (u, state))
-        msg = JointState(name=list(self.command_joints), effort=[float(v) for v in u])
-        msg.header.stamp = to_stamp(t_ns)
+        # one message of each kind, refilled: publishing copies it out
+        effort = doubles(u)
+        msg = self.msg_command
+        set_stamp(msg.header.stamp, t_ns)
+        msg.effort = effort
         self.pub_command.publish(msg)
-        self.pub_forward.publish(Float64MultiArray(data=[float(v) for v in u]))
-        msg = JointState(name=self.state_names, position=[float(v) for v in state])
-        msg.header.stamp = to_stamp(t_ns)
+        self.msg_forward.data = effort
+        self.pub_forward.publish(self.msg_forward)
+        msg = self.msg_state
+        set_stamp(msg.header.stamp, t_ns)
+        msg.position = doubles(state)
         self.pub_state.publish(msg)
 
     def on_watchdog(self) -> None:

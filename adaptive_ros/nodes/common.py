@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import array
 import gc
 import json
 import os
 import signal
 import sys
 
+import numpy as np
 import rclpy
 from builtin_interfaces.msg import Time
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType
@@ -112,6 +114,42 @@ def to_ns(stamp) -> int:
 
 def to_stamp(t_ns: int) -> Time:
     return Time(sec=int(t_ns // 1_000_000_000), nanosec=int(t_ns % 1_000_000_000))
+
+
+def set_stamp(stamp: Time, t_ns: int) -> None:
+    """Write ``t_ns`` into an existing Time (cheaper than building one per message)."""
+    stamp.sec, stamp.nanosec = divmod(int(t_ns), 1_000_000_000)
+
+
+class NameIndex:
+    """Where the ``wanted`` names are in a message's ``name`` list, cached per distinct list.
+
+    Calling it returns their indices, or raises KeyError if one is missing.
+    """
+
+    def __init__(self, wanted):
+        self.wanted = tuple(wanted)
+        self._cache: dict[tuple, list] = {}
+
+    def __call__(self, names) -> list:
+        key = tuple(names)
+        found = self._cache.get(key)
+        if found is None:
+            where = {n: i for i, n in enumerate(key)}
+            found = [where[w] for w in self.wanted]
+            if len(self._cache) < 64:          # a few distinct layouts in practice
+                self._cache[key] = found
+        return found
+
+    def missing(self, names) -> list:
+        return [w for w in self.wanted if w not in set(names)]
+
+
+def doubles(values: np.ndarray) -> array.array:
+    """A float64 array as array('d'): message fields take it without a per-element check."""
+    out = array.array('d')
+    out.frombytes(np.ascontiguousarray(values, dtype=float).tobytes())
+    return out
 
 
 def make_executor():

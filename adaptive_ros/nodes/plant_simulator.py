@@ -29,8 +29,8 @@ from sensor_msgs.msg import JointState
 
 from adaptive_ros.config import build_plant
 from adaptive_ros.loop import step_plant
-from adaptive_ros.nodes.common import (QOS, CountingPublisher, published_counts, ros_parameters,
-                                       run, to_ns, to_stamp)
+from adaptive_ros.nodes.common import (QOS, CountingPublisher, NameIndex, doubles,
+                                       published_counts, ros_parameters, run, set_stamp, to_ns)
 
 
 class PlantSimulator(Node):
@@ -52,7 +52,9 @@ class PlantSimulator(Node):
 
         names = self.plant.joint_names
         self.msg = JointState(name=list(names))
+        self.clock_msg = ClockMsg()
         self.input_index = [names.index(j) for j in self.plant.input_joints]
+        self.input_names = NameIndex(self.plant.input_joints)
         self.u = np.zeros(len(self.plant.input_joints))
         self.applied = np.zeros(len(names))
         self.k = 0
@@ -91,12 +93,14 @@ class PlantSimulator(Node):
     def publish_sample(self, stamp_ns: int) -> None:
         pos, vel = self.measured          # measured once per sample: a repeat is identical
         if self.lock_step:
-            self.pub_clock.publish(ClockMsg(clock=to_stamp(stamp_ns)))
-        self.msg.header.stamp = to_stamp(stamp_ns)
-        self.msg.position = pos.tolist()
-        self.msg.velocity = vel.tolist()
-        self.msg.effort = self.applied.tolist()
-        self.pub_states.publish(self.msg)
+            set_stamp(self.clock_msg.clock, stamp_ns)
+            self.pub_clock.publish(self.clock_msg)
+        msg = self.msg
+        set_stamp(msg.header.stamp, stamp_ns)
+        msg.position = doubles(pos)
+        msg.velocity = doubles(vel)
+        msg.effort = doubles(self.applied)
+        self.pub_states.publish(msg)
         self.sent_at = time.monotonic()
         if not self.lock_step:
             self.sent_wall_ns[stamp_ns] = time.monotonic_ns()
@@ -109,7 +113,6 @@ class PlantSimulator(Node):
                                     f'(effort {self.u.tolist()}): stopping')
             self.finish(1)
             return
-        self.applied = np.zeros(len(self.plant.joint_names))
         self.applied[self.input_index] = self.u
         self.k += 1
         self.measured = self.plant.measure()
@@ -135,16 +138,16 @@ class PlantSimulator(Node):
     # ------------------------------------------------------------------ commands
     def command_effort(self, msg: JointState):
         """The effort for the plant inputs from ``msg``, by joint name; None if unusable."""
-        index = {n: i for i, n in enumerate(msg.name)}
         try:
-            u = np.array([msg.effort[index[j]] for j in self.plant.input_joints], dtype=float)
+            effort = msg.effort
+            u = np.array([effort[i] for i in self.input_names(msg.name)], dtype=float)
         except (KeyError, IndexError):
             self.get_logger().error(f'effort_command without effort for {self.plant.input_joints}'
                                     f': names {list(msg.name)}, {len(msg.effort)} efforts; '
                                     'holding the last effort',
                                     throttle_duration_sec=1.0)
             return None
-        if not np.all(np.isfinite(u)):
+        if not np.isfinite(u).all():
             self.get_logger().error(f'non-finite effort {u.tolist()}; holding the last effort',
                                     throttle_duration_sec=1.0)
             return None

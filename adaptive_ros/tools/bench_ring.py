@@ -68,22 +68,11 @@ class Ref(Node):
         self.pub = self.create_publisher(JointState, 'reference', QOS)
         self.create_subscription(Clock, '/clock', self.on_clock, QOS)
         self.msg = JointState(name=['r_d', 'r_d_1', 'r_d_2', 'r_d_3', 'r_d_4'])
-        self.last = None
 
     def on_clock(self, msg):
-        # one sample ahead, as reference_generator's lookahead 1
-        t = to_ns(msg.clock)
-        if t == self.last:
-            stamps = [t]
-        elif self.last is not None and t == self.last + DT_NS:
-            stamps = [t + DT_NS]
-        else:
-            stamps = [t, t + DT_NS]
-        self.last = t
-        for stamp in stamps:
-            self.msg.header.stamp = to_stamp(stamp)
-            self.msg.position = [0.0] * 5
-            self.pub.publish(self.msg)
+        self.msg.header.stamp = msg.clock
+        self.msg.position = [0.0] * 5
+        self.pub.publish(self.msg)
 
 
 class Ctl(Node):
