@@ -53,6 +53,7 @@ PARAMETERS = {
     'discovery_period': Spec('double', 0.1, 'seconds between graph scans for new topics'),
     'config_file': Spec('string', '', 'experiment file to store in the metadata (for re-runs)'),
     'use_sim_time': Spec('bool', False, 'log time from /clock'),
+    'thread_priority': Spec('integer', 0, 'SCHED_FIFO priority 1-99 of every thread (0: normal)'),
 }
 
 
@@ -79,6 +80,7 @@ class McapRecorder(Node):
         self.ready_file = p['ready_file']
         self.gate_topics = {self.resolve_topic_name(t) for t in (p['gate_topics'] or [])}
         self.gate_delay = p['gate_delay']
+        self.thread_priority = p['thread_priority']
         self.writer = Ros2McapWriter(p['output'], chunk_size=p['chunk_size'],
                                      library=f'adaptive_ros mcap_recorder {__version__}')
         if p['config_file']:

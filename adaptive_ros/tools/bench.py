@@ -31,6 +31,8 @@ from adaptive_ros.tools.experiment import ProcessGroup, node_command, ros_env, r
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CONFIG = os.path.join(ROOT, 'config')
 EXAMPLES = ('van_der_pol', 'one_link', 'flexible_joint')
+#: (label, thread_priority): how processes 3 and 4 are scheduled, each measured.
+SCHEDULING = (('normal scheduling', 0), ('thread_priority 50', 50))
 
 
 class PaperLaw:
@@ -142,13 +144,13 @@ def _loop_line(text):
     return json.loads(found[-1]) if found else None
 
 
-def bench_ring(steps, domain):
+def bench_ring(steps, domain, priority=0):
     with tempfile.TemporaryDirectory() as tmp:
         group = ProcessGroup(ros_env(domain), tmp)
         module = [sys.executable, '-m', 'adaptive_ros.tools.bench_ring']
-        group.start('ctl', module + ['ctl'])
-        group.start('ref', module + ['ref'])
-        group.start('sim', module + ['sim', str(steps)])
+        group.start('ctl', module + ['ctl', '0', str(priority)])
+        group.start('ref', module + ['ref', '0', str(priority)])
+        group.start('sim', module + ['sim', str(steps), str(priority)])
         try:
             group.procs['sim'].wait(600)
         finally:
@@ -157,16 +159,26 @@ def bench_ring(steps, domain):
     return steps / loop['seconds']
 
 
-def bench_lock_step(name, domain, record):
+def bench_lock_step(name, domain, record, priority=0):
     with tempfile.TemporaryDirectory() as tmp:
         summary = run_experiment(os.path.join(CONFIG, f'{name}.yaml'), tmp, domain_id=domain,
-                                 plot=False, record=record)
+                                 plot=False, record=record, thread_priority=priority)
         with open(os.path.join(tmp, 'logs', 'plant_simulator.log'), encoding='utf-8') as fh:
             loop = _loop_line(fh.read())
     return {'steps': loop['steps'], 'loop_seconds': loop['seconds'],
             'steps_per_s': loop['steps'] / loop['seconds'],
             'runner_wall_s': summary['wall_time_s'],
             'startup_to_first_command_s': summary['startup_to_first_command_s']}
+
+
+def bench_timer_floor(seconds=10.0, priority=0):
+    """A bare Python loop at 1 kHz in a process of its own: what this machine allows."""
+    import subprocess
+    out = subprocess.run([sys.executable, '-m', 'adaptive_ros.tools.bench_ring', 'timer',
+                          str(seconds), str(priority)], capture_output=True, text=True,
+                         timeout=seconds + 60).stdout
+    found = re.findall(r'^timer: (\{.*\})$', out, re.M)
+    return json.loads(found[-1]) if found else {'error': out[-500:]}
 
 
 def bench_real_time(domain, seconds=10.0, priority=0):
@@ -177,7 +189,7 @@ def bench_real_time(domain, seconds=10.0, priority=0):
         args = ['--params-file', cfg, '-p', 'mode:=real_time', '-p', f'duration:={seconds}',
                 '-p', f'thread_priority:={priority}']
         group.start('adaptive_controller', node_command('adaptive_controller', *args))
-        # the simulator starts its wall clock once the controller is matched
+        # the simulator starts its wall clock once sample 0 is answered
         group.start('plant_simulator', node_command('plant_simulator', *args))
         try:
             group.procs['plant_simulator'].wait(seconds + 60)
@@ -223,31 +235,36 @@ def main(argv=None) -> int:
               f"  max |du| {r['max_effort_difference']:.1e}")
     if not args.quick:
         d = args.domain_id
-        ring = bench_ring(15000, d)
-        bare = bench_lock_step('flexible_joint', d, record=False)
-        rec = bench_lock_step('flexible_joint', d, record=True)
-        result['lock_step'] = {'bare_ring_steps_per_s': ring, 'three_processes': bare,
-                               'with_recorder': rec,
-                               'ratio_to_bare_ring': bare['steps_per_s'] / ring,
-                               'ratio_with_recorder': rec['steps_per_s'] / ring}
-        print('3. lock-step across processes (flexible joint, 15 000 steps)')
-        print(f"   bare rclpy ring       {ring:>8.0f} steps/s")
-        print(f"   three processes       {bare['steps_per_s']:>8.0f} steps/s "
-              f"({bare['steps_per_s'] / ring:.0%} of the ring), loop {bare['loop_seconds']:.1f} s")
-        print(f"   with the recorder     {rec['steps_per_s']:>8.0f} steps/s "
-              f"({rec['steps_per_s'] / ring:.0%}), loop {rec['loop_seconds']:.1f} s, runner wall "
-              f"{rec['runner_wall_s']:.1f} s")
+        print('3. lock-step across processes (flexible joint, 15 000 steps), steps/s')
+        result['lock_step'] = {}
+        for label, priority in SCHEDULING:
+            ring = bench_ring(15000, d, priority)
+            bare = bench_lock_step('flexible_joint', d, record=False, priority=priority)
+            rec = bench_lock_step('flexible_joint', d, record=True, priority=priority)
+            result['lock_step'][label] = {
+                'bare_ring_steps_per_s': ring, 'three_processes': bare, 'with_recorder': rec,
+                'ratio_to_bare_ring': bare['steps_per_s'] / ring,
+                'ratio_with_recorder': rec['steps_per_s'] / ring}
+            print(f"   {label:<19} bare ring {ring:>6.0f}   three processes "
+                  f"{bare['steps_per_s']:>6.0f} ({bare['steps_per_s'] / ring:.0%}, loop "
+                  f"{bare['loop_seconds']:.1f} s)   with the recorder {rec['steps_per_s']:>6.0f} "
+                  f"({rec['steps_per_s'] / ring:.0%}, loop {rec['loop_seconds']:.1f} s)")
         print('4. real time at 1 kHz, 10 s (van der Pol)')
         result['real_time'] = {}
-        for label, priority in (('normal scheduling', 0), ('thread_priority 50', 50)):
+        for label, priority in SCHEDULING:
             rt = bench_real_time(d, priority=priority)
-            result['real_time'][label] = rt
-            print(f"   {label:<18} stamp-to-command delay median "
+            floor = bench_timer_floor(priority=priority)
+            result['real_time'][label] = {**rt, 'bare_timer_loop': floor}
+            print(f"   {label:<19} stamp-to-command delay median "
                   f"{_ms(rt.get('delay_median_ms'))}, p99 {_ms(rt.get('delay_p99_ms'))}, "
                   f"max {_ms(rt.get('delay_max_ms'))}; missed periods "
-                  f"{rt.get('missed_periods')} of {rt.get('samples')}")
-        result['startup_to_first_command_s'] = rec['startup_to_first_command_s']
-        print(f"5. start-up to the first command: {rec['startup_to_first_command_s']:.2f} s")
+                  f"{rt.get('missed_periods')} of {rt.get('samples')} (a bare Python timer "
+                  f"loop here: {floor.get('missed_periods')}, longest period "
+                  f"{_ms(floor.get('max_period_ms'))})")
+        startup = result['lock_step'][SCHEDULING[0][0]]['with_recorder'][
+            'startup_to_first_command_s']
+        result['startup_to_first_command_s'] = startup
+        print(f"5. start-up, runner start to the first command (four processes): {startup:.2f} s")
     text = json.dumps(result, indent=2)
     if args.output:
         with open(args.output, 'w', encoding='utf-8') as fh:

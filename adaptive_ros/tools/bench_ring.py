@@ -2,12 +2,14 @@
 
 The same message types, QoS, executor and hand-shake as plant_simulator,
 reference_generator and adaptive_controller, and no control math, no model.
-Run one process per role: ``python -m adaptive_ros.tools.bench_ring sim|ref|ctl STEPS``.
+Run one process per role: ``python -m adaptive_ros.tools.bench_ring sim|ref|ctl [STEPS]
+[PRIORITY]`` (PRIORITY: SCHED_FIFO, as the nodes' thread_priority).
 """
 
 from __future__ import annotations
 
 import json
+import os
 import sys
 import time
 
@@ -18,7 +20,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from adaptive_ros.nodes.common import QOS, make_executor, to_ns, to_stamp
+from adaptive_ros.nodes.common import QOS, make_executor, set_thread_priority, to_ns, to_stamp
 
 DT_NS = 100_000
 
@@ -108,13 +110,37 @@ class Ctl(Node):
         self.state.publish(state)
 
 
+def timer_floor(seconds: float, priority: int, period: float = 0.001) -> dict:
+    """The machine's own floor for item 4: a bare Python loop sleeping to 1 kHz deadlines."""
+    if priority > 0:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+    missed, worst = 0, 0.0
+    last = time.monotonic()
+    deadline = last + period
+    for _ in range(int(round(seconds / period))):
+        wait = deadline - time.monotonic()
+        if wait > 0.0:
+            time.sleep(wait)
+        now = time.monotonic()
+        gap, last = now - last, now
+        worst = max(worst, gap)
+        missed += gap > 1.5 * period
+        deadline += period
+    return {'periods': int(round(seconds / period)), 'missed_periods': missed,
+            'max_period_ms': worst * 1e3}
+
+
 def main(argv=None) -> int:
     argv = sys.argv if argv is None else argv
     role = argv[1]
+    if role == 'timer':
+        print(f'timer: {json.dumps(timer_floor(float(argv[2]), int(argv[3])))}', flush=True)
+        return 0
     rclpy.init(args=argv)
     node = Sim(int(argv[2])) if role == 'sim' else Ref() if role == 'ref' else Ctl()
     executor = make_executor()
     executor.add_node(node)
+    set_thread_priority(node, int(argv[3]) if len(argv) > 3 else 0)
     try:
         while rclpy.ok() and not getattr(node, 'done', False):
             executor.spin_once(timeout_sec=0.1)

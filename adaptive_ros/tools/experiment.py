@@ -91,11 +91,12 @@ class ProcessGroup:
 def run_experiment(config: str, output: str, duration: float | None = None,
                    domain_id: int | None = None, timeout: float | None = None,
                    plot: bool = True, extra_args: dict | None = None,
-                   record: bool = True) -> dict:
+                   record: bool = True, thread_priority: int = 0) -> dict:
     """Run ``config`` in four processes; returns the summary (raises RuntimeError on failure).
 
     ``record=False`` runs the three loop processes only (no recording, no summary of the
-    trajectory; for benchmarks).
+    trajectory; for benchmarks). ``thread_priority`` > 0 runs every process under
+    SCHED_FIFO at that priority (the nodes' ``thread_priority``).
     """
     exp = load_experiment(config)
     duration = exp.duration if duration is None else duration
@@ -109,7 +110,7 @@ def run_experiment(config: str, output: str, duration: float | None = None,
     extra = extra_args or {}
 
     def params(node):
-        out = []
+        out = ['-p', f'thread_priority:={int(thread_priority)}'] if thread_priority else []
         for key, value in extra.get(node, {}).items():
             out += ['-p', f'{key}:={value}']
         return out
@@ -126,7 +127,7 @@ def run_experiment(config: str, output: str, duration: float | None = None,
                 'mcap_recorder', '-p', f'output:={mcap_path}', '-p', f'topics:={list(RECORDED)}',
                 '-p', f'ready_topics:={list(READY)}', '-p', f'gate_topics:={[T.JOINT_STATES]}',
                 '-p', f'config_file:={os.path.abspath(config)}',
-                '-p', 'use_sim_time:=true'))
+                '-p', 'use_sim_time:=true', *params('mcap_recorder')))
         for node in ('adaptive_controller', 'reference_generator'):
             group.start(node, node_command(node, *common, '-p', 'use_sim_time:=true',
                                            *params(node)))
@@ -192,12 +193,15 @@ def main(argv=None) -> int:
     ap.add_argument('--domain-id', type=int, help='ROS_DOMAIN_ID for this run')
     ap.add_argument('--timeout', type=float, help='wall-time limit of the run, s')
     ap.add_argument('--no-plot', action='store_true', help='do not draw the figures')
+    ap.add_argument('--thread-priority', type=int, default=0, metavar='N',
+                    help='SCHED_FIFO priority 1-99 for every process (needs the right to)')
     args = ap.parse_args(argv)
     output = args.output or os.path.join(
         'runs', os.path.splitext(os.path.basename(args.config))[0])
     try:
         summary = run_experiment(args.config, output, args.duration, args.domain_id,
-                                 args.timeout, not args.no_plot)
+                                 args.timeout, not args.no_plot,
+                                 thread_priority=args.thread_priority)
     except ConfigurationError as exc:
         print(f'adaptive-ros-experiment: {exc}', file=sys.stderr)
         return 2
