@@ -242,3 +242,36 @@ def test_recover_cli_on_a_truncated_file(recorded, tmp_path):
     with open(tmp_path / 'fixed.mcap', 'rb') as fh:
         summary = make_reader(fh).get_summary()
     assert 0 < summary.statistics.message_count
+
+
+def test_gate_topics_wait_for_the_ready_topics(tmp_path):
+    """The simulator's start rests on this: no joint_states subscriber before the rest."""
+    domain = new_domain_id()
+    ros = InProcess(domain)
+    node = ros.add(Node('gated_publisher', context=ros.context))
+    gate = node.create_publisher(JointState, '/gate', QOS)
+    other = node.create_publisher(JointState, '/other', QOS)
+    ros.start()
+    recorder = node_process('mcap_recorder', '-p', f'output:={tmp_path / "gate.mcap"}',
+                            '-p', "topics:=['/gate', '/ready', '/other']",
+                            '-p', "ready_topics:=['/ready']", '-p', "gate_topics:=['/gate']",
+                            domain_id=domain)
+    try:
+        deadline = time.monotonic() + 30
+        while other.get_subscription_count() < 1:      # the recorder is up and discovering
+            assert time.monotonic() < deadline, 'recorder not discovered'
+            time.sleep(0.02)
+        time.sleep(1.0)                                # ten of its discovery periods
+        assert gate.get_subscription_count() == 0
+        ready = node.create_publisher(JointState, '/ready', QOS)
+        deadline = time.monotonic() + 30
+        while gate.get_subscription_count() < 1:
+            assert time.monotonic() < deadline, 'gate topic never subscribed'
+            time.sleep(0.02)
+        assert ready.get_subscription_count() == 1
+    finally:
+        recorder.send_signal(signal.SIGINT)
+        out = recorder.communicate(timeout=20)[0].decode()
+        ros.close()
+    assert recorder.returncode == 0, out
+    assert out.index('every ready topic matched') < out.index('recording /gate')
