@@ -122,10 +122,11 @@ def test_simulator_killed_watchdog_commands_zero_effort():
         simulator.wait(10)
         killed = time.monotonic()
         wait_for(lambda: watcher.commands and watcher.commands[-1][1] == [0.0]
-                 and watcher.commands[-1][0] > killed, 5, 'a zero command')
+                 and watcher.commands[-1][0] > killed, 15, 'a zero command')
         # The age at which it trips is tested in test_controller_inputs.py on a clock of the
-        # test's own: arrival times here include this process's own lag behind the loop.
-        before = [u for t, u in watcher.commands if t <= killed]
+        # test's own: arrival times here include this process's own lag behind the loop, so
+        # the commands of the loop are told from the watchdog's by value, not by arrival.
+        before = [u for t, u in watcher.commands if u != [0.0]]
         assert np.abs(before[-1][0]) > 1.0       # it was holding the link against gravity
     finally:
         outs = stop(controller, reference)
