@@ -78,6 +78,7 @@ MALFORMED = [
     ('events of unequal length', _set(S + ('events', 'value'), [0.8, 0.7]), 'events'),
     ('event on unknown parameter', _set(S + ('events', 'parameter'), ['mass']), 'events'),
     ('bad mode', _set(G + ('mode',), 'fast'), 'mode'),
+    ('thread priority above 99', _set(G + ('thread_priority',), 150), 'thread_priority'),
     ('initial state wrong length', _set(S + ('initial_state',), [0.0]), 'initial_state'),
     ('NaN gain', _set(C + ('Y',), [float('nan')]), 'Y'),
 ]

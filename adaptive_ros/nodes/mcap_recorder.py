@@ -70,6 +70,8 @@ class McapRecorder(Node):
         p = {name: declare_spec(self, name, spec) for name, spec in PARAMETERS.items()}
         if not p['output']:
             raise ConfigurationError('output', 'a file path', p['output'])
+        if not 0 <= p['thread_priority'] <= 99:
+            raise ConfigurationError('thread_priority', 'an integer 0-99', p['thread_priority'])
         if p['gate_delay'] < 0.0:
             raise ConfigurationError('gate_delay', 'a number >= 0', p['gate_delay'])
         if p['chunk_size'] <= 0 or p['flush_period'] <= 0.0:
