@@ -220,15 +220,17 @@ def test_replay_delivers_the_same_bytes_in_order_and_the_recorded_clock(recorded
                         make_reader(fh).iter_messages(topics=[T.JOINT_STATES],
                                                       log_time_order=True)]
         log_times = sorted({t for t, _ in expected})
-        while (len(listener.raw) < len(expected) or len(listener.clock) < len(log_times)) \
+        while (len(listener.raw) < len(expected) or len(listener.clock) < len(log_times + [0])
+               or listener.get_clock().now().nanoseconds != log_times[-1]) \
                 and time.monotonic() < deadline:
             time.sleep(0.05)
         listener.final_now = listener.get_clock().now().nanoseconds
     finally:
         ros.close()
     assert listener.raw == [data for _, data in expected]
-    # /clock carried the recorded log times, in order, for a node on simulated time.
-    assert listener.clock == log_times
+    # /clock carried the recorded log times, in order (the last once more at the end, for
+    # best-effort time sources), for a node on simulated time.
+    assert listener.clock == log_times + [log_times[-1]]
     # the listener runs on simulated time: its clock stands at the last recorded time.
     assert listener.final_now == log_times[-1]
 

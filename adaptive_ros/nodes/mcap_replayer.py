@@ -4,7 +4,9 @@ The CDR bytes of each message are published as they were recorded, in log-time
 order, at ``rate`` times the recorded speed (0: as fast as possible), from
 ``start_offset`` seconds into the recording, for the ``topics`` given (all if
 not set). With ``publish_clock`` it publishes /clock with each message's log
-time first, so that nodes on simulated time follow the log. It waits for
+time first, so that nodes on simulated time follow the log (and the last time
+once more at the end, which rclpy's best-effort time source may have dropped
+under a fast replay). It waits for
 ``wait_for_subscribers`` matched subscribers on every topic before the first
 message, waits until the last messages are acknowledged, and exits.
 """
@@ -145,6 +147,11 @@ class McapReplayer(Node):
         for pub in list(self.topic_publishers.values()) + [self.clock_pub]:
             if pub is not None:
                 pub.publisher.wait_for_all_acked(Duration(seconds=5))
+        if self.clock_pub is not None and self._last_clock is not None:
+            # once more, after the flood: rclpy's time source subscribes best effort with
+            # depth 1 and may have dropped the last tick; the same time is no jump
+            self.clock_pub.publish(ClockMsg(clock=to_stamp(self._last_clock)))
+            self.clock_pub.publisher.wait_for_all_acked(Duration(seconds=5))
         self.get_logger().info('playback finished')
         self._fh.close()
         self.done.set_result(0)
