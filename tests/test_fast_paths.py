@@ -28,7 +28,7 @@ def test_plant_on_floats_is_the_numpy_rk4_bit_for_bit(name, disturbed):
     rng = np.random.default_rng(1)
     kw = {'disturbance': InputDisturbance(0.3, 0.5, 2.0)} if disturbed else {}
     fast, plain = PLANTS[name](substeps=3, **kw), PLANTS[name](substeps=3, **kw)
-    plain._use_floats = False
+    plain.float_path = False
     assert fast.float_path and not plain.float_path
     for _ in range(500):
         u = rng.standard_normal(fast.input_size)
@@ -83,7 +83,7 @@ def test_whole_run_equals_the_plain_implementation(name):
     steps = int(round(exp.duration * 1e9 / exp.sample_period_ns))
     ours = run_closed_loop(*exp.build(), exp.sample_period_ns, steps)
     plant, reference, controller = exp.build()
-    plant._use_floats = False
+    plant.float_path = False
     plain = run_closed_loop(plant, reference, PaperController(controller), exp.sample_period_ns,
                             steps)
     for a, b in ((ours.u, plain.u), (ours.x, plain.x), (ours.adaptive, plain.adaptive)):

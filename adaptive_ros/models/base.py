@@ -83,7 +83,10 @@ class Plant:
                 raise ConfigurationError('plant.events.parameter', f'one of {sorted(self.params)}',
                                          ev.name)
         self.substeps = int(substeps)
-        self._use_floats = True           # False: always the NumPy path (reference, benchmark)
+        # Floats when the plant gives rhs and not its own f; set False for the NumPy path
+        # (the reference form, and the benchmark's baseline).
+        cls = type(self)
+        self.float_path = cls.rhs is not Plant.rhs and cls.f is Plant.f
         self.events = sorted(events, key=lambda e: e.t_ns)
         self.noise = noise if noise is not None and noise.active else None
         self.disturbance = disturbance if disturbance is not None and disturbance.active \
@@ -136,12 +139,6 @@ class Plant:
     def _disturbed_rhs(self, t, x, u):
         d = self.disturbance.value(t)
         return self.rhs(t, x, [v + d for v in u])
-
-    @property
-    def float_path(self) -> bool:
-        """True if :meth:`step` integrates on floats (the plant gives rhs, not its own f)."""
-        cls = type(self)
-        return self._use_floats and cls.rhs is not Plant.rhs and cls.f is Plant.f
 
     def step(self, u, dt_ns: int) -> None:
         """Hold u over [t, t + dt) and integrate; parameter events apply at sample times."""

@@ -126,7 +126,7 @@ def bench_offline(name, steps=2000, rounds=5):
             if label != 'ours':
                 controller = PaperController(controller)
             if label == 'baseline':
-                plant._use_floats = False
+                plant.float_path = False
             tr = run_closed_loop(plant, reference, controller, exp.sample_period_ns, steps)
             rates[label] = max(rates.get(label, 0.0), steps / tr.wall_time)
             efforts[label] = tr.u
