@@ -68,7 +68,8 @@ class AdaptiveControllerNode(Node):
         self.joints = tuple(st.joint_names)
         self.command_joints = tuple(st.command_joints)
         self.signals = tuple(st.reference_signals)
-        self.joint_index, self.signal_index = NameIndex(self.joints), NameIndex(self.signals)
+        self.joint_index = NameIndex(self.joints, 'joints')
+        self.signal_index = NameIndex(self.signals, 'signals')
 
         self.references: OrderedDict[int, np.ndarray] = OrderedDict()
         self.pending: OrderedDict[int, tuple] = OrderedDict()
@@ -124,10 +125,9 @@ class AdaptiveControllerNode(Node):
         t_ns = to_ns(msg.header.stamp)
         try:
             index = self.joint_index(msg.name)
-        except KeyError:
-            self._reject(f'joint_states without joints {self.joint_index.missing(msg.name)} '
-                         f'(has {list(msg.name)}): sample rejected, {self.stale_policy} effort',
-                         t_ns)
+        except KeyError as exc:
+            self._reject(f'joint_states without the joints read, {exc.args[0]}: sample '
+                         f'rejected, {self.stale_policy} effort', t_ns)
             return None
         try:
             position, velocity = msg.position, msg.velocity

@@ -20,6 +20,7 @@ from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from adaptive_ros.config import NODE_PARAMETERS, ConfigurationError, parameter_specs
+from adaptive_ros.loop import index_map
 
 #: Every topic of the loop: reliable, and deep enough that a slow subscriber (a recorder,
 #: a monitor) is not overrun by a publisher that keeps only unacknowledged samples.
@@ -122,27 +123,22 @@ def set_stamp(stamp: Time, t_ns: int) -> None:
 
 
 class NameIndex:
-    """Where the ``wanted`` names are in a message's ``name`` list, cached per distinct list.
-
-    Calling it returns their indices, or raises KeyError if one is missing.
+    """:func:`adaptive_ros.loop.index_map` of the ``wanted`` names in a message's ``name``
+    list, cached per distinct list; KeyError naming the missing ones.
     """
 
-    def __init__(self, wanted):
-        self.wanted = tuple(wanted)
+    def __init__(self, wanted, what: str):
+        self.wanted, self.what = tuple(wanted), what
         self._cache: dict[tuple, list] = {}
 
     def __call__(self, names) -> list:
         key = tuple(names)
         found = self._cache.get(key)
         if found is None:
-            where = {n: i for i, n in enumerate(key)}
-            found = [where[w] for w in self.wanted]
+            found = index_map(self.wanted, key, self.what).tolist()
             if len(self._cache) < 64:          # a few distinct layouts in practice
                 self._cache[key] = found
         return found
-
-    def missing(self, names) -> list:
-        return [w for w in self.wanted if w not in set(names)]
 
 
 def doubles(values: np.ndarray) -> array.array:

@@ -54,7 +54,7 @@ class PlantSimulator(Node):
         self.msg = JointState(name=list(names))
         self.clock_msg = ClockMsg()
         self.input_index = [names.index(j) for j in self.plant.input_joints]
-        self.input_names = NameIndex(self.plant.input_joints)
+        self.input_names = NameIndex(self.plant.input_joints, 'input joints')
         self.u = np.zeros(len(self.plant.input_joints))
         self.applied = np.zeros(len(names))
         self.k = 0
