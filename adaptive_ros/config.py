@@ -185,10 +185,14 @@ def validate_node(node: str, params: dict) -> dict:
         raise ConfigurationError(f'{node}.duration', 'a number >= 0', out['duration'])
     if out['mode'] not in MODES:
         raise ConfigurationError(f'{node}.mode', f'one of {list(MODES)}', out['mode'])
-    if not 0 <= out['thread_priority'] <= 99:
-        raise ConfigurationError(f'{node}.thread_priority', 'an integer 0-99',
-                                 out['thread_priority'])
+    check_thread_priority(f'{node}.thread_priority', out['thread_priority'])
     return out
+
+
+def check_thread_priority(name: str, value: int) -> None:
+    """SCHED_FIFO priorities are 1-99; 0 is normal scheduling."""
+    if not 0 <= value <= 99:
+        raise ConfigurationError(name, 'an integer 0-99', value)
 
 
 def _class_parameters(params: dict) -> dict:

@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import importlib
 import json
-import os
 import sys
 import time
 
@@ -31,7 +30,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from adaptive_ros import __version__
-from adaptive_ros.config import ConfigurationError, Spec
+from adaptive_ros.config import ConfigurationError, Spec, check_thread_priority
 from adaptive_ros.nodes.common import declare_spec, run
 from adaptive_ros.recording.mcap_io import CONFIG_METADATA, Ros2McapWriter, qos_yaml
 from adaptive_ros.recording.run_file import config_metadata
@@ -40,8 +39,7 @@ PARAMETERS = {
     'output': Spec('string', '', 'path of the MCAP file to write'),
     'topics': Spec('string_array', None, 'topics to record (all discovered if not set)'),
     'ready_topics': Spec('string_array', None, 'topics whose publishers must be matched before '
-                         'ready_file is written'),
-    'ready_file': Spec('string', '', 'written once every ready_topics subscription is matched'),
+                         'gate_topics are subscribed to'),
     'gate_topics': Spec('string_array', None, 'topics subscribed to only once ready: a publisher '
                         'that waits for its subscribers (the simulator) then starts only when '
                         'the recording is ready'),
@@ -70,8 +68,7 @@ class McapRecorder(Node):
         p = {name: declare_spec(self, name, spec) for name, spec in PARAMETERS.items()}
         if not p['output']:
             raise ConfigurationError('output', 'a file path', p['output'])
-        if not 0 <= p['thread_priority'] <= 99:
-            raise ConfigurationError('thread_priority', 'an integer 0-99', p['thread_priority'])
+        check_thread_priority('thread_priority', p['thread_priority'])
         if p['gate_delay'] < 0.0:
             raise ConfigurationError('gate_delay', 'a number >= 0', p['gate_delay'])
         if p['chunk_size'] <= 0 or p['flush_period'] <= 0.0:
@@ -79,7 +76,6 @@ class McapRecorder(Node):
                                      (p['chunk_size'], p['flush_period']))
         self.wanted = None if p['topics'] is None else {self.resolve_topic_name(t) for t in p['topics']}
         self.ready_topics = {self.resolve_topic_name(t) for t in (p['ready_topics'] or [])}
-        self.ready_file = p['ready_file']
         self.gate_topics = {self.resolve_topic_name(t) for t in (p['gate_topics'] or [])}
         self.gate_delay = p['gate_delay']
         self.thread_priority = p['thread_priority']
@@ -106,9 +102,6 @@ class McapRecorder(Node):
                 self.subscriptions_by_topic[t].get_publisher_count() > 0
                 for t in self.ready_topics):
             self.ready_at = time.monotonic()
-            if self.ready_file:
-                with open(self.ready_file, 'w', encoding='utf-8') as fh:
-                    fh.write('ready\n')
             if self.ready_topics:
                 self.get_logger().info('every ready topic matched')
 
@@ -163,8 +156,6 @@ class McapRecorder(Node):
     def destroy_node(self):
         self.writer.finish()
         print(f'recorded counts: {json.dumps(self.counts, sort_keys=True)}', flush=True)
-        if self.ready_file and os.path.exists(self.ready_file):
-            os.remove(self.ready_file)
         return super().destroy_node()
 
 
