@@ -9,6 +9,7 @@ advances its parameters to t_k+1), and the plant integrates with u_k held over
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 
@@ -116,22 +117,26 @@ def run_closed_loop(plant, reference, controller, dt_ns: int, steps: int) -> Tra
     # Identity maps are common (the structure reads the plant's joints in its order).
     j_sel = None if np.array_equal(j_idx, np.arange(nj)) else j_idx
     r_sel = None if np.array_equal(r_idx, np.arange(len(reference.signals))) else r_idx
+    u_sel = None if np.array_equal(u_to_plant, np.arange(law.m)) else u_to_plant
+    # The record's arrays as locals: the loop writes ten rows per sample.
+    true_pos, positions, velocities = rec.true_positions, rec.positions, rec.velocities
+    applied_effort, reference_rec, u_rec = rec.applied_effort, rec.reference, rec.u
+    x_rec, V_rec, adaptive, saturated = rec.x, rec.V_s, rec.adaptive, rec.saturated
+    step, measure, sample = controller.step, plant.measure, reference.sample
     start = time.perf_counter()
     for k in range(N):
-        t_ns = k * int(dt_ns)
-        t = t_ns * 1e-9
-        pos, vel = plant.measure()
-        rec.true_positions[k] = pos if plant.noise is None else plant.joints(plant.x)[0]
-        ref = reference.sample(t)
-        out = controller.step(t, pos if j_sel is None else pos[j_sel],
-                              vel if j_sel is None else vel[j_sel],
-                              ref if r_sel is None else ref[r_sel], dt)
-        rec.positions[k], rec.velocities[k], rec.applied_effort[k] = pos, vel, applied
-        rec.reference[k], rec.u[k], rec.x[k], rec.V_s[k] = ref, out.u, out.x, out.V_s
-        rec.adaptive[k] = out.params
-        rec.saturated[k] = out.saturated
+        t = k * int(dt_ns) * 1e-9
+        pos, vel = measure()
+        true_pos[k] = pos if plant.noise is None else plant.joints(plant.x)[0]
+        ref = sample(t)
+        out = step(t, pos if j_sel is None else pos[j_sel], vel if j_sel is None else vel[j_sel],
+                   ref if r_sel is None else ref[r_sel], dt)
+        positions[k], velocities[k], applied_effort[k] = pos, vel, applied
+        reference_rec[k], u_rec[k], x_rec[k], V_rec[k] = ref, out.u, out.x, out.V_s
+        adaptive[k] = out.params
+        saturated[k] = out.saturated
         if k < N - 1:
-            u_plant = out.u[u_to_plant]
+            u_plant = out.u if u_sel is None else out.u[u_sel]
             if not step_plant(plant, u_plant, dt_ns):
                 rec.truncate(k + 1)          # diverged: the record ends at the last good sample
                 rec.diverged_at_ns = (k + 1) * int(dt_ns)
@@ -147,4 +152,4 @@ def step_plant(plant, u, dt_ns: int) -> bool:
         plant.step(u, dt_ns)
     except (ValueError, OverflowError, FloatingPointError):
         return False
-    return bool(np.isfinite(plant.x).all())
+    return all(map(math.isfinite, plant.x.tolist()))   # a quarter of np.isfinite's cost

@@ -1,8 +1,10 @@
 """The hot paths against the plain forms they replace, so an optimisation cannot drift.
 
-- plants integrated on floats == the NumPy RK4 over f, bit for bit;
+- plants integrated on floats == the NumPy RK4 over f, bit for bit, and the generated
+  RK4 of any state size == the NumPy one;
 - the law's in-place advance == state + dt * derivatives(...) (the reference form of
   (6)-(9)) to rounding, for one input (the fused product) and for several;
+- the fused step (u, V_s, then the laws) == effort, advance and V_s in turn;
 - the closed-form e^{A t} of the reference model == scipy's expm;
 - whole offline runs == the same runs on the paper-direct controller and the NumPy plant.
 """
@@ -14,6 +16,7 @@ from scipy.linalg import expm
 from adaptive_ros.config import load_experiment
 from adaptive_ros.core import AdaptiveLaw
 from adaptive_ros.core.adaptive_law import Robustness
+from adaptive_ros.core.integrate import rk4_zoh, rk4_zoh_floats
 from adaptive_ros.loop import run_closed_loop
 from adaptive_ros.models import InputDisturbance
 from adaptive_ros.models.plants import PLANTS
@@ -35,6 +38,23 @@ def test_plant_on_floats_is_the_numpy_rk4_bit_for_bit(name, disturbed):
         fast.step(u, 1_000_000)
         plain.step(u, 1_000_000)
         assert np.array_equal(fast.x, plain.x)
+
+
+@pytest.mark.parametrize('n', [1, 3, 6])
+def test_generated_rk4_is_the_numpy_rk4_bit_for_bit(n):
+    rng = np.random.default_rng(n)
+    A, b = rng.standard_normal((n, n)), rng.standard_normal(n)
+
+    def rhs(t, x, u):            # a nonlinear, time-varying field, on any sequence
+        return [float(np.tanh(A[i].dot(np.asarray(x)))) + b[i] * u[0] * np.cos(t)
+                for i in range(n)]
+
+    x = rng.standard_normal(n)
+    for k in range(20):
+        u = rng.standard_normal(1)
+        fast = rk4_zoh_floats(rhs, 0.1 * k, x.tolist(), u.tolist(), 0.05, 3)
+        x = rk4_zoh(lambda t, x, u: np.array(rhs(t, x, u)), 0.1 * k, x, u, 0.05, 3)
+        assert fast == x.tolist()
 
 
 def _law(m, use_theta2=True, **robust):
@@ -59,6 +79,27 @@ def test_advance_is_forward_euler_on_the_derivatives(m, use_theta2):
         law.advance(x, F, w_bar, 1e-3)
         assert np.allclose(law.state.as_vector(), expected, rtol=1e-13, atol=1e-15)
     assert use_theta2 or not law.state.theta2_hat.any()
+
+
+@pytest.mark.parametrize('m', [1, 2])
+@pytest.mark.parametrize('use_theta2', [True, False])
+@pytest.mark.parametrize('robust', [{}, {'sigma': 0.5}])
+def test_fused_step_is_effort_advance_and_V_s_in_turn(m, use_theta2, robust):
+    fused, plain = _law(m, use_theta2, **robust), _law(m, use_theta2, **robust)
+    rng = np.random.default_rng(3)
+    for k in range(60):
+        x, F, w_bar = rng.standard_normal(4), rng.standard_normal(6), rng.standard_normal((3, 2))
+        dt = 1e-3 * (1 + k % 3)          # dt changes, as in real time
+        adapt = k % 7 != 0
+        u, V_s = fused.step_with_lyapunov(x, F, w_bar, dt, adapt)
+        u_plain = plain.effort(F, w_bar)
+        if adapt:
+            plain.advance(x, F, w_bar, dt)
+        assert np.allclose(u, u_plain, rtol=1e-13, atol=1e-15)
+        assert V_s == pytest.approx(plain.V_s(x), rel=1e-14)
+        assert np.allclose(fused.state.as_vector(), plain.state.as_vector(),
+                           rtol=1e-12, atol=1e-14)
+    assert use_theta2 or not fused.state.theta2_hat.any()
 
 
 def test_sigma_leakage_scales_every_parameter_then_adds_the_laws():

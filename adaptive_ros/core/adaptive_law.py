@@ -57,12 +57,16 @@ class Robustness:
     e_modification: float = 0.0
     projection_bound: float = 0.0
     dead_zone: float = 0.0
+    #: any of the four switched on (derived)
+    active: bool = field(init=False, default=False)
 
     def __post_init__(self):
         for name in ('sigma', 'e_modification', 'projection_bound', 'dead_zone'):
             value = getattr(self, name)
             if not (np.isfinite(value) and value >= 0.0):
                 raise ConfigurationError(name, 'a number >= 0 (0 switches it off)', value)
+        object.__setattr__(self, 'active', bool(self.sigma or self.e_modification
+                                                or self.projection_bound or self.dead_zone))
 
 
 @dataclass
@@ -176,7 +180,17 @@ class AdaptiveLaw:
         # z = [-dt b F; -dt b w_hat; w_bar^T dt g; dt g], b = B0^T P x, g = D0^T P x.
         self._G = block_diag(self.Y, self.Z, self.P1_inv,
                              self.P2_inv if self.use_theta2 else np.zeros((d, d)))
-        self._z = np.zeros(s + d + p + d)
+        # The scratch of the one-input paths: z = [F, w_hat, w_bar^T g, g], what G
+        # multiplies, followed by P x and b, so that step_with_lyapunov's one product
+        # [D0^T P; P; B0^T P] x lands g, P x and b in place.
+        buf = np.zeros(s + d + p + d + n + 1)
+        sd, sdp = s + d, s + d + p
+        self._z = buf[:sdp + d]
+        self._z_top, self._z_F, self._z_w = buf[:sd], buf[:s], buf[s:sd]
+        self._z_t1, self._z_g = buf[sd:sdp], buf[sdp:sdp + d]
+        self._gPb, self._Px = buf[sdp:], buf[sdp + d:-1]
+        self._DPB = np.vstack([self._D0tP, self.P, self._B0tP])      # (d + n + 1, n)
+        self._G_dt, self._dt = self._G, None                         # dt G, for the last dt
 
         init = AdaptiveState.packed(m, s, d, p)
         for name, value, shape in (('K', K0, (m, s)), ('Phi', Phi0, (m, d)),
@@ -186,6 +200,7 @@ class AdaptiveLaw:
                 getattr(init, name)[...] = np.asarray(value, dtype=float).reshape(shape)
         self.initial_state = init.copy()
         self.state = init
+        self._K_Phi = init.vector[:m * (s + d)]     # [K, Phi] row-major: for m = 1, [K0, Phi0]
         self.robustness = robustness or Robustness()
 
     # ------------------------------------------------------------------ state
@@ -288,8 +303,35 @@ class AdaptiveLaw:
 
         The effort uses the parameters held at t_k. ``adapt=False`` holds them.
         """
-        w_hat = self.w_hat(w_bar)
-        u = self.effort(F, w_bar, w_hat=w_hat)
-        if adapt:
-            self.advance(x, F, w_bar, dt, w_hat)
-        return u
+        return self.step_with_lyapunov(x, F, w_bar, dt, adapt)[0]
+
+    def step_with_lyapunov(self, x, F, w_bar, dt: float,
+                           adapt: bool = True) -> tuple[np.ndarray, float]:
+        """:meth:`step`, also returning V_s(x): ``(u (m,), V_s)``.
+
+        The same numbers as :meth:`effort`, :meth:`advance` and :meth:`V_s` in turn,
+        to rounding. For one input and no drift protection (every example), one
+        product [D0^T P; P; B0^T P] x serves (6)-(9) and V_s, and u = G_hat [K, Phi]
+        [F; w_hat] is read off the z that (6)-(9) use.
+        """
+        if self.m != 1 or self.robustness.active:
+            w_hat = self.w_hat(w_bar)
+            u = self.effort(F, w_bar, w_hat=w_hat)
+            if adapt:
+                self.advance(x, F, w_bar, dt, w_hat)
+            return u, self.V_s(x)
+        st = self.state
+        np.dot(self._DPB, x, out=self._gPb)                     # g, P x, b
+        V_s = float(x.dot(self._Px))
+        self._z_F[:] = F
+        w_hat = np.dot(w_bar, st.theta1_hat, out=self._z_w)
+        if self.use_theta2:
+            w_hat += st.theta2_hat
+        u = np.array([self._g_hat * float(self._K_Phi.dot(self._z_top))])   # (5)
+        if adapt:                                               # advance(), m = 1
+            if dt != self._dt:                                  # dt changes only in real time
+                self._G_dt, self._dt = dt * self._G, dt
+            self._z_top *= -float(self._gPb[-1])                # -b [F; w_hat]
+            np.dot(self._z_g, w_bar, out=self._z_t1)            # w_bar^T g
+            st.vector += self._G_dt.dot(self._z)                # (6)-(9)
+        return u, V_s

@@ -64,22 +64,28 @@ class AdaptiveController:
         x, F, w_bar = self.structure.evaluate(t, positions, velocities, reference)
         law = self.law
         used = law.state.as_vector()
+        if not self.anti_windup:         # whether to adapt is known before u: one fused step
+            u, V_s = law.step_with_lyapunov(x, F, w_bar, dt, self.adapting)
+            return ControlSample(u, x, V_s, used, self._clip(u), self.adapting)
         w_hat = law.w_hat(w_bar)
         u = law.effort(F, w_bar, w_hat=w_hat)
-        saturated = False
-        if self.effort_limit is not None:
-            if law.m == 1:       # one input: a float comparison, not np.clip
-                lim, u0 = self._limit0, float(u[0])
-                if u0 > lim or u0 < -lim:
-                    u[0] = lim if u0 > lim else -lim
-                    saturated = True
-                elif u0 != u0:                    # NaN passes, flagged, as with np.clip
-                    saturated = True
-            else:
-                clipped = np.clip(u, -self.effort_limit, self.effort_limit)
-                saturated = bool(np.any(clipped != u))
-                u = clipped
-        adapt = self.adapting and not (self.anti_windup and saturated)
+        saturated = self._clip(u)
+        adapt = self.adapting and not saturated
         if adapt:
             law.advance(x, F, w_bar, dt, w_hat)
         return ControlSample(u, x, law.V_s(x), used, saturated, adapt)
+
+    def _clip(self, u: np.ndarray) -> bool:
+        """Clip u (m,) in place to the effort limit; True if it was clipped (or is NaN)."""
+        if self.effort_limit is None:
+            return False
+        if self.law.m == 1:              # one input: a float comparison, not np.clip
+            lim, u0 = self._limit0, float(u[0])
+            if u0 > lim or u0 < -lim:
+                u[0] = lim if u0 > lim else -lim
+                return True
+            return u0 != u0                          # NaN passes, flagged, as with np.clip
+        clipped = np.clip(u, -self.effort_limit, self.effort_limit)
+        saturated = bool(np.any(clipped != u))
+        u[...] = clipped
+        return saturated

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from typing import Callable, Sequence
 
 import numpy as np
@@ -24,21 +25,48 @@ def rk4_zoh(f: Callable[[float, np.ndarray, np.ndarray], np.ndarray],
     return x
 
 
-def rk4_zoh_floats(rhs: Callable[[float, list, list], Sequence[float]],
-                   t: float, x: list, u: list, dt: float, substeps: int) -> list:
-    """:func:`rk4_zoh` on lists of floats, for small n where NumPy's per-call cost dominates.
+def rk4_zoh_floats(rhs: Callable[[float, Sequence[float], Sequence[float]], Sequence[float]],
+                   t: float, x: Sequence[float], u: Sequence[float], dt: float,
+                   substeps: int) -> list:
+    """:func:`rk4_zoh` on floats, for small n where NumPy's per-call cost dominates.
 
-    The same operations in the same order as :func:`rk4_zoh`, element by element, so
-    the result is bit-for-bit the same for the same right-hand side.
+    ``rhs(t, x, u)`` takes x as a tuple of n floats and returns n floats. The same
+    operations in the same order as :func:`rk4_zoh`, element by element, so the
+    result is bit-for-bit the same for the same right-hand side.
     """
-    h = dt / substeps
-    hh, h6 = 0.5 * h, h / 6.0
-    for i in range(substeps):
-        ti = t + i * h
-        k1 = rhs(ti, x, u)
-        k2 = rhs(ti + hh, [a + hh * k for a, k in zip(x, k1)], u)
-        k3 = rhs(ti + hh, [a + hh * k for a, k in zip(x, k2)], u)
-        k4 = rhs(ti + h, [a + h * k for a, k in zip(x, k3)], u)
-        x = [a + h6 * (b1 + 2.0 * b2 + 2.0 * b3 + b4)
-             for a, b1, b2, b3, b4 in zip(x, k1, k2, k3, k4)]
-    return x
+    return _unrolled_rk4(len(x))(rhs, t, x, u, dt, substeps)
+
+
+@functools.lru_cache(maxsize=None)
+def _unrolled_rk4(n: int) -> Callable:
+    """:func:`rk4_zoh_floats` for n states, its element loops written out.
+
+    Generated once per n because on Python 3.11 a comprehension is a function call:
+    the four stages' loops over n elements cost three times the arithmetic. The
+    source is built from ``n`` alone.
+    """
+    def vec(term: Callable[[int], str]) -> str:
+        return ''.join(term(i) + ', ' for i in range(n))
+
+    def stage(h: str, k: str) -> str:             # x + h k, as rk4_zoh forms it
+        return vec(lambda i: f'x{i} + {h} * {k}{i}')
+
+    x, a, b, c, d = (vec(lambda i, v=v: f'{v}{i}') for v in 'xabcd')
+    src = '\n'.join([
+        'def rk4(rhs, t, x, u, dt, substeps):',
+        '    h = dt / substeps',
+        '    hh, h6 = 0.5 * h, h / 6.0',
+        f'    {x} = x',
+        '    for i in range(substeps):',
+        '        ti = t + i * h',
+        f'        {a} = rhs(ti, ({x}), u)',
+        f'        {b} = rhs(ti + hh, ({stage("hh", "a")}), u)',
+        f'        {c} = rhs(ti + hh, ({stage("hh", "b")}), u)',
+        f'        {d} = rhs(ti + h, ({stage("h", "c")}), u)',
+        *(f'        x{i} = x{i} + h6 * (a{i} + 2.0 * b{i} + 2.0 * c{i} + d{i})'
+          for i in range(n)),
+        f'    return [{x}]',
+    ])
+    namespace: dict = {}
+    exec(compile(src, f'<rk4_zoh_floats, n={n}>', 'exec'), namespace)   # noqa: S102
+    return namespace['rk4']

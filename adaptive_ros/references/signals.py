@@ -105,12 +105,14 @@ class ReferenceModel(Reference):
                                      (p['a0'], p['a1']))
         w = p['r_omega']
         self._H = p['r_amplitude'] / complex(p['a0'] - w * w, p['a1'] * w)
-        self._x0 = np.array([p['q_r0'], p['q_r_dot0']]) - self._particular(0.0)
+        xp0, xp1 = self._particular(0.0)
+        self._x0 = (p['q_r0'] - xp0, p['q_r_dot0'] - xp1)
 
-    def _particular(self, t):
+    def _particular(self, t) -> tuple:
+        """The sinusoidal steady state (q_r, q_r'), floats (NumPy scalars cost here)."""
         w = self.params['r_omega']
         z = self._H * complex(math.cos(w * t), math.sin(w * t))
-        return np.array([z.imag, (1j * w * z).imag])
+        return z.imag, (1j * w * z).imag
 
     def sample(self, t):
         p = self.params
