@@ -48,7 +48,8 @@ _COMMON = {
     'duration': Spec('double', 10.0, 'experiment length, s (0: run until stopped)'),
     'mode': Spec('string', 'lock_step', "'lock_step' (the simulator owns time) or 'real_time' "
                  '(wall-clock sampling, for a robot)'),
-    'use_sim_time': Spec('bool', False, 'follow /clock (set by the experiment runner)'),
+    'use_sim_time': Spec('bool', False, "follow /clock through rclpy's time source (the "
+                         'lock-step controller and reference follow simulated time without it)'),
     'thread_priority': Spec('integer', 0, 'SCHED_FIFO priority 1-99 of every thread of the '
                             'process, for real time (needs the right to: root, or rtprio in '
                             'limits.conf; 0: normal scheduling)'),
@@ -87,6 +88,9 @@ NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
         **_COMMON,
         'reference': Spec('string', 'none', f'reference: one of {sorted(REFERENCES)} or '
                           "'module:Class'"),
+        'preview': Spec('bool', True, "lock-step: on each /clock tick publish the next tick's "
+                        'sample too, so the controller holds it before the state comes (off: '
+                        "a real-time controller's latest reference is the tick's own)"),
     },
     'adaptive_controller': {
         **_COMMON,

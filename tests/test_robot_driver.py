@@ -114,7 +114,10 @@ def test_controller_drives_a_stand_in_robot_in_real_time_mode():
         '-r', 'joint_states:=/robot/joint_states',
         '-r', 'effort_controller/commands:=/robot/effort_controller/commands',
         domain_id=domain)
-    reference = node_process('reference_generator', *params, domain_id=domain)
+    # preview off: the controller answers with its latest reference, which is then the
+    # tick's own (with the preview it would be the next tick's)
+    reference = node_process('reference_generator', *params, '-p', 'preview:=false',
+                             domain_id=domain)
     ros = InProcess(domain)
     robot = ros.add(OneLinkRobot(ros.context))
     ros.start()

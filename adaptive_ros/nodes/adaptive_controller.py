@@ -11,7 +11,8 @@ initial values) and ``~/freeze`` (std_srvs/SetBool: hold them while true).
 
 lock_step: a state stamped t_k is answered once the reference of stamp t_k is
 held; the same stamp seen again is answered with the same command (the law
-steps once per sample). real_time: each state is answered with the latest
+steps once per sample). The node's clock follows the states' stamps (simulated
+time, without use_sim_time's /clock subscription). real_time: each state is answered with the latest
 reference; an input older than ``max_input_age`` gives ``stale_policy``; the
 last stamp seen again (a driver's retry) gets the same command.
 
@@ -29,6 +30,7 @@ from __future__ import annotations
 import sys
 import time
 from collections import OrderedDict
+from math import isfinite
 
 import numpy as np
 from rclpy.clock import Clock, ClockType
@@ -40,7 +42,7 @@ from std_srvs.srv import SetBool, Trigger
 from adaptive_ros.config import build_controller
 from adaptive_ros.core.controller import sample_period
 from adaptive_ros.loop import adaptive_state_names
-from adaptive_ros.nodes.common import (QOS, CountingPublisher, NameIndex, doubles,
+from adaptive_ros.nodes.common import (QOS, CountingPublisher, NameIndex, StampClock, doubles,
                                        ros_parameters, run, set_stamp, to_ns)
 from adaptive_ros.recording.run_file import state_labels, state_vector
 
@@ -56,6 +58,9 @@ class AdaptiveControllerNode(Node):
         self.controller = build_controller(p)
         st, law = self.controller.structure, self.controller.law
         self.lock_step = p['mode'] == 'lock_step'
+        # lock_step: the node's clock is the simulator's, from the stamps of its states
+        # (published right after /clock), not from a /clock subscription of its own
+        self.sim_clock = StampClock(self) if self.lock_step else None
         self.thread_priority = p['thread_priority']
         self.dt_ns = p['sample_period_ns']
         self.stale_policy = p['stale_policy']
@@ -131,31 +136,31 @@ class AdaptiveControllerNode(Node):
             return None
         try:
             position, velocity = msg.position, msg.velocity
-            pos = np.array([position[i] for i in index], dtype=float)
-            vel = np.array([velocity[i] for i in index], dtype=float)
+            pos = [position[i] for i in index]
+            vel = [velocity[i] for i in index]
         except IndexError:
             self._reject(f'joint_states arrays shorter than its names ({len(msg.name)} names, '
                          f'{len(msg.position)} positions, {len(msg.velocity)} velocities): '
                          f'sample rejected, {self.stale_policy} effort', t_ns)
             return None
-        if not (np.isfinite(pos).all() and np.isfinite(vel).all()):
+        if not (all(map(isfinite, pos)) and all(map(isfinite, vel))):
             self._reject(f'joint_states with a non-finite value: sample rejected, '
                          f'{self.stale_policy} effort', t_ns)
             return None
-        return pos, vel
+        return np.array(pos), np.array(vel)
 
     def parse_reference(self, msg: JointState):
         try:
             position = msg.position
-            values = np.array([position[i] for i in self.signal_index(msg.name)], dtype=float)
+            values = [position[i] for i in self.signal_index(msg.name)]
         except (KeyError, IndexError):
             self._reject(f'reference without signals {list(self.signals)} '
                          f'(has {list(msg.name)}): ignored')
             return None
-        if not np.isfinite(values).all():
+        if not all(map(isfinite, values)):
             self._reject('reference with a non-finite value: ignored')
             return None
-        return values
+        return np.array(values)
 
     def on_reference(self, msg: JointState) -> None:
         values = self.parse_reference(msg)
@@ -172,6 +177,8 @@ class AdaptiveControllerNode(Node):
 
     def on_state(self, msg: JointState) -> None:
         t_ns = to_ns(msg.header.stamp)
+        if self.sim_clock is not None:
+            self.sim_clock.set(t_ns)
         self.last_state_wall = time.monotonic()
         self.watchdog_tripped = False
         if self.fault is not None:
@@ -222,7 +229,8 @@ class AdaptiveControllerNode(Node):
     def answer(self, t_ns: int, pos, vel, ref) -> None:
         out = self.controller.step(t_ns * 1e-9, pos, vel, ref, self.sample_dt(t_ns))
         u = out.u
-        if not (np.isfinite(u).all() and np.isfinite(self.controller.law.state.vector).all()):
+        if not (all(map(isfinite, u.tolist()))
+                and all(map(isfinite, self.controller.law.state.vector.tolist()))):
             self.latch_fault(f'non-finite effort or adaptive parameters at t = {t_ns * 1e-9} s')
         elif self.fault_error_bound > 0.0 and np.linalg.norm(out.x) > self.fault_error_bound:
             self.latch_fault(f'|x| = {np.linalg.norm(out.x):.4g} above fault_error_bound '
@@ -230,14 +238,16 @@ class AdaptiveControllerNode(Node):
         if self.fault is not None:
             self.publish(t_ns, np.zeros_like(self.last_u), self.state_now(), remember=False)
             return
+        effort = self.publish_command(t_ns, u)        # first: the simulator waits for it
+        state = state_vector(out.params, out.V_s, out.x, out.saturated, False)
+        self._remember(self.answers, t_ns, (u, state))
+        self.publish_state(t_ns, effort, state)
+        self.last_u = u
+        self.counts['answered'] += 1
         if out.saturated:
             self.counts['saturated'] += 1
             self.get_logger().warning(f'effort {u.tolist()} clipped to effort_limit',
                                       throttle_duration_sec=1.0)
-        self.last_u = u
-        self.counts['answered'] += 1
-        self.publish(t_ns, u, state_vector(out.params, out.V_s, out.x,
-                                           out.saturated, False))
 
     def latch_fault(self, reason: str) -> None:
         if self.fault is None:
@@ -245,14 +255,23 @@ class AdaptiveControllerNode(Node):
             self.get_logger().error(f'FAULT latched: {reason}; zero effort until ~/reset')
 
     def publish(self, t_ns: int, u, state, remember: bool = True) -> None:
+        """Command u for stamp t_ns, then the forward command and ~/state."""
         if remember:
             self._remember(self.answers, t_ns, (u, state))
+        self.publish_state(t_ns, self.publish_command(t_ns, u), state)
+
+    def publish_command(self, t_ns: int, u):
+        """effort_command for stamp t_ns; returns the efforts as message doubles."""
         # one message of each kind, refilled: publishing copies it out
         effort = doubles(u)
         msg = self.msg_command
         set_stamp(msg.header.stamp, t_ns)
         msg.effort = effort
         self.pub_command.publish(msg)
+        return effort
+
+    def publish_state(self, t_ns: int, effort, state) -> None:
+        """effort_controller/commands and ~/state for stamp t_ns."""
         self.msg_forward.data = effort
         self.pub_forward.publish(self.msg_forward)
         msg = self.msg_state

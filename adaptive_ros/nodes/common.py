@@ -18,6 +18,8 @@ from rclpy.signals import SignalHandlerOptions
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.time import Time as RclTime
+from rclpy.time_source import TimeSource
 
 from adaptive_ros.config import NODE_PARAMETERS, ConfigurationError, parameter_specs
 from adaptive_ros.loop import index_map
@@ -120,6 +122,26 @@ def to_stamp(t_ns: int) -> Time:
 def set_stamp(stamp: Time, t_ns: int) -> None:
     """Write ``t_ns`` into an existing Time (cheaper than building one per message)."""
     stamp.sec, stamp.nanosec = divmod(int(t_ns), 1_000_000_000)
+
+
+class StampClock:
+    """A node's clock on simulated time, set from stamps the node receives anyway.
+
+    What use_sim_time gives, without rclpy's own best-effort /clock subscription: in
+    lock-step that is a second delivery of every tick to the process, ahead of the
+    message the loop waits for (10-18 % of the loop rate here). rclpy's public
+    TimeSource, attached to the clock and to no node, so it subscribes to nothing.
+    """
+
+    def __init__(self, node: Node):
+        self.clock = node.get_clock()
+        self._source = TimeSource()
+        self._source.attach_clock(self.clock)
+        self._source.ros_time_is_active = True
+
+    def set(self, t_ns: int) -> None:
+        self.clock.set_ros_time_override(RclTime(nanoseconds=t_ns,
+                                                 clock_type=self.clock.clock_type))
 
 
 class NameIndex:

@@ -19,6 +19,7 @@ from __future__ import annotations
 import json
 import sys
 import time
+from math import isfinite
 
 import numpy as np
 from rclpy.clock import Clock, ClockType
@@ -140,18 +141,18 @@ class PlantSimulator(Node):
         """The effort for the plant inputs from ``msg``, by joint name; None if unusable."""
         try:
             effort = msg.effort
-            u = np.array([effort[i] for i in self.input_names(msg.name)], dtype=float)
+            u = [effort[i] for i in self.input_names(msg.name)]
         except (KeyError, IndexError):
             self.get_logger().error(f'effort_command without effort for {self.plant.input_joints}'
                                     f': names {list(msg.name)}, {len(msg.effort)} efforts; '
                                     'holding the last effort',
                                     throttle_duration_sec=1.0)
             return None
-        if not np.isfinite(u).all():
-            self.get_logger().error(f'non-finite effort {u.tolist()}; holding the last effort',
+        if not all(map(isfinite, u)):
+            self.get_logger().error(f'non-finite effort {u}; holding the last effort',
                                     throttle_duration_sec=1.0)
             return None
-        return u
+        return np.array(u)
 
     def on_command(self, msg: JointState) -> None:
         if self.first_command_wall is None:

@@ -4,8 +4,15 @@ Publishes ``reference``: sensor_msgs/JointState whose ``name`` lists the
 signals (``q_r, q_r_dot, r`` for the reference model (27); ``r_d, r_d_1 ..
 r_d_4`` for r_d and its derivatives) and whose ``position`` holds their values.
 
-lock_step: one message per ``/clock`` tick, stamped with that tick (its own
-reliable /clock subscription, so no tick is lost to rclpy's best-effort one).
+lock_step: driven by ``/clock`` on a reliable subscription of its own (no tick
+lost to rclpy's best-effort one); the node's clock follows the ticks (simulated
+time without use_sim_time). With ``preview`` (default) the tick t_k brings the
+sample of t_k+1, stamped t_k + sample_period_ns: the reference is a known
+function of time, so the controller holds it before the state of t_k+1 reaches
+it and the loop waits on one chain of messages per step (the simulator's), not
+two. A tick the previous one did not announce (the first, one after a lost tick,
+a retry, a clock that jumped) brings its own sample first. Without the preview,
+each tick brings its own sample only.
 real_time: one message per sample period on a wall-clock timer, stamped now.
 """
 
@@ -19,8 +26,8 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 
 from adaptive_ros.config import build_reference
-from adaptive_ros.nodes.common import (QOS, CountingPublisher, doubles, ros_parameters, run,
-                                       set_stamp, to_ns)
+from adaptive_ros.nodes.common import (QOS, CountingPublisher, StampClock, doubles,
+                                       ros_parameters, run, set_stamp, to_ns)
 
 
 class ReferenceGenerator(Node):
@@ -31,9 +38,12 @@ class ReferenceGenerator(Node):
         p = ros_parameters(self, self.NODE_NAME)
         self.reference = build_reference(p)
         self.thread_priority = p['thread_priority']
+        self.preview_ns = p['sample_period_ns'] if p['preview'] else 0
+        self.ahead_ns = None              # the stamp sent one tick ahead, last tick
         self.msg = JointState(name=list(self.reference.signals))
         self.pub = CountingPublisher(self, JointState, 'reference')
         if p['mode'] == 'lock_step':
+            self.sim_clock = StampClock(self)
             self.sub_clock = self.create_subscription(ClockMsg, '/clock', self.on_clock, QOS)
         else:
             self.t0_ns = self.get_clock().now().nanoseconds
@@ -49,7 +59,12 @@ class ReferenceGenerator(Node):
 
     def on_clock(self, msg: ClockMsg) -> None:
         t_ns = to_ns(msg.clock)
-        self.publish(t_ns, t_ns * 1e-9)
+        self.sim_clock.set(t_ns)
+        if t_ns != self.ahead_ns:
+            self.publish(t_ns, t_ns * 1e-9)
+        if self.preview_ns:
+            self.ahead_ns = t_ns + self.preview_ns
+            self.publish(self.ahead_ns, self.ahead_ns * 1e-9)
 
     def on_timer(self) -> None:
         now = self.get_clock().now().nanoseconds

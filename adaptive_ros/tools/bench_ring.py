@@ -65,14 +65,24 @@ class Sim(Node):
 
 
 class Ref(Node):
+    """As reference_generator: the next tick's sample on each tick (its own if unannounced)."""
+
     def __init__(self):
         super().__init__('ring_ref')
         self.pub = self.create_publisher(JointState, 'reference', QOS)
         self.create_subscription(Clock, '/clock', self.on_clock, QOS)
         self.msg = JointState(name=['r_d', 'r_d_1', 'r_d_2', 'r_d_3', 'r_d_4'])
+        self.ahead = None
 
     def on_clock(self, msg):
-        self.msg.header.stamp = msg.clock
+        t = to_ns(msg.clock)
+        if t != self.ahead:
+            self.publish(t)
+        self.ahead = t + DT_NS
+        self.publish(self.ahead)
+
+    def publish(self, t_ns):
+        self.msg.header.stamp = to_stamp(t_ns)
         self.msg.position = [0.0] * 5
         self.pub.publish(self.msg)
 

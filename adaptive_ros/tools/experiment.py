@@ -128,14 +128,15 @@ def run_experiment(config: str, output: str, duration: float | None = None,
                 '-p', f'ready_topics:={list(READY)}', '-p', f'gate_topics:={[T.JOINT_STATES]}',
                 '-p', f'config_file:={os.path.abspath(config)}',
                 '-p', 'use_sim_time:=true', *params('mcap_recorder')))
+        # In lock-step these two keep their clocks on simulated time by themselves, from
+        # /clock ticks and state stamps they receive anyway (nodes.common.StampClock).
         for node in ('adaptive_controller', 'reference_generator'):
-            group.start(node, node_command(node, *common, '-p', 'use_sim_time:=true',
-                                           *params(node)))
-        # joint_states: controller (+ recorder); /clock: reference generator and the
-        # time sources of the controller (and the recorder).
+            group.start(node, node_command(node, *common, *params(node)))
+        # joint_states: controller (+ recorder); /clock: reference generator (+ the
+        # recorder's time source).
         group.start('plant_simulator', node_command(
             'plant_simulator', *common, '-p', f'min_subscribers:={2 if record else 1}',
-            '-p', f'min_clock_subscribers:={3 if record else 2}', *params('plant_simulator')))
+            '-p', f'min_clock_subscribers:={2 if record else 1}', *params('plant_simulator')))
         limit = timeout if timeout is not None else 60.0 + steps / 100.0
         _wait(lambda: group.procs['plant_simulator'].poll() is not None, group, limit,
               'the simulator to finish')

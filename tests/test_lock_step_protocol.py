@@ -1,0 +1,97 @@
+"""The lock-step hand-shake in one process: the reference sent one tick ahead, and the
+controller's and reference generator's clocks on simulated time without use_sim_time."""
+
+import pytest
+import rclpy
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+
+from adaptive_ros.config import load_experiment
+from adaptive_ros.nodes.adaptive_controller import AdaptiveControllerNode
+from adaptive_ros.nodes.common import to_ns, to_stamp
+from adaptive_ros.nodes.reference_generator import ReferenceGenerator
+from conftest import CONFIG
+from ros_helpers import new_domain_id
+
+CFG = f'{CONFIG}/flexible_joint.yaml'
+DT = load_experiment(CFG).sample_period_ns
+
+
+@pytest.fixture
+def context():
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, domain_id=new_domain_id(), args=['--ros-args', '--params-file', CFG])
+    yield ctx
+    rclpy.try_shutdown(context=ctx)
+
+
+@pytest.fixture
+def generator(context):
+    node = ReferenceGenerator(context=context)
+    node.sent = []
+    node.pub.publish = lambda msg: node.sent.append((to_ns(msg.header.stamp),
+                                                     list(msg.position)))
+    yield node
+    node.destroy_node()
+
+
+def tick(node, t_ns):
+    node.sent.clear()
+    node.on_clock(Clock(clock=to_stamp(t_ns)))
+    return [t for t, _ in node.sent]
+
+
+def test_each_tick_sends_the_next_sample(generator):
+    assert tick(generator, 0) == [0, DT]                  # the first tick: its own and the next
+    for k in range(1, 50):
+        assert tick(generator, k * DT) == [(k + 1) * DT]
+        t, values = generator.sent[0]
+        assert values == generator.reference.sample(t * 1e-9).tolist()
+
+
+@pytest.mark.parametrize('case, ticks, expected', [
+    ('a lost tick', [0, DT, 3 * DT], [3 * DT, 4 * DT]),
+    ('a retried tick', [0, DT, DT], [DT, 2 * DT]),
+    ('a clock that jumped back', [0, DT, 2 * DT, 0], [0, DT]),
+])
+def test_an_unannounced_tick_gets_its_own_sample_first(generator, case, ticks, expected):
+    for t in ticks:
+        sent = tick(generator, t)
+    assert sent == expected, case
+
+
+def test_generator_clock_follows_the_ticks(generator):
+    for t in (0, 7 * DT, 3 * DT):
+        tick(generator, t)
+        assert generator.get_clock().now().nanoseconds == t
+    assert generator.get_clock().ros_time_is_active
+    assert not generator.get_parameter('use_sim_time').value
+
+
+def test_controller_clock_follows_the_state_stamps(context):
+    node = AdaptiveControllerNode(context=context)
+    try:
+        node.pub_command.publish = node.pub_forward.publish = node.pub_state.publish = \
+            lambda msg: None
+        for k in (0, 5, 2):
+            msg = JointState(name=['link', 'motor'], position=[0.0, 0.0], velocity=[0.0, 0.0])
+            msg.header.stamp = to_stamp(k * DT)
+            node.on_state(msg)
+            assert node.get_clock().now().nanoseconds == k * DT
+    finally:
+        node.destroy_node()
+
+
+def test_without_preview_each_tick_sends_its_own_sample():
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, domain_id=new_domain_id(),
+               args=['--ros-args', '--params-file', CFG, '-p', 'preview:=false'])
+    node = ReferenceGenerator(context=ctx)
+    try:
+        node.sent = []
+        node.pub.publish = lambda msg: node.sent.append((to_ns(msg.header.stamp), None))
+        for k in (0, 1, 2, 2, 5):
+            assert tick(node, k * DT) == [k * DT]
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=ctx)
