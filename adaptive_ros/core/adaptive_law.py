@@ -175,21 +175,20 @@ class AdaptiveLaw:
         self._D0tP = self.D0.T @ self.P                      # (d, n)
         self._P2inv_D0tP = self.P2_inv @ self._D0tP          # (d, n)
         self._BD0tP = np.vstack([self._B0tP, self._D0tP])    # (m + d, n)
-        # One-input hot path, all of (6)-(9) as one product theta += G z with
-        # G = blockdiag(Y, Z, P1^-1, P2^-1) (the P2^-1 block zero if theta2 is off) and
-        # z = [-dt b F; -dt b w_hat; w_bar^T dt g; dt g], b = B0^T P x, g = D0^T P x.
+        # step_with_lyapunov's one-input path: all of (6)-(9) as one product
+        # theta += dt G z with G = blockdiag(Y, Z, P1^-1, P2^-1) (the P2^-1 block zero if
+        # theta2 is off) and z = [-b F; -b w_hat; w_bar^T g; g], b = B0^T P x, g = D0^T P x.
+        # Its scratch is z followed by P x and b, so that one product [D0^T P; P; B0^T P] x
+        # lands g, P x and b in place.
         self._G = block_diag(self.Y, self.Z, self.P1_inv,
                              self.P2_inv if self.use_theta2 else np.zeros((d, d)))
-        # The scratch of the one-input paths: z = [F, w_hat, w_bar^T g, g], what G
-        # multiplies, followed by P x and b, so that step_with_lyapunov's one product
-        # [D0^T P; P; B0^T P] x lands g, P x and b in place.
         buf = np.zeros(s + d + p + d + n + 1)
         sd, sdp = s + d, s + d + p
         self._z = buf[:sdp + d]
         self._z_top, self._z_F, self._z_w = buf[:sd], buf[:s], buf[s:sd]
         self._z_t1, self._z_g = buf[sd:sdp], buf[sdp:sdp + d]
         self._gPb, self._Px = buf[sdp:], buf[sdp + d:-1]
-        self._DPB = np.vstack([self._D0tP, self.P, self._B0tP])      # (d + n + 1, n)
+        self._DPB = np.vstack([self._D0tP, self.P, self._B0tP])      # (d + n + 1, n) if m = 1
         self._G_dt, self._dt = self._G, None                         # dt G, for the last dt
 
         init = AdaptiveState.packed(m, s, d, p)
@@ -200,7 +199,7 @@ class AdaptiveLaw:
                 getattr(init, name)[...] = np.asarray(value, dtype=float).reshape(shape)
         self.initial_state = init.copy()
         self.state = init
-        self._K_Phi = init.vector[:m * (s + d)]     # [K, Phi] row-major: for m = 1, [K0, Phi0]
+        self._K_Phi = init.vector[:m * (s + d)]     # [K, Phi] row-major: one row each if m = 1
         self.robustness = robustness or Robustness()
 
     # ------------------------------------------------------------------ state
@@ -259,13 +258,14 @@ class AdaptiveLaw:
         Forward Euler is the scheme the paper-notes' figures were measured with.
         The drift protections of :class:`Robustness` apply when switched on. The
         same numbers as ``state + dt * derivatives(...)`` to rounding, computed in
-        place with the constant products formed once (the hot path of every node).
+        place with the constant products formed once. (The controller's usual path
+        is :meth:`step_with_lyapunov`, fused for one input.)
         """
         rb = self.robustness
         if rb.dead_zone > 0.0 and np.linalg.norm(x) <= rb.dead_zone:
             return
         st = self.state
-        m, s, d = self.m, self.s, self.d
+        m = self.m
         bg = self._BD0tP.dot(x)                              # [B0^T P x; D0^T P x]
         g = bg[m:]
         if w_hat is None:
@@ -275,22 +275,12 @@ class AdaptiveLaw:
         if leak > 0.0:
             # sigma-/e-modification: leakage -leak * parameter added to every law.
             st.vector *= 1.0 - dt * leak
-        if m == 1:
-            bg *= dt
-            z, sd = self._z, s + d
-            z[:s] = F
-            z[s:sd] = w_hat
-            z[:sd] *= -float(bg[0])
-            z[sd:sd + self.p] = w_bar.T.dot(g)
-            z[sd + self.p:] = g
-            st.vector += self._G.dot(z)                              # (6)-(9)
-        else:
-            b = dt * bg[:m]
-            st.K -= np.outer(b, self.Y.dot(F))                       # (6): Y symmetric
-            st.Phi -= np.outer(b, self.Z.dot(w_hat))                 # (7)
-            st.theta1_hat += self.P1_inv.dot(w_bar.T.dot(dt * g))    # (8)
-            if self.use_theta2:
-                st.theta2_hat += self.P2_inv.dot(dt * g)             # (9)
+        b = dt * bg[:m]
+        st.K -= np.outer(b, self.Y.dot(F))                           # (6): Y symmetric
+        st.Phi -= np.outer(b, self.Z.dot(w_hat))                     # (7)
+        st.theta1_hat += self.P1_inv.dot(w_bar.T.dot(dt * g))        # (8)
+        if self.use_theta2:
+            st.theta2_hat += self.P2_inv.dot(dt * g)                 # (9)
         if rb.projection_bound > 0.0:
             for name in ('K', 'Phi', 'theta1_hat', 'theta2_hat'):
                 value = getattr(st, name)
