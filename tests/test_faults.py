@@ -117,7 +117,10 @@ def test_simulator_killed_watchdog_commands_zero_effort():
     simulator = node_process('plant_simulator', *PARAMS, '-p', 'duration:=30.0',
                              '-p', 'min_clock_subscribers:=2', domain_id=domain)
     try:
-        wait_for(lambda: len(watcher.states) > 2000, 60, 'the loop to run')
+        # the watcher's effort_command subscription may match the controller after the loop
+        # has begun (discovery, up to some seconds here): wait for commands too
+        wait_for(lambda: len(watcher.states) > 2000 and len(watcher.commands) > 200, 60,
+                 'the loop to run')
         simulator.send_signal(signal.SIGKILL)
         simulator.wait(10)
         killed = time.monotonic()
