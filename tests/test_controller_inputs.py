@@ -22,7 +22,7 @@ floats = st.one_of(st.floats(allow_nan=True, allow_infinity=True, width=64),
                    st.sampled_from([math.nan, math.inf, -math.inf, 0.0, 1e300, -1e300]))
 names = st.lists(st.sampled_from(['link', 'motor', 'wrist', 'q_r', 'q_r_dot', 'r', '']),
                  max_size=5)
-stamps = st.integers(min_value=0, max_value=2**40)
+stamps = st.integers(min_value=-2**40, max_value=2**40)      # negative: a bad sec
 
 
 @st.composite

@@ -3,6 +3,7 @@ controller's and reference generator's clocks on simulated time without use_sim_
 
 import pytest
 import rclpy
+from builtin_interfaces.msg import Time
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
@@ -64,6 +65,8 @@ def test_generator_clock_follows_the_ticks(generator):
     for t in (0, 7 * DT, 3 * DT):
         tick(generator, t)
         assert generator.get_clock().now().nanoseconds == t
+    generator.on_clock(Clock(clock=Time(sec=-1)))
+    assert generator.get_clock().now().nanoseconds == 3 * DT     # a tick before 0: left
     assert generator.get_clock().ros_time_is_active
     assert not generator.get_parameter('use_sim_time').value
 
@@ -78,6 +81,9 @@ def test_controller_clock_follows_the_state_stamps(context):
             msg.header.stamp = to_stamp(k * DT)
             node.on_state(msg)
             assert node.get_clock().now().nanoseconds == k * DT
+        msg.header.stamp.sec = -3                # a bad stamp: answered, the clock stays
+        node.on_state(msg)
+        assert node.get_clock().now().nanoseconds == 2 * DT
     finally:
         node.destroy_node()
 

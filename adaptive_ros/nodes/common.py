@@ -140,8 +140,10 @@ class StampClock:
         self._source.ros_time_is_active = True
 
     def set(self, t_ns: int) -> None:
-        self.clock.set_ros_time_override(RclTime(nanoseconds=t_ns,
-                                                 clock_type=self.clock.clock_type))
+        """Set the clock to ``t_ns``; a stamp before 0 (a negative ``sec``) leaves it."""
+        if t_ns >= 0:            # rclpy's Time refuses negative values: not for a bad stamp
+            self.clock.set_ros_time_override(RclTime(nanoseconds=t_ns,
+                                                     clock_type=self.clock.clock_type))
 
 
 class NameIndex:
