@@ -12,9 +12,10 @@ initial values) and ``~/freeze`` (std_srvs/SetBool: hold them while true).
 lock_step: a state stamped t_k is answered once the reference of stamp t_k is
 held; the same stamp seen again is answered with the same command (the law
 steps once per sample). The node's clock follows the states' stamps (simulated
-time, without use_sim_time's /clock subscription). real_time: each state is answered with the latest
-reference; an input older than ``max_input_age`` gives ``stale_policy``; the
-last stamp seen again (a driver's retry) gets the same command.
+time, without use_sim_time's /clock subscription). real_time: each state is
+answered with the latest reference; an input older than ``max_input_age`` gives
+``stale_policy``; the last stamp seen again (a driver's retry) gets the same
+command.
 
 Safety layer (apart from the adaptive law): ``effort_limit`` clips each
 command (``saturated`` in ~/state, logged; ``anti_windup`` holds the laws
