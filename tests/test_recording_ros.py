@@ -220,7 +220,7 @@ def test_replay_delivers_the_same_bytes_in_order_and_the_recorded_clock(recorded
                         make_reader(fh).iter_messages(topics=[T.JOINT_STATES],
                                                       log_time_order=True)]
         log_times = sorted({t for t, _ in expected})
-        while (len(listener.raw) < len(expected) or len(listener.clock) < len(log_times + [0])
+        while (len(listener.raw) < len(expected) or len(listener.clock) < len(log_times) + 1
                or listener.get_clock().now().nanoseconds != log_times[-1]) \
                 and time.monotonic() < deadline:
             time.sleep(0.05)

@@ -31,7 +31,7 @@ from adaptive_ros.tools.experiment import ProcessGroup, node_command, ros_env, r
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CONFIG = os.path.join(ROOT, 'config')
 EXAMPLES = ('van_der_pol', 'one_link', 'flexible_joint')
-#: (label, thread_priority): how processes 3 and 4 are scheduled, each measured.
+#: (label, thread_priority): the schedulings items 3 and 4 are each measured under.
 SCHEDULING = (('normal scheduling', 0), ('thread_priority 50', 50))
 
 

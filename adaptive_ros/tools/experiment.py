@@ -1,9 +1,11 @@
 """adaptive-ros-experiment: one experiment in separate processes, recorded, without launch.
 
-Starts mcap_recorder, adaptive_controller and reference_generator, waits until
-the recorder has matched their publishers (discovery, not a sleep), then starts
-plant_simulator, which waits for its own subscribers and runs the lock-step
-loop to the configured duration. Then every other process gets SIGINT (then
+Starts mcap_recorder, adaptive_controller, reference_generator and
+plant_simulator at once. The recorder subscribes to joint_states only once it
+has matched the controller's and reference's publishers (its gate_topics), and
+the simulator waits for its joint_states subscribers (discovery, not a sleep),
+so the lock-step loop begins with the recording and runs to the configured
+duration. Then every other process gets SIGINT (then
 SIGTERM, then SIGKILL if it will not stop), the recording is summarised and
 its figures drawn. If any process fails, all are stopped and the exit code is
 non-zero, naming it.
