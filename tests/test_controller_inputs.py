@@ -8,7 +8,9 @@ import pytest
 import rclpy
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import Trigger
 
 from adaptive_ros.nodes.adaptive_controller import AdaptiveControllerNode
@@ -35,12 +37,19 @@ def joint_state(draw):
 
 
 class Captured:
-    def __init__(self):
-        self.efforts = []
+    """What a publisher was given (CDR bytes), read back by rclpy."""
 
-    def publish(self, msg):
-        values = list(msg.effort) if hasattr(msg, 'effort') else list(msg.data)
-        self.efforts.append(values)
+    def __init__(self, msg_type):
+        self.msg_type, self.efforts = msg_type, []
+
+    def publish(self, data):
+        msg = deserialize_message(data, self.msg_type)
+        self.efforts.append(list(msg.effort) if hasattr(msg, 'effort') else list(msg.data))
+
+
+def wire(msg) -> bytes:
+    """``msg`` as a raw subscription hands it to the node."""
+    return serialize_message(msg)
 
 
 @pytest.fixture(scope='module', params=['lock_step', 'real_time'])
@@ -51,7 +60,8 @@ def controller(request):
         f'mode:={request.param}', '-p', f'effort_limit:=[{LIMIT}]', '-p',
         'watchdog_timeout:=0.0', '-p', 'fault_error_bound:=100.0'])
     node = AdaptiveControllerNode(context=context)
-    node.captured_command, node.captured_forward = Captured(), Captured()
+    node.captured_command = Captured(JointState)
+    node.captured_forward = Captured(Float64MultiArray)
     node.pub_command.publish = node.captured_command.publish
     node.pub_forward.publish = node.captured_forward.publish
     node.pub_state.publish = lambda msg: None
@@ -62,8 +72,10 @@ def controller(request):
 
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow,
                                                                   HealthCheck.function_scoped_fixture])
-@given(st.lists(st.tuples(st.booleans(), joint_state()), min_size=1, max_size=20))
+@given(st.lists(st.tuples(st.booleans(), st.one_of(joint_state().map(wire), st.binary())),
+                min_size=1, max_size=20))
 def test_arbitrary_messages(controller, messages):
+    """Arbitrary states and references, and arbitrary bytes (unreadable, rejected)."""
     controller.on_reset(Trigger.Request(), Trigger.Response())   # no fault left from before
     controller.last_stamp_ns = None
     controller.captured_command.efforts.clear()
@@ -87,10 +99,10 @@ def test_valid_samples_are_answered_and_bad_ones_get_the_safe_output(controller)
     for k, q in enumerate([0.01, math.nan, 0.01]):
         t = (10**9 + k) * 100_000
         ref.header.stamp = to_stamp(t)
-        controller.on_reference(ref)
+        controller.on_reference(wire(ref))
         js = JointState(name=['wrist', 'link'], position=[0.0, q], velocity=[0.0, 0.0])
         js.header.stamp = to_stamp(t)
-        controller.on_state(js)
+        controller.on_state(wire(js))
     # every state answered once: the NaN one with the safe (held) effort
     assert len(controller.captured_command.efforts) == 3
     assert controller.captured_command.efforts[1] == controller.captured_command.efforts[0]
@@ -100,13 +112,14 @@ def _sample(controller, k, q):
     t = (2 * 10**9 + k) * 100_000
     ref = JointState(name=['q_r', 'q_r_dot', 'r'], position=[0.0, 0.0, 0.0])
     ref.header.stamp = to_stamp(t)
-    controller.on_reference(ref)
+    controller.on_reference(wire(ref))
     js = JointState(name=['link'], position=[q], velocity=[0.0])
     js.header.stamp = to_stamp(t)
     states = []
-    controller.pub_state.publish = states.append
-    controller.on_state(js)
-    controller.pub_state.publish = lambda msg: None
+    controller.pub_state.publish = lambda data: states.append(
+        deserialize_message(data, JointState))
+    controller.on_state(wire(js))
+    controller.pub_state.publish = lambda data: None
     return controller.captured_command.efforts[-1], dict(zip(states[-1].name,
                                                              states[-1].position))
 

@@ -5,6 +5,7 @@ import pytest
 import rclpy
 from builtin_interfaces.msg import Time
 from rosgraph_msgs.msg import Clock
+from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
 
 from adaptive_ros.config import load_experiment
@@ -30,15 +31,20 @@ def context():
 def generator(context):
     node = ReferenceGenerator(context=context)
     node.sent = []
-    node.pub.publish = lambda msg: node.sent.append((to_ns(msg.header.stamp),
-                                                     list(msg.position)))
+    node.pub.publish = lambda data: node.sent.append(sample(data))
     yield node
     node.destroy_node()
 
 
+def sample(data: bytes):
+    """(stamp, values) of a published reference, read back by rclpy."""
+    msg = deserialize_message(data, JointState)
+    return to_ns(msg.header.stamp), list(msg.position)
+
+
 def tick(node, t_ns):
     node.sent.clear()
-    node.on_clock(Clock(clock=to_stamp(t_ns)))
+    node.on_clock(serialize_message(Clock(clock=to_stamp(t_ns))))
     return [t for t, _ in node.sent]
 
 
@@ -65,7 +71,7 @@ def test_generator_clock_follows_the_ticks(generator):
     for t in (0, 7 * DT, 3 * DT):
         tick(generator, t)
         assert generator.get_clock().now().nanoseconds == t
-    generator.on_clock(Clock(clock=Time(sec=-1)))
+    generator.on_clock(serialize_message(Clock(clock=Time(sec=-1))))
     assert generator.get_clock().now().nanoseconds == 3 * DT     # a tick before 0: left
     assert generator.get_clock().ros_time_is_active
     assert not generator.get_parameter('use_sim_time').value
@@ -79,10 +85,10 @@ def test_controller_clock_follows_the_state_stamps(context):
         for k in (0, 5, 2):
             msg = JointState(name=['link', 'motor'], position=[0.0, 0.0], velocity=[0.0, 0.0])
             msg.header.stamp = to_stamp(k * DT)
-            node.on_state(msg)
+            node.on_state(serialize_message(msg))
             assert node.get_clock().now().nanoseconds == k * DT
         msg.header.stamp.sec = -3                # a bad stamp: answered, the clock stays
-        node.on_state(msg)
+        node.on_state(serialize_message(msg))
         assert node.get_clock().now().nanoseconds == 2 * DT
     finally:
         node.destroy_node()
@@ -95,7 +101,7 @@ def test_without_preview_each_tick_sends_its_own_sample():
     node = ReferenceGenerator(context=ctx)
     try:
         node.sent = []
-        node.pub.publish = lambda msg: node.sent.append((to_ns(msg.header.stamp), None))
+        node.pub.publish = lambda data: node.sent.append(sample(data))
         for k in (0, 1, 2, 2, 5):
             assert tick(node, k * DT) == [k * DT]
     finally:

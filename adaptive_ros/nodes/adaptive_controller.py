@@ -43,8 +43,10 @@ from std_srvs.srv import SetBool, Trigger
 from adaptive_ros.config import build_controller
 from adaptive_ros.core.controller import sample_period
 from adaptive_ros.loop import adaptive_state_names
-from adaptive_ros.nodes.common import (QOS, CountingPublisher, NameIndex, StampClock, doubles,
-                                       ros_parameters, run, set_stamp, to_ns)
+from adaptive_ros.nodes.cdr import (Float64ArrayWriter, JointStateView, JointStateWriter,
+                                    MalformedMessage, read_joint_state)
+from adaptive_ros.nodes.common import (QOS, CountingPublisher, NameIndex, StampClock,
+                                       ros_parameters, run)
 from adaptive_ros.recording.run_file import state_labels, state_vector
 
 _CACHE = 64   # stamps remembered for pending states, references and answers
@@ -88,15 +90,19 @@ class AdaptiveControllerNode(Node):
         self.pub_command = CountingPublisher(self, JointState, 'effort_command')
         self.pub_forward = CountingPublisher(self, Float64MultiArray, 'effort_controller/commands')
         self.pub_state = CountingPublisher(self, JointState, '~/state')
-        self.sub_states = self.create_subscription(JointState, 'joint_states', self.on_state, QOS)
+        # raw: the callbacks read the CDR themselves (nodes.cdr)
+        self.sub_states = self.create_subscription(JointState, 'joint_states', self.on_state, QOS,
+                                                   raw=True)
         self.sub_reference = self.create_subscription(JointState, 'reference', self.on_reference,
-                                                      QOS)
+                                                      QOS, raw=True)
         self.srv_reset = self.create_service(Trigger, '~/reset', self.on_reset)
         self.srv_freeze = self.create_service(SetBool, '~/freeze', self.on_freeze)
         self.state_names = state_labels(adaptive_state_names(law), law.n)
-        self.msg_command = JointState(name=list(self.command_joints))
-        self.msg_forward = Float64MultiArray()
-        self.msg_state = JointState(name=list(self.state_names))
+        # serialised once, stamp and values rewritten per sample
+        m = len(self.command_joints)
+        self.msg_command = JointStateWriter(self.command_joints, (0, 0, m))
+        self.msg_forward = Float64ArrayWriter(m)
+        self.msg_state = JointStateWriter(self.state_names, (len(self.state_names), 0, 0))
         if self.watchdog_timeout > 0.0:
             self.watchdog = self.create_timer(
                 min(0.05, self.watchdog_timeout / 4), self.on_watchdog,
@@ -126,9 +132,9 @@ class AdaptiveControllerNode(Node):
                             np.full(law.n, np.nan) if x is None else x, saturated,
                             self.fault is not None)
 
-    def parse_state(self, msg: JointState):
+    def parse_state(self, msg: JointStateView):
         """(positions, velocities) in the structure's joint order, or None (logged)."""
-        t_ns = to_ns(msg.header.stamp)
+        t_ns = msg.stamp_ns
         try:
             index = self.joint_index(msg.name)
         except KeyError as exc:
@@ -150,7 +156,7 @@ class AdaptiveControllerNode(Node):
             return None
         return np.array(pos), np.array(vel)
 
-    def parse_reference(self, msg: JointState):
+    def parse_reference(self, msg: JointStateView):
         try:
             position = msg.position
             values = [position[i] for i in self.signal_index(msg.name)]
@@ -163,11 +169,20 @@ class AdaptiveControllerNode(Node):
             return None
         return np.array(values)
 
-    def on_reference(self, msg: JointState) -> None:
-        values = self.parse_reference(msg)
+    def read(self, data: bytes, topic: str) -> JointStateView | None:
+        """A serialised JointState (raw subscription); None if unreadable (logged)."""
+        try:
+            return read_joint_state(data)
+        except MalformedMessage as exc:
+            self._reject(f'{topic} unreadable: {exc}; ignored')
+            return None
+
+    def on_reference(self, data: bytes) -> None:
+        msg = self.read(data, 'reference')
+        values = None if msg is None else self.parse_reference(msg)
         if values is None:
             return
-        t_ns = to_ns(msg.header.stamp)
+        t_ns = msg.stamp_ns
         self.latest_reference = (t_ns, values)
         if not self.lock_step:
             return
@@ -176,8 +191,11 @@ class AdaptiveControllerNode(Node):
             pos, vel = self.pending.pop(t_ns)
             self.answer(t_ns, pos, vel, values)
 
-    def on_state(self, msg: JointState) -> None:
-        t_ns = to_ns(msg.header.stamp)
+    def on_state(self, data: bytes) -> None:
+        msg = self.read(data, 'joint_states')
+        if msg is None:
+            return
+        t_ns = msg.stamp_ns
         if self.sim_clock is not None:
             self.sim_clock.set(t_ns)
         self.last_state_wall = time.monotonic()
@@ -239,10 +257,10 @@ class AdaptiveControllerNode(Node):
         if self.fault is not None:
             self.publish(t_ns, np.zeros_like(self.last_u), self.state_now(), remember=False)
             return
-        effort = self.publish_command(t_ns, u)        # first: the simulator waits for it
+        self.publish_command(t_ns, u)        # first: the simulator waits for it
         state = state_vector(out.params, out.V_s, out.x, out.saturated, False)
         self._remember(self.answers, t_ns, (u, state))
-        self.publish_state(t_ns, effort, state)
+        self.publish_state(t_ns, u, state)
         self.last_u = u
         self.counts['answered'] += 1
         if out.saturated:
@@ -259,26 +277,17 @@ class AdaptiveControllerNode(Node):
         """Command u for stamp t_ns, then the forward command and ~/state."""
         if remember:
             self._remember(self.answers, t_ns, (u, state))
-        self.publish_state(t_ns, self.publish_command(t_ns, u), state)
+        self.publish_command(t_ns, u)
+        self.publish_state(t_ns, u, state)
 
-    def publish_command(self, t_ns: int, u):
-        """effort_command for stamp t_ns; returns the efforts as message doubles."""
-        # one message of each kind, refilled: publishing copies it out
-        effort = doubles(u)
-        msg = self.msg_command
-        set_stamp(msg.header.stamp, t_ns)
-        msg.effort = effort
-        self.pub_command.publish(msg)
-        return effort
+    def publish_command(self, t_ns: int, u: np.ndarray) -> None:
+        """effort_command for stamp t_ns."""
+        self.pub_command.publish(self.msg_command.pack(t_ns, effort=u))
 
-    def publish_state(self, t_ns: int, effort, state) -> None:
+    def publish_state(self, t_ns: int, u: np.ndarray, state: np.ndarray) -> None:
         """effort_controller/commands and ~/state for stamp t_ns."""
-        self.msg_forward.data = effort
-        self.pub_forward.publish(self.msg_forward)
-        msg = self.msg_state
-        set_stamp(msg.header.stamp, t_ns)
-        msg.position = doubles(state)
-        self.pub_state.publish(msg)
+        self.pub_forward.publish(self.msg_forward.pack(u))
+        self.pub_state.publish(self.msg_state.pack(t_ns, position=state))
 
     def on_watchdog(self) -> None:
         """No state for watchdog_timeout (a dead driver or simulator): command zero effort."""

@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
-import array
 import gc
 import json
 import os
 import signal
 import sys
 
-import numpy as np
 import rclpy
 from builtin_interfaces.msg import Time
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType
@@ -119,11 +117,6 @@ def to_stamp(t_ns: int) -> Time:
     return Time(sec=int(t_ns // 1_000_000_000), nanosec=int(t_ns % 1_000_000_000))
 
 
-def set_stamp(stamp: Time, t_ns: int) -> None:
-    """Write ``t_ns`` into an existing Time (cheaper than building one per message)."""
-    stamp.sec, stamp.nanosec = divmod(int(t_ns), 1_000_000_000)
-
-
 class StampClock:
     """A node's clock on simulated time, set from stamps the node receives anyway.
 
@@ -163,13 +156,6 @@ class NameIndex:
             if len(self._cache) < 64:          # a few distinct layouts in practice
                 self._cache[key] = found
         return found
-
-
-def doubles(values: np.ndarray) -> array.array:
-    """A float64 array as array('d'): message fields take it without a per-element check."""
-    out = array.array('d')
-    out.frombytes(np.ascontiguousarray(values, dtype=float).tobytes())
-    return out
 
 
 def make_executor():

@@ -30,8 +30,10 @@ from sensor_msgs.msg import JointState
 
 from adaptive_ros.config import build_plant
 from adaptive_ros.loop import step_plant
-from adaptive_ros.nodes.common import (QOS, CountingPublisher, NameIndex, doubles,
-                                       published_counts, ros_parameters, run, set_stamp, to_ns)
+from adaptive_ros.nodes.cdr import (ClockWriter, JointStateView, JointStateWriter,
+                                    MalformedMessage, read_joint_state)
+from adaptive_ros.nodes.common import (QOS, CountingPublisher, NameIndex, published_counts,
+                                       ros_parameters, run)
 
 
 class PlantSimulator(Node):
@@ -52,8 +54,9 @@ class PlantSimulator(Node):
         self.done = Future()
 
         names = self.plant.joint_names
-        self.msg = JointState(name=list(names))
-        self.clock_msg = ClockMsg()
+        # serialised once, stamp and values rewritten per sample (nodes.cdr)
+        self.msg = JointStateWriter(names, (len(names),) * 3)
+        self.clock_msg = ClockWriter()
         self.input_index = [names.index(j) for j in self.plant.input_joints]
         self.input_names = NameIndex(self.plant.input_joints, 'input joints')
         self.u = np.zeros(len(self.plant.input_joints))
@@ -70,7 +73,7 @@ class PlantSimulator(Node):
 
         self.pub_states = CountingPublisher(self, JointState, 'joint_states')
         self.sub_command = self.create_subscription(JointState, 'effort_command',
-                                                    self.on_command, QOS)
+                                                    self.on_command, QOS, raw=True)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         if self.lock_step:
             self.pub_clock = CountingPublisher(self, ClockMsg, '/clock')
@@ -94,14 +97,8 @@ class PlantSimulator(Node):
     def publish_sample(self, stamp_ns: int) -> None:
         pos, vel = self.measured          # measured once per sample: a repeat is identical
         if self.lock_step:
-            set_stamp(self.clock_msg.clock, stamp_ns)
-            self.pub_clock.publish(self.clock_msg)
-        msg = self.msg
-        set_stamp(msg.header.stamp, stamp_ns)
-        msg.position = doubles(pos)
-        msg.velocity = doubles(vel)
-        msg.effort = doubles(self.applied)
-        self.pub_states.publish(msg)
+            self.pub_clock.publish(self.clock_msg.pack(stamp_ns))
+        self.pub_states.publish(self.msg.pack(stamp_ns, pos, vel, self.applied))
         self.sent_at = time.monotonic()
         if not self.lock_step:
             self.sent_wall_ns[stamp_ns] = time.monotonic_ns()
@@ -137,7 +134,7 @@ class PlantSimulator(Node):
             self.done.set_result(code)
 
     # ------------------------------------------------------------------ commands
-    def command_effort(self, msg: JointState):
+    def command_effort(self, msg: JointStateView):
         """The effort for the plant inputs from ``msg``, by joint name; None if unusable."""
         try:
             effort = msg.effort
@@ -154,19 +151,26 @@ class PlantSimulator(Node):
             return None
         return np.array(u)
 
-    def on_command(self, msg: JointState) -> None:
+    def on_command(self, data: bytes) -> None:
+        """An effort_command, serialised (a raw subscription: see nodes.cdr)."""
+        try:
+            msg = read_joint_state(data)
+        except MalformedMessage as exc:
+            self.get_logger().error(f'effort_command unreadable: {exc}; holding the last effort',
+                                    throttle_duration_sec=1.0)
+            return
         if self.first_command_wall is None:
             self.first_command_wall = time.time()
             print(f'first command: {json.dumps({"wall_time": self.first_command_wall})}',
                   flush=True)
         if not self.lock_step:
             # delay from publishing a state to its command's arrival (not the hand-shake's)
-            sent = self.sent_wall_ns.pop(to_ns(msg.header.stamp), None)
+            sent = self.sent_wall_ns.pop(msg.stamp_ns, None)
             if sent is not None and self.running:
                 self.delays_ns.append(time.monotonic_ns() - sent)
         u = self.command_effort(msg)
         if self.lock_step:
-            if not self.started or self.done.done() or to_ns(msg.header.stamp) != self.t_ns():
+            if not self.started or self.done.done() or msg.stamp_ns != self.t_ns():
                 return                     # an answer to a sample already stepped past
             if u is not None:
                 self.u = u
@@ -180,7 +184,7 @@ class PlantSimulator(Node):
             self.publish_sample(self.t_ns())
         elif u is not None:
             self.u = u
-            if not self.running and to_ns(msg.header.stamp) == self.warmup_stamp:
+            if not self.running and msg.stamp_ns == self.warmup_stamp:
                 self.start_wall_clock()
 
     # ------------------------------------------------------------------ timers

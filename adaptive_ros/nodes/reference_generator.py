@@ -26,8 +26,8 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 
 from adaptive_ros.config import build_reference
-from adaptive_ros.nodes.common import (QOS, CountingPublisher, StampClock, doubles,
-                                       ros_parameters, run, set_stamp, to_ns)
+from adaptive_ros.nodes.cdr import JointStateWriter, MalformedMessage, read_clock
+from adaptive_ros.nodes.common import QOS, CountingPublisher, StampClock, ros_parameters, run
 
 
 class ReferenceGenerator(Node):
@@ -40,11 +40,13 @@ class ReferenceGenerator(Node):
         self.thread_priority = p['thread_priority']
         self.preview_ns = p['sample_period_ns'] if p['preview'] else 0
         self.ahead_ns = None              # the stamp sent one tick ahead, last tick
-        self.msg = JointState(name=list(self.reference.signals))
+        signals = self.reference.signals
+        self.msg = JointStateWriter(signals, (len(signals), 0, 0))   # serialised once
         self.pub = CountingPublisher(self, JointState, 'reference')
         if p['mode'] == 'lock_step':
             self.sim_clock = StampClock(self)
-            self.sub_clock = self.create_subscription(ClockMsg, '/clock', self.on_clock, QOS)
+            self.sub_clock = self.create_subscription(ClockMsg, '/clock', self.on_clock, QOS,
+                                                      raw=True)
         else:
             self.t0_ns = self.get_clock().now().nanoseconds
             self.timer = self.create_timer(p['sample_period_ns'] * 1e-9, self.on_timer,
@@ -53,12 +55,16 @@ class ReferenceGenerator(Node):
                                f'{list(self.reference.signals)}, {p["mode"]}')
 
     def publish(self, stamp_ns: int, t: float) -> None:
-        set_stamp(self.msg.header.stamp, stamp_ns)
-        self.msg.position = doubles(self.reference.sample(t))
-        self.pub.publish(self.msg)
+        self.pub.publish(self.msg.pack(stamp_ns, position=self.reference.sample(t)))
 
-    def on_clock(self, msg: ClockMsg) -> None:
-        t_ns = to_ns(msg.clock)
+    def on_clock(self, data: bytes) -> None:
+        """A /clock tick, serialised (a raw subscription: see nodes.cdr)."""
+        try:
+            t_ns = read_clock(data)
+        except MalformedMessage as exc:
+            self.get_logger().error(f'/clock unreadable: {exc}; ignored',
+                                    throttle_duration_sec=1.0)
+            return
         self.sim_clock.set(t_ns)
         if t_ns != self.ahead_ns:
             self.publish(t_ns, t_ns * 1e-9)
