@@ -13,9 +13,9 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from adaptive_ros.nodes.cdr import (ClockWriter, Float64ArrayWriter, JointStateView,
-                                    JointStateWriter, MalformedMessage, read_clock,
-                                    read_joint_state)
+from adaptive_ros.nodes.cdr import (ClockWriter, Float64ArrayWriter, JointStateReader,
+                                    JointStateView, JointStateWriter, MalformedMessage,
+                                    read_clock, read_joint_state)
 from adaptive_ros.nodes.common import QOS, to_stamp
 from ros_helpers import InProcess, new_domain_id
 
@@ -62,6 +62,38 @@ def test_reader_reads_what_rclpy_writes(names, lengths, frame_id, t_ns):
     arrays = values(lengths, seed=1)
     view = read_joint_state(serialize_message(as_msg(names, lengths, frame_id, t_ns, arrays)))
     assert view == JointStateView(t_ns, tuple(names), *(tuple(a.tolist()) for a in arrays))
+
+
+def test_reader_reads_as_the_full_parse_whatever_came_before():
+    """One reader over every case in turn, each repeated (its fast path), and rclpy's bytes."""
+    read = JointStateReader()
+    for k in range(3):
+        for names, lengths, frame_id in CASES:
+            for seed in range(3):
+                arrays = values(lengths, seed=seed)
+                t_ns = STAMPS[(k + seed) % len(STAMPS)]
+                for data in (JointStateWriter(names, lengths, frame_id).pack(t_ns, *arrays),
+                             serialize_message(as_msg(names, lengths, frame_id, t_ns, arrays))):
+                    assert read(data) == read_joint_state(data)
+
+
+def test_reader_checks_the_counts_of_a_layout_of_the_same_size():
+    position, effort = JointStateWriter(['a', 'b'], (2, 0, 0)), \
+        JointStateWriter(['a', 'b'], (0, 0, 2))
+    p, e = position.pack(1, [1.0, 2.0]), effort.pack(2, effort=[3.0, 4.0])
+    assert len(p) == len(e)                     # same names, same size, other counts
+    read = JointStateReader()
+    assert read(p) == read(p) == JointStateView(1, ('a', 'b'), (1.0, 2.0), (), ())
+    assert read(e) == JointStateView(2, ('a', 'b'), (), (), (3.0, 4.0))
+
+
+def test_reader_rejects_what_it_cannot_read_and_reads_on():
+    read = JointStateReader()
+    good = JointStateWriter(['link'], (1, 1, 1)).pack(5, [1.0], [2.0], [3.0])
+    assert read(good).position == (1.0,)
+    with pytest.raises(MalformedMessage):
+        read(good[:-4])
+    assert read(good) == JointStateView(5, ('link',), (1.0,), (2.0,), (3.0,))
 
 
 def test_writer_takes_lists_and_arrays_alike_and_keeps_every_bit():

@@ -43,8 +43,8 @@ from std_srvs.srv import SetBool, Trigger
 from adaptive_ros.config import build_controller
 from adaptive_ros.core.controller import sample_period
 from adaptive_ros.loop import adaptive_state_names
-from adaptive_ros.nodes.cdr import (Float64ArrayWriter, JointStateView, JointStateWriter,
-                                    MalformedMessage, read_joint_state)
+from adaptive_ros.nodes.cdr import (Float64ArrayWriter, JointStateReader, JointStateView,
+                                    JointStateWriter, MalformedMessage)
 from adaptive_ros.nodes.common import (QOS, CountingPublisher, NameIndex, StampClock,
                                        ros_parameters, run)
 from adaptive_ros.recording.run_file import state_labels, state_vector
@@ -91,6 +91,7 @@ class AdaptiveControllerNode(Node):
         self.pub_forward = CountingPublisher(self, Float64MultiArray, 'effort_controller/commands')
         self.pub_state = CountingPublisher(self, JointState, '~/state')
         # raw: the callbacks read the CDR themselves (nodes.cdr)
+        self.readers = {'joint_states': JointStateReader(), 'reference': JointStateReader()}
         self.sub_states = self.create_subscription(JointState, 'joint_states', self.on_state, QOS,
                                                    raw=True)
         self.sub_reference = self.create_subscription(JointState, 'reference', self.on_reference,
@@ -172,7 +173,7 @@ class AdaptiveControllerNode(Node):
     def read(self, data: bytes, topic: str) -> JointStateView | None:
         """A serialised JointState (raw subscription); None if unreadable (logged)."""
         try:
-            return read_joint_state(data)
+            return self.readers[topic](data)
         except MalformedMessage as exc:
             self._reject(f'{topic} unreadable: {exc}; ignored')
             return None

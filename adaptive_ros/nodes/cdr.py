@@ -20,7 +20,6 @@ import struct
 from typing import NamedTuple, Sequence
 
 import numpy as np
-
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
@@ -67,14 +66,23 @@ class _Template:
         self.buf += bytes(_STAMP.size)
         return offset
 
-    def doubles(self, count: int) -> int:
-        """A sequence<float64> of ``count`` zeros; returns the offset of its first element."""
-        self.u32(count)
-        if count:
-            self.pad(8)
-        offset = len(self.buf)
-        self.buf += bytes(8 * count)
-        return offset
+    def arrays(self, counts: Sequence[int]) -> tuple[int, struct.Struct]:
+        """Sequences<float64> of ``counts`` zeros to the end of the message.
+
+        Returns where the first count is and a Struct that packs counts and values
+        from there on, pads included (zeros, as in the template).
+        """
+        self.pad(4)
+        start, fmt = len(self.buf), ['<']
+        for count in counts:
+            self.u32(count)
+            fmt.append('I')
+            if count:
+                before = len(self.buf)
+                self.pad(8)
+                fmt.append(f'{len(self.buf) - before}x{count}d')
+                self.buf += bytes(8 * count)
+        return start, struct.Struct(''.join(fmt))
 
 
 def _put_stamp(buf: bytearray, offset: int, t_ns: int) -> None:
@@ -86,27 +94,11 @@ def _put_stamp(buf: bytearray, offset: int, t_ns: int) -> None:
                          ) from None
 
 
-class _Block:
-    """``count`` float64 at ``offset`` of a template."""
-
-    __slots__ = ('offset', 'count', 'struct')
-
-    def __init__(self, offset: int, count: int):
-        self.offset, self.count = offset, count
-        self.struct = struct.Struct(f'<{count}d')
-
-    def put(self, buf: bytearray, values, what: str) -> None:
-        if isinstance(values, np.ndarray):
-            data = values.astype('<f8', copy=False).tobytes()
-            if len(data) != 8 * self.count:
-                raise ValueError(f'{what}: {values.size} values for {self.count} slots')
-            buf[self.offset:self.offset + len(data)] = data
-            return
-        try:
-            self.struct.pack_into(buf, self.offset, *values)
-        except struct.error as exc:
-            raise ValueError(f'{what}: {exc} (values {list(values)}, {self.count} slots)'
-                             ) from None
+def _wrong_values(names: Sequence[str], counts: Sequence[int], arrays, exc=None) -> ValueError:
+    for name, count, values in zip(names, counts, arrays):
+        if len(values) != count:
+            return ValueError(f'{name}: {len(values)} values for {count} slots')
+    return ValueError(f'{", ".join(names)}: not float64 values ({exc})')
 
 
 class JointStateWriter:
@@ -117,6 +109,8 @@ class JointStateWriter:
     :meth:`pack` writes the stamp and the values in place and returns the message.
     """
 
+    _FIELDS = ('position', 'velocity', 'effort')
+
     def __init__(self, names: Sequence[str], lengths: tuple[int, int, int],
                  frame_id: str = ''):
         t = _Template()
@@ -125,21 +119,29 @@ class JointStateWriter:
         t.u32(len(names))
         for name in names:
             t.string(name)
-        self.names = tuple(names)
-        self._blocks = tuple(_Block(t.doubles(n), n) for n in lengths)
+        self.names, self.lengths = tuple(names), tuple(lengths)
+        self._tail_at, self._tail = t.arrays(lengths)
         self._buf = t.buf
 
     def pack(self, t_ns: int, position=(), velocity=(), effort=()) -> bytes:
         """The message stamped ``t_ns`` with these values (sequences of floats or arrays)."""
         buf = self._buf
         _put_stamp(buf, self._stamp, t_ns)
-        p, v, e = self._blocks
-        if p.count:
-            p.put(buf, position, 'position')
-        if v.count:
-            v.put(buf, velocity, 'velocity')
-        if e.count:
-            e.put(buf, effort, 'effort')
+        p, v, e = self.lengths
+        # floats from an array: unpacking the array itself would make a NumPy scalar each
+        if type(position) is np.ndarray:
+            position = position.tolist()
+        if type(velocity) is np.ndarray:
+            velocity = velocity.tolist()
+        if type(effort) is np.ndarray:
+            effort = effort.tolist()
+        if len(position) != p or len(velocity) != v or len(effort) != e:
+            raise _wrong_values(self._FIELDS, self.lengths, (position, velocity, effort))
+        try:
+            self._tail.pack_into(buf, self._tail_at, p, *position, v, *velocity, e, *effort)
+        except struct.error as exc:
+            raise _wrong_values(self._FIELDS, self.lengths, (position, velocity, effort), exc
+                                ) from None
         return bytes(buf)
 
 
@@ -150,11 +152,19 @@ class Float64ArrayWriter:
         t = _Template()
         t.u32(0)                 # layout.dim: empty
         t.u32(0)                 # layout.data_offset
-        self._block = _Block(t.doubles(count), count)
+        self.count = count
+        self._tail_at, self._tail = t.arrays([count])
         self._buf = t.buf
 
     def pack(self, data) -> bytes:
-        self._block.put(self._buf, data, 'data')
+        if type(data) is np.ndarray:
+            data = data.tolist()
+        if len(data) != self.count:
+            raise _wrong_values(('data',), (self.count,), (data,))
+        try:
+            self._tail.pack_into(self._buf, self._tail_at, self.count, *data)
+        except struct.error as exc:
+            raise _wrong_values(('data',), (self.count,), (data,), exc) from None
         return bytes(self._buf)
 
 
@@ -230,6 +240,24 @@ def _read_names(data, offset: int) -> tuple[tuple, int]:
     return names, offset
 
 
+def _parse_joint_state(data: bytes) -> tuple[JointStateView, int, tuple]:
+    """The view, the end of the names and the three (count offset, count) of the arrays."""
+    try:
+        sec, nanosec = _STAMP.unpack_from(data, 4)
+        length, offset = _read_u32(data, 12)          # header.frame_id
+        names, names_end = _read_names(data, offset + length)
+        arrays, blocks, offset = [], [], names_end
+        for _ in range(3):                            # position, velocity, effort
+            blocks.append(_align(offset, 4))
+            values, offset = _read_doubles(data, offset)
+            arrays.append(values)
+    except (struct.error, UnicodeDecodeError) as exc:
+        raise MalformedMessage(f'not a sensor_msgs/JointState ({len(data)} bytes): {exc}'
+                               ) from None
+    view = JointStateView(sec * _NS + nanosec, names, *arrays)
+    return view, names_end, tuple(zip(blocks, map(len, arrays)))
+
+
 def read_joint_state(data: bytes) -> JointStateView:
     """A serialised sensor_msgs/JointState as a :class:`JointStateView`.
 
@@ -237,17 +265,56 @@ def read_joint_state(data: bytes) -> JointStateView:
     """
     if data[:2] != _CDR_LE[:2]:
         return JointStateView.from_msg(_deserialize(data, JointState))
-    try:
-        sec, nanosec = _STAMP.unpack_from(data, 4)
-        length, offset = _read_u32(data, 12)          # header.frame_id
-        names, offset = _read_names(data, offset + length)
-        position, offset = _read_doubles(data, offset)
-        velocity, offset = _read_doubles(data, offset)
-        effort, offset = _read_doubles(data, offset)
-    except (struct.error, UnicodeDecodeError) as exc:
-        raise MalformedMessage(f'not a sensor_msgs/JointState ({len(data)} bytes): {exc}'
-                               ) from None
-    return JointStateView(sec * _NS + nanosec, names, position, velocity, effort)
+    return _parse_joint_state(data)[0]
+
+
+class JointStateReader:
+    """:func:`read_joint_state` for one topic, fast for the layout it saw last.
+
+    A message of the same length whose frame_id and names are the same bytes as the
+    last one's has its numbers where that one had them: one precompiled unpack reads
+    stamp, counts and values, and the counts are checked against the layout's.
+    """
+
+    def __init__(self):
+        self._size = -1
+        self._prefix = b''
+        self._names_end = 0
+        self._names = ()
+        self._struct = None
+        self._counts = ()
+        self._slices = ()
+
+    def __call__(self, data: bytes) -> JointStateView:
+        if len(data) == self._size and data[12:self._names_end] == self._prefix and \
+                data[:2] == b'\x00\x01':
+            f = self._struct.unpack_from(data, 4)
+            if (f[2], f[3 + self._counts[0]], f[4 + self._counts[0] + self._counts[1]]) \
+                    == self._counts:
+                (a, b), (c, d), (e, g) = self._slices
+                return JointStateView(f[0] * _NS + f[1], self._names, f[a:b], f[c:d], f[e:g])
+        view = read_joint_state(data)
+        if data[:2] == b'\x00\x01':
+            self._learn(data)
+        return view
+
+    def _learn(self, data: bytes) -> None:
+        view, names_end, blocks = _parse_joint_state(data)
+        fmt, offset, slices, index = ['<iI', f'{names_end - 12}x'], names_end, [], 2
+        for count_at, count in blocks:
+            fmt.append(f'{count_at - offset}xI')
+            offset, index = count_at + 4, index + 1
+            if count:
+                data_at = _align(offset, 8)
+                fmt.append(f'{data_at - offset}x{count}d')
+                offset = data_at + 8 * count
+            slices.append((index, index + count))
+            index += count
+        self._struct = struct.Struct(''.join(fmt))
+        self._size, self._names_end = len(data), names_end
+        self._prefix, self._names = bytes(data[12:names_end]), view.name
+        self._counts = tuple(count for _, count in blocks)
+        self._slices = tuple(slices)
 
 
 def read_clock(data: bytes) -> int:

@@ -30,8 +30,8 @@ from sensor_msgs.msg import JointState
 
 from adaptive_ros.config import build_plant
 from adaptive_ros.loop import step_plant
-from adaptive_ros.nodes.cdr import (ClockWriter, JointStateView, JointStateWriter,
-                                    MalformedMessage, read_joint_state)
+from adaptive_ros.nodes.cdr import (ClockWriter, JointStateReader, JointStateView,
+                                    JointStateWriter, MalformedMessage)
 from adaptive_ros.nodes.common import (QOS, CountingPublisher, NameIndex, published_counts,
                                        ros_parameters, run)
 
@@ -57,6 +57,7 @@ class PlantSimulator(Node):
         # serialised once, stamp and values rewritten per sample (nodes.cdr)
         self.msg = JointStateWriter(names, (len(names),) * 3)
         self.clock_msg = ClockWriter()
+        self.read_command = JointStateReader()
         self.input_index = [names.index(j) for j in self.plant.input_joints]
         self.input_names = NameIndex(self.plant.input_joints, 'input joints')
         self.u = np.zeros(len(self.plant.input_joints))
@@ -154,7 +155,7 @@ class PlantSimulator(Node):
     def on_command(self, data: bytes) -> None:
         """An effort_command, serialised (a raw subscription: see nodes.cdr)."""
         try:
-            msg = read_joint_state(data)
+            msg = self.read_command(data)
         except MalformedMessage as exc:
             self.get_logger().error(f'effort_command unreadable: {exc}; holding the last effort',
                                     throttle_duration_sec=1.0)

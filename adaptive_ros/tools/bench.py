@@ -4,7 +4,8 @@
    median and p99, beside a plain NumPy implementation written as the paper reads;
 2. offline closed loop, steps/s, beside the same loop on that baseline;
 3. lock-step across processes (with and without the recorder), steps/s, beside a bare
-   rclpy ring of three processes passing the same messages with no control math;
+   rclpy ring of three processes passing the same messages with no control math, once
+   with rclpy's messages and once serialised as the nodes do it (nodes.cdr);
 4. real time at 1 kHz: stamp-to-command delay at the simulator and missed periods;
 5. start-up: from starting the experiment runner to the first command.
 
@@ -144,15 +145,16 @@ def _loop_line(text):
     return json.loads(found[-1]) if found else None
 
 
-def bench_ring(steps, domain, priority=0):
+def bench_ring(steps, domain, priority=0, wire='rclpy'):
+    """Steps/s of the bare ring; ``wire``: 'rclpy' messages or the nodes' own 'cdr'."""
     with tempfile.TemporaryDirectory() as tmp:
         group = ProcessGroup(ros_env(domain), tmp)
         module = [sys.executable, '-m', 'adaptive_ros.tools.bench_ring']
-        group.start('ctl', module + ['ctl', '0', str(priority)])
-        group.start('ref', module + ['ref', '0', str(priority)])
-        group.start('sim', module + ['sim', str(steps), str(priority)])
+        group.start('ctl', module + ['ctl', '0', str(priority), wire])
+        group.start('ref', module + ['ref', '0', str(priority), wire])
+        group.start('sim', module + ['sim', str(steps), str(priority), wire])
         try:
-            group.procs['sim'].wait(600)
+            group.procs['sim'].wait(120)
         finally:
             group.stop()
         loop = _loop_line(group.tail('sim', 50))
@@ -239,15 +241,19 @@ def main(argv=None) -> int:
         result['lock_step'] = {}
         for label, priority in SCHEDULING:
             ring = bench_ring(15000, d, priority)
+            ring_cdr = bench_ring(15000, d, priority, wire='cdr')
             bare = bench_lock_step('flexible_joint', d, record=False, priority=priority)
             rec = bench_lock_step('flexible_joint', d, record=True, priority=priority)
             result['lock_step'][label] = {
-                'bare_ring_steps_per_s': ring, 'three_processes': bare, 'with_recorder': rec,
+                'bare_ring_steps_per_s': ring, 'bare_ring_cdr_steps_per_s': ring_cdr,
+                'three_processes': bare, 'with_recorder': rec,
                 'ratio_to_bare_ring': bare['steps_per_s'] / ring,
+                'ratio_to_bare_ring_cdr': bare['steps_per_s'] / ring_cdr,
                 'ratio_with_recorder': rec['steps_per_s'] / ring}
-            print(f"   {label:<19} bare ring {ring:>6.0f}   three processes "
-                  f"{bare['steps_per_s']:>6.0f} ({bare['steps_per_s'] / ring:.0%}, loop "
-                  f"{bare['loop_seconds']:.1f} s)   with the recorder {rec['steps_per_s']:>6.0f} "
+            print(f"   {label:<19} bare ring {ring:>6.0f} (its CDR as the nodes' {ring_cdr:>6.0f})"
+                  f"   three processes {bare['steps_per_s']:>6.0f} ({bare['steps_per_s'] / ring:.0%}"
+                  f" / {bare['steps_per_s'] / ring_cdr:.0%}, loop {bare['loop_seconds']:.1f} s)"
+                  f"   with the recorder {rec['steps_per_s']:>6.0f} "
                   f"({rec['steps_per_s'] / ring:.0%}, loop {rec['loop_seconds']:.1f} s)")
         print('4. real time at 1 kHz, 10 s (van der Pol)')
         result['real_time'] = {}
