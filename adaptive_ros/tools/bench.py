@@ -173,13 +173,14 @@ def bench_lock_step(name, domain, record, priority=0):
             'startup_to_first_command_s': summary['startup_to_first_command_s']}
 
 
-def bench_timer_floor(seconds=10.0, priority=0):
-    """A bare Python loop at 1 kHz in a process of its own: what this machine allows."""
+def bench_timer_floor(seconds=10.0, priority=0, role='timer'):
+    """What this machine allows, in a process of its own: ``role`` 'timer', a bare Python
+    loop sleeping to 1 kHz deadlines; 'spin', a loop that never sleeps (CPU taken away)."""
     import subprocess
-    out = subprocess.run([sys.executable, '-m', 'adaptive_ros.tools.bench_ring', 'timer',
-                          str(seconds), str(priority)], capture_output=True, text=True,
-                         timeout=seconds + 60).stdout
-    found = re.findall(r'^timer: (\{.*\})$', out, re.M)
+    args = [str(seconds)] + ([str(priority)] if role == 'timer' else [])
+    out = subprocess.run([sys.executable, '-m', 'adaptive_ros.tools.bench_ring', role, *args],
+                         capture_output=True, text=True, timeout=seconds + 60).stdout
+    found = re.findall(rf'^{role}: (\{{.*\}})$', out, re.M)
     return json.loads(found[-1]) if found else {'error': out[-500:]}
 
 
@@ -267,6 +268,11 @@ def main(argv=None) -> int:
                   f"{rt.get('missed_periods')} of {rt.get('samples')} (a bare Python timer "
                   f"loop here: {floor.get('missed_periods')}, longest period "
                   f"{_ms(floor.get('max_period_ms'))})")
+        spin = bench_timer_floor(role='spin')
+        result['real_time']['cpu_gaps_busy_loop'] = spin
+        print(f"   a loop that never sleeps (normal scheduling) lost the CPU for over "
+              f"{spin.get('gaps_over_ms')} ms {spin.get('gaps')} times in {spin.get('seconds')} s, "
+              f"longest {_ms(spin.get('longest_gap_ms'))}")
         startup = result['lock_step'][SCHEDULING[0][0]]['with_recorder'][
             'startup_to_first_command_s']
         result['startup_to_first_command_s'] = startup

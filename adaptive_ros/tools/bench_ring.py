@@ -178,11 +178,33 @@ def timer_floor(seconds: float, priority: int, period: float = 0.001) -> dict:
             'max_period_ms': worst * 1e3}
 
 
+def cpu_gaps(seconds: float, threshold: float = 0.0005) -> dict:
+    """A loop that never sleeps, reading the clock: how often the CPU is taken from it.
+
+    Normal scheduling only: under SCHED_FIFO the kernel's RT throttling
+    (sched_rt_runtime_us) stops a spinning task for 50 ms each second.
+    """
+    gaps, worst = 0, 0.0
+    last = time.monotonic()
+    end = last + seconds
+    while last < end:
+        now = time.monotonic()
+        gap, last = now - last, now
+        if gap > threshold:
+            gaps += 1
+            worst = max(worst, gap)
+    return {'seconds': seconds, 'gaps_over_ms': threshold * 1e3, 'gaps': gaps,
+            'longest_gap_ms': worst * 1e3}
+
+
 def main(argv=None) -> int:
     argv = sys.argv if argv is None else argv
     role = argv[1]
     if role == 'timer':
         print(f'timer: {json.dumps(timer_floor(float(argv[2]), int(argv[3])))}', flush=True)
+        return 0
+    if role == 'spin':
+        print(f'spin: {json.dumps(cpu_gaps(float(argv[2])))}', flush=True)
         return 0
     rclpy.init(args=argv)
     cdr = len(argv) > 4 and argv[4] == 'cdr'
