@@ -156,6 +156,10 @@ def test_big_endian_is_read_through_rclpy():
     JointStateWriter(['link', 'motor'], (2, 2, 2)).pack(0, [1.0] * 2, [1.0] * 2, [1.0] * 2)[:30],
     b'\x00\x01\x00\x00' + bytes(8) + struct.pack('<I', 2**31) + bytes(8),   # frame_id too long
     b'\x00\x01\x00\x00' + bytes(8) + struct.pack('<II', 1, 0) + struct.pack('<I', 2**32 - 1),
+    b'\x00\x01\x00\x00' + bytes(8) + struct.pack('<II', 1, 0) + struct.pack('<II', 1, 0)
+    + bytes(12),                                                   # a name without its NUL
+    b'\x00\x01\x00\x00' + bytes(8) + struct.pack('<II', 1, 0) + struct.pack('<II', 1, 2)
+    + b'\xff\x00' + bytes(14),                                     # a name not UTF-8
 ])
 def test_unreadable_bytes_raise_malformed(data):
     with pytest.raises(MalformedMessage):

@@ -1,10 +1,11 @@
 """CDR for the loop's messages: what the nodes publish and take on every sample.
 
 rclpy converts a Python message to CDR and back in C, field by field: here that is
-about 4.5 of the 6 µs of a JointState publish and most of a take. The names of a
-joint or signal list do not change from one sample to the next, so a writer keeps
-the serialised message and rewrites only the stamp and the numbers in place, and a
-reader decodes a names list once and recognises it by its bytes afterwards.
+about 4.5 of the 6 µs of a JointState publish and 10 of the 11 µs of a take. The
+names of a joint or signal list do not change from one sample to the next, so a
+writer keeps the serialised message and rewrites only the stamp and the numbers in
+place, and a :class:`JointStateReader` that has seen a topic's layout once reads the
+next message of that layout with one precompiled unpack.
 
 The encoding is plain CDR (XCDR1), what rmw_fastrtps and rmw_cyclonedds put on the
 wire for these types and what rosbag2 records: a 4-byte encapsulation header, then
@@ -20,6 +21,7 @@ import struct
 from typing import NamedTuple, Sequence
 
 import numpy as np
+from rclpy.serialization import deserialize_message
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
@@ -43,7 +45,7 @@ def _align(offset: int, size: int) -> int:
 
 
 class _Template:
-    """A serialised message built field by field, with the offsets of its number blocks."""
+    """A serialised message built field by field (all values zero)."""
 
     def __init__(self):
         self.buf = bytearray(_CDR_LE)
@@ -222,6 +224,8 @@ def _read_names(data, offset: int) -> tuple[tuple, int]:
     lengths = []
     for _ in range(count):
         length, offset = _read_u32(data, offset)
+        if not length:
+            raise struct.error('a string without its NUL')
         lengths.append(length)
         offset += length
     if offset > len(data):
@@ -331,7 +335,6 @@ def read_clock(data: bytes) -> int:
 
 
 def _deserialize(data: bytes, msg_type):
-    from rclpy.serialization import deserialize_message
     try:
         return deserialize_message(data, msg_type)
     except Exception as exc:          # rclpy raises RuntimeError or its own RCLError
