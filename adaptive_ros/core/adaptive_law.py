@@ -175,21 +175,22 @@ class AdaptiveLaw:
         self._D0tP = self.D0.T @ self.P                      # (d, n)
         self._P2inv_D0tP = self.P2_inv @ self._D0tP          # (d, n)
         self._BD0tP = np.vstack([self._B0tP, self._D0tP])    # (m + d, n)
-        # step_with_lyapunov's one-input path: all of (6)-(9) as one product
-        # theta += dt G z with G = blockdiag(Y, Z, P1^-1, P2^-1) (the P2^-1 block zero if
-        # theta2 is off) and z = [-b F; -b w_hat; w_bar^T g; g], b = B0^T P x, g = D0^T P x.
-        # Its scratch is z followed by P x and b, so that one product [D0^T P; P; B0^T P] x
-        # lands g, P x and b in place.
-        self._G = block_diag(self.Y, self.Z, self.P1_inv,
-                             self.P2_inv if self.use_theta2 else np.zeros((d, d)))
-        buf = np.zeros(s + d + p + d + n + 1)
-        sd, sdp = s + d, s + d + p
-        self._z = buf[:sdp + d]
-        self._z_top, self._z_F, self._z_w = buf[:sd], buf[:s], buf[s:sd]
-        self._z_t1, self._z_g = buf[sd:sdp], buf[sdp:sdp + d]
-        self._gPb, self._Px = buf[sdp:], buf[sdp + d:-1]
-        self._DPB = np.vstack([self._D0tP, self.P, self._B0tP])      # (d + n + 1, n) if m = 1
-        self._G_dt, self._dt = self._G, None                         # dt G, for the last dt
+        if m == 1:
+            # step_with_lyapunov's one-input path: all of (6)-(9) as one product
+            # theta += dt G z with G = blockdiag(Y, Z, P1^-1, P2^-1) (the P2^-1 block zero
+            # if theta2 is off) and z = [-b F; -b w_hat; w_bar^T g; g], b = B0^T P x,
+            # g = D0^T P x. Its scratch is z followed by P x and b, so that one product
+            # [D0^T P; P; B0^T P] x lands g, P x and b in place.
+            self._G = block_diag(self.Y, self.Z, self.P1_inv,
+                                 self.P2_inv if self.use_theta2 else np.zeros((d, d)))
+            buf = np.zeros(s + d + p + d + n + 1)
+            sd, sdp = s + d, s + d + p
+            self._z = buf[:sdp + d]
+            self._z_top, self._z_F, self._z_w = buf[:sd], buf[:s], buf[s:sd]
+            self._z_t1, self._z_g = buf[sd:sdp], buf[sdp:sdp + d]
+            self._gPb, self._Px = buf[sdp:], buf[sdp + d:-1]
+            self._DPB = np.vstack([self._D0tP, self.P, self._B0tP])      # (d + n + 1, n)
+            self._G_dt, self._dt = self._G, None                         # dt G, for the last dt
 
         init = AdaptiveState.packed(m, s, d, p)
         for name, value, shape in (('K', K0, (m, s)), ('Phi', Phi0, (m, d)),
