@@ -11,6 +11,7 @@ from sensor_msgs.msg import JointState
 from adaptive_ros.config import load_experiment
 from adaptive_ros.nodes.adaptive_controller import AdaptiveControllerNode
 from adaptive_ros.nodes.common import to_ns, to_stamp
+from adaptive_ros.nodes.plant_simulator import PlantSimulator
 from adaptive_ros.nodes.reference_generator import ReferenceGenerator
 from conftest import CONFIG
 from ros_helpers import new_domain_id
@@ -107,3 +108,31 @@ def test_without_preview_each_tick_sends_its_own_sample():
     finally:
         node.destroy_node()
         rclpy.try_shutdown(context=ctx)
+
+
+def test_unreadable_bytes_are_logged_and_change_nothing(context, generator):
+    """Bytes that are not a message, at each node's raw subscriptions."""
+    garbage = [b'', b'\x00\x01\x00\x00\x01', b'\x01\x02\x03']     # short; not CDR at all
+    assert tick(generator, 0) == [0, DT]
+    for data in garbage:
+        generator.sent.clear()
+        generator.on_clock(data)
+        assert generator.sent == [] and generator.ahead_ns == DT
+    sim = PlantSimulator(context=context)
+    controller = AdaptiveControllerNode(context=context)
+    try:
+        sent = []
+        sim.pub_states.publish = sim.pub_clock.publish = sent.append
+        controller.pub_command.publish = controller.pub_forward.publish = \
+            controller.pub_state.publish = sent.append
+        u, k = sim.u.copy(), sim.k
+        for data in garbage:
+            sim.on_command(data)
+            controller.on_state(data)
+            controller.on_reference(data)
+        assert sent == [] and sim.k == k and (sim.u == u).all()
+        assert controller.counts['rejected'] == 2 * len(garbage)
+        assert controller.counts['answered'] == 0
+    finally:
+        sim.destroy_node()
+        controller.destroy_node()
