@@ -7,9 +7,11 @@ import time
 
 import numpy as np
 from rclpy.node import Node
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 
-from adaptive_ros.nodes.common import QOS, to_ns
+from adaptive_ros.nodes.common import to_ns
 from conftest import CONFIG
 from ros_helpers import InProcess, new_domain_id, node_process
 
@@ -27,14 +29,41 @@ def start_ring(domain, duration='1.0', command_timeout='4.0'):
 
 
 class Watcher(Node):
+    """Stamps of joint_states, (arrival time, effort) of effort_command.
+
+    Raw and keep-all, read by rclpy only when asked: a watcher slower than the loop
+    would otherwise lag behind it, or lose samples from its history.
+    """
+
     def __init__(self, context):
         super().__init__('watcher', context=context)
-        self.states, self.commands = [], []
-        self.create_subscription(JointState, 'joint_states',
-                                 lambda m: self.states.append(to_ns(m.header.stamp)), QOS)
-        self.create_subscription(JointState, 'effort_command',
-                                 lambda m: self.commands.append((time.monotonic(),
-                                                                 list(m.effort))), QOS)
+        self._raw = {'states': [], 'commands': []}
+        self._read = {'states': [], 'commands': []}
+        keep_all = QoSProfile(history=HistoryPolicy.KEEP_ALL,
+                              reliability=ReliabilityPolicy.RELIABLE)
+        self.create_subscription(JointState, 'joint_states', self._raw['states'].append,
+                                 keep_all, raw=True)
+        self.create_subscription(
+            JointState, 'effort_command',
+            lambda data: self._raw['commands'].append((time.monotonic(), data)), keep_all,
+            raw=True)
+
+    def _catch_up(self, kind: str) -> list:
+        raw, read = self._raw[kind], self._read[kind]
+        for item in raw[len(read):len(raw)]:
+            if kind == 'states':
+                read.append(to_ns(deserialize_message(item, JointState).header.stamp))
+            else:
+                read.append((item[0], list(deserialize_message(item[1], JointState).effort)))
+        return read
+
+    @property
+    def states(self) -> list:
+        return self._catch_up('states')
+
+    @property
+    def commands(self) -> list:
+        return self._catch_up('commands')
 
 
 def wait_for(condition, limit, what):

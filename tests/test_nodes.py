@@ -5,16 +5,16 @@ node in the test process subscribes to what the nodes publish; the bounds are
 those of the offline tests, and the trajectory equals the offline runner's.
 """
 
-import threading
-
 import numpy as np
 import pytest
 from rclpy.node import Node
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 
 from adaptive_ros.config import load_experiment
 from adaptive_ros.loop import run_closed_loop
-from adaptive_ros.nodes.common import QOS, to_ns
+from adaptive_ros.nodes.common import to_ns
 from adaptive_ros.recording.run_file import read_trajectory
 from adaptive_ros.tools.experiment import run_experiment
 from adaptive_ros.tools.sim import steps_of
@@ -23,19 +23,26 @@ from ros_helpers import InProcess, new_domain_id
 
 
 class Collector(Node):
-    """Records joint_states, reference and effort_command by stamp."""
+    """Records joint_states, reference and effort_command; :meth:`by_stamp` reads them.
+
+    Raw and keep-all, so that a loop faster than this thread's executor does not push
+    samples out of the subscriptions' history; rclpy deserialises them afterwards.
+    """
 
     def __init__(self, context):
         super().__init__('test_collector', context=context)
-        self.lock = threading.Lock()
-        self.data = {'joint_states': {}, 'reference': {}, 'effort_command': {}}
-        for topic in self.data:
-            self.create_subscription(JointState, topic,
-                                     lambda msg, t=topic: self.store(t, msg), QOS)
+        self.raw = {'joint_states': [], 'reference': [], 'effort_command': []}
+        keep_all = QoSProfile(history=HistoryPolicy.KEEP_ALL,
+                              reliability=ReliabilityPolicy.RELIABLE)
+        for topic, store in self.raw.items():
+            self.create_subscription(JointState, topic, store.append, keep_all, raw=True)
 
-    def store(self, topic, msg):
-        with self.lock:
-            self.data[topic][to_ns(msg.header.stamp)] = msg
+    def by_stamp(self) -> dict:
+        out = {}
+        for topic, store in self.raw.items():
+            msgs = (deserialize_message(data, JointState) for data in store)
+            out[topic] = {to_ns(m.header.stamp): m for m in msgs}
+        return out
 
 
 def run_with_collector(name, duration, tmp_path):
@@ -49,7 +56,7 @@ def run_with_collector(name, duration, tmp_path):
                                  extra_args={'plant_simulator': {'min_subscribers': 3}})
     finally:
         ros.close()
-    return summary, collector.data
+    return summary, collector.by_stamp()
 
 
 def offline(name, duration):
