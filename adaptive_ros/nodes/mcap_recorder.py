@@ -27,7 +27,7 @@ import time
 
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from adaptive_ros import __version__
 from adaptive_ros.config import ConfigurationError, Spec, check_thread_priority
@@ -126,7 +126,10 @@ class McapRecorder(Node):
                           for i in infos)
         transient = all(i.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL
                         for i in infos)
-        qos = QoSProfile(depth=1000,
+        # keep-all: the reader's history holds what the writer sent until this node takes
+        # it, so a recorder that falls behind for a while loses nothing (keep-last would drop
+        # the oldest once it is `depth` samples behind)
+        qos = QoSProfile(history=HistoryPolicy.KEEP_ALL,
                          reliability=ReliabilityPolicy.BEST_EFFORT if best_effort
                          else ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL if transient
