@@ -26,6 +26,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
 _CDR_LE = b'\x00\x01\x00\x00'
+_LE = _CDR_LE[:2]                      # encapsulation kind CDR_LE; bytes 2-3 are options
 _U32 = struct.Struct('<I')
 _STAMP = struct.Struct('<iI')          # builtin_interfaces/Time: int32 sec, uint32 nanosec
 _NS = 1_000_000_000
@@ -199,9 +200,6 @@ class JointStateView(NamedTuple):
                    tuple(msg.velocity), tuple(msg.effort))
 
 
-_names_cache: dict[bytes, tuple] = {}
-
-
 def _read_u32(data, offset: int) -> tuple[int, int]:
     offset = _align(offset, 4)
     return _U32.unpack_from(data, offset)[0], offset + 4
@@ -220,28 +218,15 @@ def _read_doubles(data, offset: int) -> tuple[tuple, int]:
 
 def _read_names(data, offset: int) -> tuple[tuple, int]:
     count, offset = _read_u32(data, offset)
-    start = offset
-    lengths = []
+    names = []
     for _ in range(count):
         length, offset = _read_u32(data, offset)
-        if not length:
-            raise struct.error('a string without its NUL')
-        lengths.append(length)
-        offset += length
-    if offset > len(data):
-        raise struct.error('names past the end')
-    key = bytes(data[start:offset])
-    names = _names_cache.get(key)
-    if names is None:
-        names, o = [], start
-        for length in lengths:
-            o = _align(o, 4) + 4
-            names.append(bytes(data[o:o + length - 1]).decode('utf-8'))
-            o += length
-        names = tuple(names)
-        if len(_names_cache) < 256:        # a few distinct lists in practice
-            _names_cache[key] = names
-    return names, offset
+        end = offset + length
+        if not length or end > len(data):
+            raise struct.error('a name without its NUL, or past the end')
+        names.append(bytes(data[offset:end - 1]).decode('utf-8'))
+        offset = end
+    return tuple(names), offset
 
 
 def _parse_joint_state(data: bytes) -> tuple[JointStateView, int, tuple]:
@@ -267,7 +252,7 @@ def read_joint_state(data: bytes) -> JointStateView:
 
     Raises :class:`MalformedMessage` for bytes that are not one.
     """
-    if data[:2] != _CDR_LE[:2]:
+    if data[:2] != _LE:
         return JointStateView.from_msg(_deserialize(data, JointState))
     return _parse_joint_state(data)[0]
 
@@ -287,23 +272,24 @@ class JointStateReader:
         self._names = ()
         self._struct = None
         self._counts = ()
+        self._count_at = ()
         self._slices = ()
 
     def __call__(self, data: bytes) -> JointStateView:
-        if len(data) == self._size and data[12:self._names_end] == self._prefix and \
-                data[:2] == b'\x00\x01':
+        if data[:2] != _LE:
+            return read_joint_state(data)
+        if len(data) == self._size and data[12:self._names_end] == self._prefix:
             f = self._struct.unpack_from(data, 4)
-            if (f[2], f[3 + self._counts[0]], f[4 + self._counts[0] + self._counts[1]]) \
-                    == self._counts:
+            i, j, k = self._count_at
+            if (f[i], f[j], f[k]) == self._counts:
                 (a, b), (c, d), (e, g) = self._slices
                 return JointStateView(f[0] * _NS + f[1], self._names, f[a:b], f[c:d], f[e:g])
-        view = read_joint_state(data)
-        if data[:2] == b'\x00\x01':
-            self._learn(data)
+        view, names_end, blocks = _parse_joint_state(data)
+        self._learn(data, view, names_end, blocks)
         return view
 
-    def _learn(self, data: bytes) -> None:
-        view, names_end, blocks = _parse_joint_state(data)
+    def _learn(self, data: bytes, view: JointStateView, names_end: int, blocks) -> None:
+        """The unpack of ``data``'s layout: stamp, then each array's count and values."""
         fmt, offset, slices, index = ['<iI', f'{names_end - 12}x'], names_end, [], 2
         for count_at, count in blocks:
             fmt.append(f'{count_at - offset}xI')
@@ -318,12 +304,13 @@ class JointStateReader:
         self._size, self._names_end = len(data), names_end
         self._prefix, self._names = bytes(data[12:names_end]), view.name
         self._counts = tuple(count for _, count in blocks)
+        self._count_at = tuple(start - 1 for start, _ in slices)    # each count precedes
         self._slices = tuple(slices)
 
 
 def read_clock(data: bytes) -> int:
     """A serialised rosgraph_msgs/Clock: its time in nanoseconds."""
-    if data[:2] != _CDR_LE[:2]:
+    if data[:2] != _LE:
         s = _deserialize(data, Clock).clock
         return int(s.sec) * _NS + int(s.nanosec)
     try:
