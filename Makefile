@@ -32,8 +32,14 @@ experiment: $(STAMP)
 	    --domain-id $(DOMAIN_ID) || exit 1; \
 	done
 
-test: $(STAMP)
+# Foxglove's own packages, for the tests that decode recordings as Foxglove does.
+FOXGLOVE := tests/foxglove/node_modules/.installed
+$(FOXGLOVE): tests/foxglove/package.json tests/foxglove/package-lock.json
+	cd tests/foxglove && npm ci --no-audit --no-fund --loglevel=error
+	touch $(FOXGLOVE)
+
+test: $(STAMP) $(FOXGLOVE)
 	$(BIN)/python -m pytest -q tests
 
 clean:
-	rm -rf $(VENV) $(RUNS) build install log
+	rm -rf $(VENV) $(RUNS) build install log tests/foxglove/node_modules

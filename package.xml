@@ -21,7 +21,8 @@
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
-  <!-- mcap and mcap-ros2-support have no rosdep key: requirements.txt installs them with pip. -->
+  <!-- mcap, mcap-ros2-support and rosbags have no rosdep key: requirements.txt installs them
+       with pip. -->
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>

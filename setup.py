@@ -15,8 +15,11 @@ setup(
         (os.path.join('share', package_name, 'config'), glob('config/*.yaml')),
     ],
     install_requires=['setuptools', 'numpy', 'scipy', 'PyYAML', 'mcap', 'mcap-ros2-support',
-                      'matplotlib'],
+                      'rosbags', 'matplotlib'],
     zip_safe=True,
+    # colcon test runs pytest when 'test' extras name it (the template's tests_require is
+    # gone from setuptools >= 72, which warns on it)
+    extras_require={'test': ['pytest']},
     maintainer='adaptive_ros developers',
     maintainer_email='adaptive-ros@example.org',
     description='Direct adaptive control (Fu and Cheng) as ROS 2 nodes',

@@ -163,7 +163,9 @@ def test_simulator_killed_watchdog_commands_zero_effort():
     finally:
         outs = stop(controller, reference)
         ros.close()
-    assert 'commanding zero effort' in outs[0]
+    # killed mid-run (30 s of simulated time not reached): an error, not the clean end
+    assert re.search(r'\[ERROR\].*no joint_states for 0.3 s: commanding zero effort', outs[0])
+    assert "ended after the run's duration" not in outs[0]
     assert controller.returncode == 0
 
 

@@ -5,6 +5,8 @@ node in the test process subscribes to what the nodes publish; the bounds are
 those of the offline tests, and the trajectory equals the offline runner's.
 """
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from rclpy.node import Node
@@ -15,10 +17,12 @@ from sensor_msgs.msg import JointState
 from adaptive_ros.config import load_experiment
 from adaptive_ros.loop import run_closed_loop
 from adaptive_ros.nodes.common import to_ns
+from adaptive_ros.recording import topics as T
 from adaptive_ros.recording.run_file import read_trajectory
 from adaptive_ros.tools.experiment import run_experiment
 from adaptive_ros.tools.sim import steps_of
 from conftest import CONFIG
+from foxglove_check import assert_foxglove_decodes_everything
 from ros_helpers import InProcess, new_domain_id
 
 
@@ -117,3 +121,20 @@ def test_lock_step_equals_the_offline_runner(experiment):
     assert np.abs(recorded.positions - reference.positions).max() <= 1e-9
     assert np.abs(recorded.u - reference.u).max() <= 1e-9
     assert np.abs(recorded.adaptive - reference.adaptive).max() <= 1e-9
+
+
+def test_every_recorded_message_decodes_in_foxglove(experiment):
+    _, summary, _ = experiment
+    assert_foxglove_decodes_everything(summary['mcap'], T.RUN_TOPICS)
+
+
+def test_a_clean_run_logs_no_error(experiment):
+    """The simulator finishing is the end of the run, not a fault (the watchdog says so at
+    INFO); test_faults.py holds that a simulator killed mid-run still trips it as an error."""
+    _, summary, _ = experiment
+    logs = Path(summary['mcap']).parent / 'logs'
+    for node in summary['exit_codes']:
+        text = (logs / f'{node}.log').read_text()
+        assert '[ERROR]' not in text and 'Traceback' not in text, node
+    assert "joint_states ended after the run's duration" in \
+        (logs / 'adaptive_controller.log').read_text()

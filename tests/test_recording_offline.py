@@ -13,7 +13,7 @@ from adaptive_ros.config import load_experiment
 from adaptive_ros.loop import run_closed_loop
 from adaptive_ros.recording import topics as T
 from adaptive_ros.recording.run_file import read_trajectory, write_trajectory
-from adaptive_ros.recording.schemas import ros2msg_schema
+from adaptive_ros.recording.schemas import ros2msg_schema, type_hash
 from adaptive_ros.tools import plot, sim
 from conftest import CONFIG
 
@@ -55,14 +55,50 @@ def test_file_is_in_rosbag2_form(run_dir):
         assert schema.name == T.RUN_TOPICS[channel.topic]
         assert schema.data.decode() == ros2msg_schema(schema.name)
         assert 'offered_qos_profiles' in channel.metadata
+        assert channel.metadata['topic_type_hash'] == type_hash(schema.name)
 
 
-def test_schema_text_carries_dependencies():
-    text = ros2msg_schema('sensor_msgs/msg/JointState')
-    assert text.startswith(open(Path(get_share('sensor_msgs')) / 'msg/JointState.msg').read()
-                           .rstrip('\n'))
-    assert '\n' + '=' * 80 + '\nMSG: std_msgs/msg/Header\n' in text
-    assert '\nMSG: builtin_interfaces/msg/Time\n' in text
+JOINT_STATE_SCHEMA = """std_msgs/Header header
+string[] name
+float64[] position
+float64[] velocity
+float64[] effort
+================================================================================
+MSG: std_msgs/Header
+builtin_interfaces/Time stamp
+string frame_id
+================================================================================
+MSG: builtin_interfaces/Time
+int32 sec
+uint32 nanosec
+"""
+
+
+def test_schema_text_is_rosbag2s():
+    """rosbag2 names each dependency exactly as the field spells it (pkg/Type, no /msg/)."""
+    assert ros2msg_schema('sensor_msgs/msg/JointState') == JOINT_STATE_SCHEMA
+    assert ros2msg_schema('sensor_msgs/JointState') == JOINT_STATE_SCHEMA
+
+
+@pytest.mark.parametrize('type_name', sorted(set(T.RUN_TOPICS.values()) | {'rosgraph_msgs/msg/Clock'}))
+def test_every_dependency_is_named_as_its_field_spells_it(type_name):
+    blocks = ros2msg_schema(type_name).split('\n' + '=' * 80 + '\n')
+    field_types = set()
+    for block in blocks:
+        for line in block.splitlines():
+            if line and not line.startswith('MSG: '):
+                field_types.add(line.split()[0].split('[')[0])
+    names = [block.splitlines()[0][len('MSG: '):] for block in blocks[1:]]
+    assert names and all(n in field_types and '/msg/' not in n for n in names)
+    assert len(names) == len(set(names))
+
+
+def test_type_hash_is_the_installed_one():
+    import json
+    table = json.loads((get_share('sensor_msgs') / 'msg/JointState.json').read_text())
+    assert type_hash('sensor_msgs/msg/JointState') == table['type_hashes'][0]['hash_string']
+    assert type_hash('sensor_msgs/msg/JointState').startswith('RIHS01_')
+    assert type_hash('no_such_pkg/msg/Nothing') is None
 
 
 def get_share(pkg):

@@ -25,6 +25,7 @@ from adaptive_ros.recording.schemas import ros2msg_schema
 from adaptive_ros.tools import plot, rerun, sim
 from adaptive_ros.tools.experiment import run_experiment
 from conftest import CONFIG
+from foxglove_check import assert_foxglove_decodes_everything
 from ros_helpers import InProcess, new_domain_id, node_process
 
 DURATION = 0.3
@@ -63,6 +64,11 @@ def test_recording_holds_every_published_message(recorded):
     by_topic = {c.topic: stats.statistics.channel_message_counts[c.id]
                 for c in stats.channels.values()}
     assert by_topic == recorded_counts
+
+
+def test_recording_decodes_in_foxglove(recorded):
+    out, _ = recorded
+    assert_foxglove_decodes_everything(out / 'run.mcap', T.RUN_TOPICS)
 
 
 def test_recording_is_read_by_rosbags_in_rosbag2_form(recorded):

@@ -84,6 +84,9 @@ class AdaptiveControllerNode(Node):
         self.answers: OrderedDict[int, tuple] = OrderedDict()
         self.latest_reference = None          # (stamp_ns, values)
         self.last_stamp_ns = None
+        self.first_stamp_ns = None
+        # states end without a fault once the experiment's duration is covered (0: never)
+        self.duration_ns = int(round(p['duration'] * 1e9))
         self.last_u = np.zeros(len(self.command_joints))
         self.counts = {'answered': 0, 'rejected': 0, 'stale': 0, 'saturated': 0, 'watchdog': 0}
 
@@ -201,6 +204,8 @@ class AdaptiveControllerNode(Node):
             self.sim_clock.set(t_ns)
         self.last_state_wall = time.monotonic()
         self.watchdog_tripped = False
+        if self.first_stamp_ns is None:
+            self.first_stamp_ns = t_ns
         if self.fault is not None:
             self.publish(t_ns, np.zeros_like(self.last_u), self.state_now(), remember=False)
             return
@@ -297,11 +302,20 @@ class AdaptiveControllerNode(Node):
             return
         if not self.watchdog_tripped:
             self.watchdog_tripped = True
-            self.counts['watchdog'] += 1
-            self.get_logger().error(f'no joint_states for {self.watchdog_timeout} s: '
-                                    'commanding zero effort')
+            if self.run_complete():
+                self.get_logger().info(f'joint_states ended after the run\'s duration '
+                                       f'({self.duration_ns * 1e-9} s): commanding zero effort')
+            else:
+                self.counts['watchdog'] += 1
+                self.get_logger().error(f'no joint_states for {self.watchdog_timeout} s: '
+                                        'commanding zero effort')
         self.last_u = np.zeros_like(self.last_u)
         self.publish(self.last_stamp_ns or 0, self.last_u, self.state_now(), remember=False)
+
+    def run_complete(self) -> bool:
+        """The states seen so far cover the experiment's whole duration (a clean end)."""
+        return (self.duration_ns > 0 and self.last_stamp_ns is not None and
+                self.last_stamp_ns - self.first_stamp_ns >= self.duration_ns)
 
     # ------------------------------------------------------------------ services
     def on_reset(self, request, response):

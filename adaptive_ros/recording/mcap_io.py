@@ -1,8 +1,9 @@
 """MCAP files in rosbag2's own form, written and read without ROS.
 
 Written: profile ``ros2``, schemas ``ros2msg`` (from the installed .msg files),
-messages ``cdr``, channel metadata ``offered_qos_profiles``, and the ``rosbag2``
-metadata record with ``ROS_DISTRO``. ``ros2 bag info/play``, Foxglove and the
+messages ``cdr``, channel metadata ``offered_qos_profiles`` and ``topic_type_hash``
+(RIHS01, as rosbag2 on Jazzy), and the ``rosbag2`` metadata record with
+``ROS_DISTRO``. ``ros2 bag info/play``, Foxglove and the
 ``rosbags`` library read it.
 """
 
@@ -15,7 +16,7 @@ from mcap_ros2._dynamic import serialize_dynamic
 from mcap_ros2.reader import read_ros2_messages
 
 from adaptive_ros import __version__
-from adaptive_ros.recording.schemas import normalise, ros2msg_schema
+from adaptive_ros.recording.schemas import normalise, ros2msg_schema, type_hash
 
 _NEVER = '    sec: 9223372036\n    nsec: 854775807\n'
 
@@ -63,9 +64,12 @@ class Ros2McapWriter:
         if type_name not in self._schemas:
             self._schemas[type_name] = self._writer.register_schema(
                 type_name, 'ros2msg', ros2msg_schema(type_name).encode())
+        metadata = {'offered_qos_profiles': qos or qos_yaml()}
+        rihs = type_hash(type_name)
+        if rihs is not None:
+            metadata['topic_type_hash'] = rihs
         self._channels[topic] = self._writer.register_channel(
-            topic, 'cdr', self._schemas[type_name],
-            {'offered_qos_profiles': qos or qos_yaml()})
+            topic, 'cdr', self._schemas[type_name], metadata)
         self._sequence[topic] = 0
         self.counts[topic] = 0
         self._types[topic] = type_name

@@ -1,21 +1,33 @@
-"""ros2msg schemas built from the installed .msg definitions, as rosbag2 stores them.
+"""ros2msg schemas of the installed .msg definitions, in the form rosbag2 writes them.
 
-The top-level definition comes first; each dependency follows after a line of
-80 '=' and a line ``MSG: pkg/msg/Type`` (rosbag2's message_definition_encoding).
+The text comes from the ``rosbags`` library (``generate_msgdef``, ros_version 2)
+after the installed ``.msg`` files of the type and of every type it uses are
+registered with it: the top-level definition first, then each dependency after
+a line of 80 '=' and ``MSG: pkg/Type``, the name spelt as the field that uses
+it spells it. That is what rosbag2's own writer does
+(``local_message_definition_source.cpp``) and what Foxglove's parser resolves by
+exact name; rosbag2's docs page shows ``MSG: pkg/msg/Type``, which Foxglove
+cannot resolve for a field written ``pkg/Type``.
+
+:func:`type_hash` reads the RIHS01 hash that rosidl generated beside the .msg
+file (``share/<pkg>/msg/<Type>.json``), which rosbag2 on Jazzy stores as the
+channel's ``topic_type_hash``.
 """
 
 from __future__ import annotations
 
 import functools
+import json
 import os
 import re
 import sys
+
+from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
 PRIMITIVES = {
     'bool', 'byte', 'char', 'float32', 'float64', 'int8', 'uint8', 'int16', 'uint16',
     'int32', 'uint32', 'int64', 'uint64', 'string', 'wstring',
 }
-_SEPARATOR = '=' * 80
 
 
 def _search_roots() -> list[str]:
@@ -26,16 +38,20 @@ def _search_roots() -> list[str]:
     return roots
 
 
+def _find(type_name: str, extension: str) -> str:
+    pkg, _, name = normalise(type_name).partition('/msg/')
+    for root in _search_roots():
+        path = os.path.join(root, pkg, 'msg', f'{name}.{extension}')
+        if os.path.isfile(path):
+            return path
+    raise FileNotFoundError(f'no {extension} file of {type_name} under {_search_roots()}')
+
+
 @functools.lru_cache(maxsize=None)
 def msg_text(type_name: str) -> str:
     """The text of ``pkg/msg/Type`` (or ``pkg/Type``) from the installed .msg file."""
-    pkg, _, name = normalise(type_name).partition('/msg/')
-    for root in _search_roots():
-        path = os.path.join(root, pkg, 'msg', f'{name}.msg')
-        if os.path.isfile(path):
-            with open(path, encoding='utf-8') as fh:
-                return fh.read()
-    raise FileNotFoundError(f'no definition of {type_name} under {_search_roots()}')
+    with open(_find(type_name, 'msg'), encoding='utf-8') as fh:
+        return fh.read()
 
 
 def normalise(type_name: str) -> str:
@@ -68,20 +84,37 @@ def dependencies(type_name: str) -> list[str]:
     return out
 
 
+@functools.lru_cache(maxsize=1)
+def _typestore():
+    # empty: every type is registered from the installed files, never from rosbags' copy
+    return get_typestore(Stores.EMPTY)
+
+
+def _register(type_name: str) -> None:
+    store = _typestore()
+    if type_name in store.fielddefs:
+        return
+    for dep in dependencies(type_name):
+        _register(dep)
+    store.register(get_types_from_msg(msg_text(type_name), type_name))
+
+
 @functools.lru_cache(maxsize=None)
 def ros2msg_schema(type_name: str) -> str:
     """The complete definition of ``type_name`` with every dependency, rosbag2's form."""
-    seen, order = set(), []
+    type_name = normalise(type_name)
+    _register(type_name)
+    text, _ = _typestore().generate_msgdef(type_name, ros_version=2)
+    return text
 
-    def visit(t):
-        for dep in dependencies(t):
-            if dep not in seen:
-                seen.add(dep)
-                order.append(dep)
-                visit(dep)
 
-    visit(normalise(type_name))
-    text = msg_text(type_name).rstrip('\n')
-    for dep in order:
-        text += f'\n{_SEPARATOR}\nMSG: {dep}\n' + msg_text(dep).rstrip('\n')
-    return text + '\n'
+@functools.lru_cache(maxsize=None)
+def type_hash(type_name: str) -> str | None:
+    """The RIHS01 type hash of ``type_name`` as rosidl generated it, or None if not installed."""
+    type_name = normalise(type_name)
+    try:
+        with open(_find(type_name, 'json'), encoding='utf-8') as fh:
+            hashes = json.load(fh)['type_hashes']
+    except (FileNotFoundError, KeyError, ValueError):
+        return None
+    return next((h['hash_string'] for h in hashes if h['type_name'] == type_name), None)
