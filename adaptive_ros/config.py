@@ -12,6 +12,8 @@ below validate them, so a file is judged the same way in one process or three.
 
 from __future__ import annotations
 
+import re
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import yaml
@@ -58,8 +60,8 @@ _COMMON = {
 NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
     'plant_simulator': {
         **_COMMON,
-        'plant': Spec('string', 'van_der_pol', f'plant model: one of {sorted(PLANTS)} or '
-                      "'module:Class'"),
+        'plant': Spec('string', None, f'plant model: one of {sorted(PLANTS)} or '
+                      "'module:Class' (required)"),
         'initial_state': Spec('double_array', None, 'x(0) of the plant (zeros if not set)'),
         'substeps': Spec('integer', 4, 'RK4 substeps per sample (zero-order-hold effort)'),
         'joint_names': Spec('string_array', None, "names of the published joints (the plant's "
@@ -86,16 +88,16 @@ NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
     },
     'reference_generator': {
         **_COMMON,
-        'reference': Spec('string', 'none', f'reference: one of {sorted(REFERENCES)} or '
-                          "'module:Class'"),
+        'reference': Spec('string', None, f'reference: one of {sorted(REFERENCES)} or '
+                          "'module:Class' (required; 'none' for a regulator)"),
         'preview': Spec('bool', True, "lock-step: on each /clock tick publish the next tick's "
                         'sample too, so the controller holds it before the state comes (off: '
                         "a real-time controller's latest reference is the tick's own)"),
     },
     'adaptive_controller': {
         **_COMMON,
-        'structure': Spec('string', 'van_der_pol', f'regressor structure: one of '
-                          f"{sorted(STRUCTURES)} or 'module:Class'"),
+        'structure': Spec('string', None, f'regressor structure: one of '
+                          f"{sorted(STRUCTURES)} or 'module:Class' (required)"),
         'joints': Spec('string_array', None, "joint names read from joint_states, in the "
                        "structure's order (the structure's own if not set)"),
         'command_joints': Spec('string_array', None, 'joints that receive effort, in the order '
@@ -134,6 +136,35 @@ NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
     },
 }
 
+#: The recorder's parameters (it has no class selector and shares only use_sim_time and
+#: thread_priority with the others); an experiment file may hold its section.
+RECORDER = 'mcap_recorder'
+RECORDER_PARAMETERS: dict[str, Spec] = {
+    'output': Spec('string', '', 'path of the MCAP file to write'),
+    'topics': Spec('string_array', None, 'topics to record (all discovered if not set)'),
+    'ready_topics': Spec('string_array', None, 'topics whose publishers must be matched before '
+                         'gate_topics are subscribed to'),
+    'gate_topics': Spec('string_array', None, 'topics subscribed to only once ready: a publisher '
+                        'that waits for its subscribers (the simulator) then starts only when '
+                        'the recording is ready'),
+    'gate_delay': Spec('double', 0.25, 'seconds from ready to the gate_topics subscriptions: a '
+                       "reader that has matched a writer does not prove the writer's side has "
+                       'matched it yet'),
+    'chunk_size': Spec('integer', 65536, 'bytes of messages per MCAP chunk'),
+    'flush_period': Spec('double', 0.5, 'seconds between flushes: what a crash can lose'),
+    'discovery_period': Spec('double', 0.1, 'seconds between graph scans for new topics'),
+    'config_file': Spec('string', '', 'experiment file to store in the metadata (for re-runs; '
+                        'the --params-file given, if not set)'),
+    'use_sim_time': Spec('bool', False, 'log time from /clock'),
+    'thread_priority': Spec('integer', 0, 'SCHED_FIFO priority 1-99 of every thread (0: normal)'),
+}
+
+#: The class selector of each node: required, since it decides what the experiment is.
+SELECTORS = {'plant_simulator': 'plant', 'reference_generator': 'reference',
+             'adaptive_controller': 'structure'}
+#: Parameters a '/**' section may carry for every node (a node without one ignores it).
+SHARED = frozenset(_COMMON)
+
 _PYTHON_TYPES = {'integer': int, 'double': float, 'bool': bool, 'string': str}
 
 
@@ -153,11 +184,33 @@ def _check_type(name: str, spec: Spec, value):
 
 
 def class_for(node: str, params: dict) -> type:
-    """The plant, reference or structure class a node's parameters choose."""
-    key, table = {'plant_simulator': ('plant', PLANTS),
-                  'reference_generator': ('reference', REFERENCES),
-                  'adaptive_controller': ('structure', STRUCTURES)}[node]
-    return resolve(key, params.get(key, NODE_PARAMETERS[node][key].default), table)
+    """The plant, reference or structure class a node's parameters choose (required)."""
+    key = SELECTORS[node]
+    table = {'plant': PLANTS, 'reference': REFERENCES, 'structure': STRUCTURES}[key]
+    if params.get(key) is None:
+        raise ConfigurationError(f'{node}.{key}', f'one of {sorted(table)} or '
+                                 "'module:Class' (it has no default)", None)
+    with node_names(node):
+        return resolve(key, params[key], table)
+
+
+@contextmanager
+def node_names(node: str):
+    """Errors of the models, structures and references ('plant.substeps') named as the
+    node's parameters ('plant_simulator.substeps', 'plant_simulator.parameters.mu')."""
+    try:
+        yield
+    except ConfigurationError as exc:
+        kind = SELECTORS[node]
+        if exc.name == kind:
+            name = f'{node}.{kind}'
+        elif exc.name.startswith(kind + '.'):
+            rest = exc.name[len(kind) + 1:]
+            name = f'{node}.{rest}' if rest.split('.')[0] in {
+                k.split('.')[0] for k in NODE_PARAMETERS[node]} else f'{node}.parameters.{rest}'
+        else:
+            raise
+        raise ConfigurationError(name, exc.expected, exc.received) from None
 
 
 def parameter_specs(node: str, params: dict) -> dict[str, Spec]:
@@ -185,8 +238,8 @@ def validate_node(node: str, params: dict) -> dict:
     if out['sample_period_ns'] <= 0:
         raise ConfigurationError(f'{node}.sample_period_ns', 'a positive integer',
                                  out['sample_period_ns'])
-    if out['duration'] < 0.0:
-        raise ConfigurationError(f'{node}.duration', 'a number >= 0', out['duration'])
+    if not 0.0 <= out['duration'] < float('inf'):
+        raise ConfigurationError(f'{node}.duration', 'a finite number >= 0', out['duration'])
     if out['mode'] not in MODES:
         raise ConfigurationError(f'{node}.mode', f'one of {list(MODES)}', out['mode'])
     check_thread_priority(f'{node}.thread_priority', out['thread_priority'])
@@ -220,8 +273,9 @@ def build_plant(params: dict):
     noise = MeasurementNoise(p['noise.position_std'], p['noise.velocity_std'], p['noise.seed'])
     disturbance = InputDisturbance(p['disturbance.constant'], p['disturbance.amplitude'],
                                    p['disturbance.frequency'])
-    plant = cls(_class_parameters(p), p['initial_state'], p['substeps'], events, noise,
-                disturbance)
+    with node_names('plant_simulator'):
+        plant = cls(_class_parameters(p), p['initial_state'], p['substeps'], events, noise,
+                    disturbance)
     if p['joint_names'] is not None:
         if len(p['joint_names']) != len(cls.joint_names):
             raise ConfigurationError('plant_simulator.joint_names',
@@ -235,13 +289,15 @@ def build_plant(params: dict):
 def build_reference(params: dict):
     """A Reference from validated ``reference_generator`` parameters."""
     p = validate_node('reference_generator', params)
-    return class_for('reference_generator', p)(_class_parameters(p))
+    with node_names('reference_generator'):
+        return class_for('reference_generator', p)(_class_parameters(p))
 
 
 def build_controller(params: dict) -> AdaptiveController:
     """An AdaptiveController from validated ``adaptive_controller`` parameters."""
     p = validate_node('adaptive_controller', params)
-    structure = class_for('adaptive_controller', p)(_class_parameters(p))
+    with node_names('adaptive_controller'):
+        structure = class_for('adaptive_controller', p)(_class_parameters(p))
     n, m, s, d, pp = structure.n, structure.m, structure.s, structure.d, structure.p
     name = 'adaptive_controller.'
     for key in ('A_c', 'R', 'B0', 'D0', 'Y', 'Z', 'P1'):
@@ -311,6 +367,8 @@ class Experiment:
 
     path: str
     nodes: dict = field(default_factory=dict)
+    namespace: str = '/'
+    recorder: dict = field(default_factory=dict)   # its section's parameters, if any
 
     @property
     def sample_period_ns(self) -> int:
@@ -327,9 +385,66 @@ class Experiment:
                 build_controller(self.nodes['adaptive_controller']))
 
 
-def load_experiment(path: str, overrides: dict | None = None) -> Experiment:
+def node_name_pattern(section: str) -> re.Pattern:
+    """The fully qualified node names a parameter-file section applies to, as rcl matches.
+
+    'name' is '/name' (the root namespace); '*' stands for one token of a name and '**'
+    for any number (rclcpp and rclpy turn '/*' into '(/\\w+)' and so '/**' into
+    '(/\\w+)*'): '/**' is every node, '/**/name' a node called name in any namespace.
+    """
+    tokens = [t for t in section.strip('/').split('/') if t]
+    parts = []
+    for token in tokens:
+        parts.append({'**': r'(/\w+)*', '*': r'(/\w+)'}.get(token, '/' + re.escape(token)))
+    return re.compile(''.join(parts) or '/')
+
+
+def fully_qualified(namespace: str, node: str) -> str:
+    """'/robot1' + 'plant_simulator' -> '/robot1/plant_simulator'; '' or '/' is the root."""
+    namespace = '/' + namespace.strip('/') if namespace.strip('/') else ''
+    return f'{namespace}/{node}'
+
+
+def file_sections(tree: dict, path: str) -> list[tuple[str, dict]]:
+    """(section name, flattened parameters) in file order.
+
+    Both layouts rcl reads: 'name:' or '/ns/name:' holding ``ros__parameters``, and a
+    namespace key holding node keys ('ns: name: ros__parameters:' is '/ns/name').
+    """
+    out = []
+
+    def walk(prefix: str, body: dict) -> None:
+        for key, value in body.items():
+            name = f'{prefix}/{str(key).strip("/")}' if prefix else str(key)
+            if not isinstance(value, dict):
+                raise ConfigurationError(f'{name}.ros__parameters', 'a mapping of parameters',
+                                         value)
+            if 'ros__parameters' in value:
+                if not isinstance(value['ros__parameters'], dict) or len(value) != 1:
+                    raise ConfigurationError(f'{name}.ros__parameters',
+                                             'a mapping of parameters (and nothing beside it)',
+                                             value)
+                last = name.rstrip('/').rsplit('/', 1)[-1]
+                if last not in ('*', '**', *NODES, RECORDER):
+                    raise ConfigurationError(
+                        name, f"a section for one of {['/**', *NODES, RECORDER]} (optionally "
+                        "'/**/name' or '/namespace/name')", name)
+                out.append((name, _flatten(value['ros__parameters'])))
+            else:
+                walk(name, value)
+
+    walk('', tree)
+    return out
+
+
+def load_experiment(path: str, overrides: dict | None = None,
+                    namespace: str = '/') -> Experiment:
     """Read and validate an experiment file. Raises ConfigurationError naming the parameter.
 
+    Each node, named as it runs in ``namespace``, takes the sections that match its fully
+    qualified name with rcl's rules (:func:`node_name_pattern`), in file order, later ones
+    overriding: what the nodes started with ``--params-file`` read. A section whose last
+    token is a wildcard ('/**', '/ns/*') sets only the parameters the node has, as in ROS.
     ``overrides`` maps node name (or ``/**``) to parameters that replace the file's.
     """
     try:
@@ -338,26 +453,40 @@ def load_experiment(path: str, overrides: dict | None = None) -> Experiment:
     except yaml.YAMLError as exc:
         raise ConfigurationError(path, 'a well-formed YAML file', str(exc).splitlines()[0]) \
             from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigurationError(path, 'a readable experiment file',
+                                 f'{type(exc).__name__}: {exc}') from None
     if not isinstance(tree, dict):
         raise ConfigurationError(path, 'a mapping of node names', type(tree).__name__)
-    raw = {}
-    for node, body in tree.items():
-        if node != '/**' and node not in NODES:
-            raise ConfigurationError(node, f"one of {['/**', *NODES]}", node)
-        if not isinstance(body, dict) or not isinstance(body.get('ros__parameters'), dict):
-            raise ConfigurationError(f'{node}.ros__parameters', 'a mapping of parameters', body)
-        raw[node] = _flatten(body['ros__parameters'])
-    for node, values in (overrides or {}).items():
-        raw.setdefault(node, {}).update(values)
-    common = raw.get('/**', {})
-    exp = Experiment(path)
-    for node in NODES:
-        if node not in raw:
-            raise ConfigurationError(node, 'a section for this node', 'nothing')
-        specs = parameter_specs(node, {**common, **raw[node]})
-        # '/**' applies to every node that has the parameter, as in ROS.
-        merged = {k: v for k, v in common.items() if k in specs}
-        merged.update(raw[node])
+    sections = file_sections(tree, path)
+    names = [name for name, _ in sections]
+    exp = Experiment(path, namespace=namespace)
+    for node in (*NODES, RECORDER):
+        fqn = fully_qualified(namespace, node)
+        matching = [(n, v) for n, v in sections if node_name_pattern(n).fullmatch(fqn)]
+        if node == RECORDER:
+            if matching:
+                exp.recorder = _merge_recorder(matching)
+            continue
+        own = {k: v for k, v in (overrides or {}).get(node, {}).items()}
+        common = (overrides or {}).get('/**', {})
+        selector = SELECTORS[node]
+        chosen = own.get(selector, next((v[selector] for _, v in reversed(matching)
+                                         if selector in v), None))
+        if chosen is None:
+            found = ('no section matches it' if not any(
+                not n.rstrip('/').endswith('*') for n, _ in matching)
+                else 'the sections that match it do not set it')
+            raise ConfigurationError(
+                f'{fqn}.{selector}', f"a value (it has no default): {found}; the file's "
+                f'sections are {names}', None)
+        specs = parameter_specs(node, {selector: chosen})
+        merged = {}
+        for name, values in matching:
+            wildcard = name.rstrip('/').rsplit('/', 1)[-1] in ('*', '**')
+            merged.update({k: v for k, v in values.items() if k in specs or not wildcard})
+        merged.update({k: v for k, v in common.items() if k in specs})
+        merged.update(own)
         exp.nodes[node] = validate_node(node, merged)
     periods = {n: exp.nodes[n]['sample_period_ns'] for n in NODES}
     if len(set(periods.values())) != 1:
@@ -365,6 +494,20 @@ def load_experiment(path: str, overrides: dict | None = None) -> Experiment:
     plant, reference, controller = exp.build()
     check_compatible(plant, reference, controller)
     return exp
+
+
+def _merge_recorder(matching) -> dict:
+    merged = {}
+    for name, values in matching:
+        wildcard = name.rstrip('/').rsplit('/', 1)[-1] in ('*', '**')
+        merged.update({k: v for k, v in values.items()
+                       if k in RECORDER_PARAMETERS or not wildcard})
+    for key, value in merged.items():
+        if key not in RECORDER_PARAMETERS:
+            raise ConfigurationError(f'{RECORDER}.{key}', f'one of {sorted(RECORDER_PARAMETERS)}',
+                                     key)
+        _check_type(f'{RECORDER}.{key}', RECORDER_PARAMETERS[key], value)
+    return merged
 
 
 def check_compatible(plant, reference, controller) -> None:

@@ -8,8 +8,12 @@
     sample_period_ns: 100000      # 10 kHz
     duration: 1.5
 
-plant_simulator:
+/**/plant_simulator:
   ros__parameters:
+    # lock-step: the first sample waits for the controller and the recorder (joint_states)
+    # and for the reference generator and the recorder's time source (/clock)
+    min_subscribers: 2
+    min_clock_subscribers: 2
     plant: flexible_joint         # joints: link (theta1), motor (theta2)
     substeps: 2
     parameters:
@@ -19,7 +23,7 @@ plant_simulator:
       beta: 0.020308318
       mgl: 0.5
 
-reference_generator:
+/**/reference_generator:
   ros__parameters:
     reference: flexible_joint_trajectory
     parameters:
@@ -28,7 +32,7 @@ reference_generator:
       T_b: 0.666
       T_c: 0.999
 
-adaptive_controller:
+/**/adaptive_controller:
   ros__parameters:
     structure: flexible_joint
     parameters:
@@ -52,3 +56,15 @@ adaptive_controller:
     Z: [10.0]                     # 10 I_4
     P1: [1.0]                     # I_4
     P2: [1.0]                     # I_4
+
+# What a run records (ros2 run adaptive_ros mcap_recorder --ros-args --params-file FILE
+# -p output:=run.mcap): joint_states only once the other topics are matched, so the
+# simulator, which waits for it, starts the loop with the recording ready.
+/**/mcap_recorder:
+  ros__parameters:
+    use_sim_time: true
+    topics: [joint_states, reference, effort_command, effort_controller/commands,
+             adaptive_controller/state]
+    ready_topics: [reference, effort_command, effort_controller/commands,
+                   adaptive_controller/state]
+    gate_topics: [joint_states]

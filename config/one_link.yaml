@@ -6,8 +6,12 @@
     sample_period_ns: 100000      # 10 kHz: these gains diverge at 1 kHz
     duration: 2.0
 
-plant_simulator:
+/**/plant_simulator:
   ros__parameters:
+    # lock-step: the first sample waits for the controller and the recorder (joint_states)
+    # and for the reference generator and the recorder's time source (/clock)
+    min_subscribers: 2
+    min_clock_subscribers: 2
     plant: one_link
     initial_state: [0.0, 0.0]     # e(0) = 0 with q_r(0) = 0
     substeps: 2
@@ -22,7 +26,7 @@ plant_simulator:
       parameter: [m]
       value: [0.8]
 
-reference_generator:
+/**/reference_generator:
   ros__parameters:
     reference: reference_model    # (27): q_r'' = -16 q_r - 8 q_r' + r, r = sin(20 t)
     parameters:
@@ -31,7 +35,7 @@ reference_generator:
       r_amplitude: 1.0
       r_omega: 20.0
 
-adaptive_controller:
+/**/adaptive_controller:
   ros__parameters:
     structure: one_link           # F = e, w_bar = [q_r, q_r', cos q, sin q, r]
     # A_c as printed: Hurwitz, so it yields P, though no K_g reaches it (paper-notes section 3).
@@ -42,3 +46,15 @@ adaptive_controller:
     Y: [6000.0]
     Z: [8000.0]
     P1: [10.0, 0.1, 0.02, 0.05, 0.02]
+
+# What a run records (ros2 run adaptive_ros mcap_recorder --ros-args --params-file FILE
+# -p output:=run.mcap): joint_states only once the other topics are matched, so the
+# simulator, which waits for it, starts the loop with the recording ready.
+/**/mcap_recorder:
+  ros__parameters:
+    use_sim_time: true
+    topics: [joint_states, reference, effort_command, effort_controller/commands,
+             adaptive_controller/state]
+    ready_topics: [reference, effort_command, effort_controller/commands,
+                   adaptive_controller/state]
+    gate_topics: [joint_states]

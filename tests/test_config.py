@@ -17,11 +17,11 @@ def base(name='one_link'):
 
 
 def ctrl(tree):
-    return tree['adaptive_controller']['ros__parameters']
+    return tree['/**/adaptive_controller']['ros__parameters']
 
 
 def plant(tree):
-    return tree['plant_simulator']['ros__parameters']
+    return tree['/**/plant_simulator']['ros__parameters']
 
 
 @pytest.mark.parametrize('name', EXAMPLES)
@@ -48,39 +48,59 @@ def _del(path):
     return mutate
 
 
-C = ('adaptive_controller', 'ros__parameters')
-S = ('plant_simulator', 'ros__parameters')
+C = ('/**/adaptive_controller', 'ros__parameters')
+S = ('/**/plant_simulator', 'ros__parameters')
+F = ('/**/reference_generator', 'ros__parameters')
 G = ('/**', 'ros__parameters')
 
+def _both(*mutations):
+    def mutate(tree):
+        for m in mutations:
+            m(tree)
+    return mutate
+
+
+# (label, breakage, the exact name of the parameter the error must give)
 MALFORMED = [
-    ('A_c wrong shape', _set(C + ('A_c',), [1.0, 2.0, 3.0]), 'A_c'),
-    ('A_c not Hurwitz', _set(C + ('A_c',), [0.0, 1.0, 1.0, -1.0]), 'A_c'),
-    ('R not SPD', _set(C + ('R',), [100.0, -500.0]), 'R'),
-    ('R not symmetric', _set(C + ('R',), [1.0, 0.5, 0.0, 1.0]), 'R'),
-    ('Y wrong length', _set(C + ('Y',), [1.0, 2.0, 3.0]), 'Y'),
-    ('Z not positive', _set(C + ('Z',), [0.0]), 'Z'),
-    ('P1 wrong length', _set(C + ('P1',), [1.0, 2.0]), 'P1'),
-    ('B0 wrong length', _set(C + ('B0',), [0.0, 1.0, 0.0]), 'B0'),
-    ('integer in a double array', _set(C + ('R',), [100, 500]), 'R'),
-    ('integer for a double', _set(G + ('duration',), 2), 'duration'),
-    ('zero sample time', _set(G + ('sample_period_ns',), 0), 'sample_period_ns'),
-    ('negative sample time', _set(G + ('sample_period_ns',), -100), 'sample_period_ns'),
-    ('unknown structure', _set(C + ('structure',), 'two_link'), 'structure'),
-    ('unknown plant', _set(S + ('plant',), 'pendulum'), 'plant'),
-    ('unknown parameter', _set(C + ('gamma',), 1.0), 'gamma'),
-    ('unknown plant parameter', _set(S + ('parameters',), {'mass': 1.0}), 'mass'),
-    ('unknown joint', _set(C + ('joints',), ['elbow']), 'joints'),
-    ('missing gain', _del(C + ('Y',)), 'Y'),
-    ('missing section', _del(('reference_generator',)), 'reference_generator'),
+    ('A_c wrong shape', _set(C + ('A_c',), [1.0, 2.0, 3.0]), 'adaptive_controller.A_c'),
+    ('A_c not Hurwitz', _set(C + ('A_c',), [0.0, 1.0, 1.0, -1.0]), 'adaptive_controller.A_c'),
+    ('R not SPD', _set(C + ('R',), [100.0, -500.0]), 'adaptive_controller.R'),
+    ('R not symmetric', _set(C + ('R',), [1.0, 0.5, 0.0, 1.0]), 'adaptive_controller.R'),
+    ('Y wrong length', _set(C + ('Y',), [1.0, 2.0, 3.0]), 'adaptive_controller.Y'),
+    ('Z not positive', _set(C + ('Z',), [0.0]), 'adaptive_controller.Z'),
+    ('P1 wrong length', _set(C + ('P1',), [1.0, 2.0]), 'adaptive_controller.P1'),
+    ('B0 wrong length', _set(C + ('B0',), [0.0, 1.0, 0.0]), 'adaptive_controller.B0'),
+    ('integer in a double array', _set(C + ('R',), [100, 500]), 'adaptive_controller.R'),
+    ('integer for a double', _set(G + ('duration',), 2), 'plant_simulator.duration'),
+    ('zero sample time', _set(G + ('sample_period_ns',), 0), 'plant_simulator.sample_period_ns'),
+    ('negative sample time', _set(G + ('sample_period_ns',), -100),
+     'plant_simulator.sample_period_ns'),
+    ('unknown structure', _set(C + ('structure',), 'two_link_x'), 'adaptive_controller.structure'),
+    ('unknown plant', _set(S + ('plant',), 'pendulum'), 'plant_simulator.plant'),
+    ('unknown parameter', _set(C + ('gamma',), 1.0), 'adaptive_controller.gamma'),
+    ('unknown plant parameter', _set(S + ('parameters',), {'mass': 1.0}),
+     'plant_simulator.parameters.mass'),
+    ('unknown joint', _set(C + ('joints',), ['elbow']), 'adaptive_controller.joints'),
+    ('missing gain', _del(C + ('Y',)), 'adaptive_controller.Y'),
+    ('missing section', _del(('/**/reference_generator',)), '/reference_generator.reference'),
+    ('missing plant', _del(S + ('plant',)), '/plant_simulator.plant'),
     ('unknown node', _set(('planner',), {'ros__parameters': {}}), 'planner'),
-    ('wrong reference for the structure', _set(('reference_generator', 'ros__parameters',
-                                               'reference'), 'sine'), 'reference'),
-    ('events of unequal length', _set(S + ('events', 'value'), [0.8, 0.7]), 'events'),
-    ('event on unknown parameter', _set(S + ('events', 'parameter'), ['mass']), 'events'),
-    ('bad mode', _set(G + ('mode',), 'fast'), 'mode'),
-    ('thread priority above 99', _set(G + ('thread_priority',), 150), 'thread_priority'),
-    ('initial state wrong length', _set(S + ('initial_state',), [0.0]), 'initial_state'),
-    ('NaN gain', _set(C + ('Y',), [float('nan')]), 'Y'),
+    ('wrong reference for the structure',
+     _both(_set(F + ('reference',), 'sine'), _del(F + ('parameters',))),
+     'reference_generator.reference'),
+    ('events of unequal length', _set(S + ('events', 'value'), [0.8, 0.7]),
+     'plant_simulator.events'),
+    ('event on unknown parameter', _set(S + ('events', 'parameter'), ['mass']),
+     'plant_simulator.events.parameter'),
+    ('bad mode', _set(G + ('mode',), 'fast'), 'plant_simulator.mode'),
+    ('thread priority above 99', _set(G + ('thread_priority',), 150),
+     'plant_simulator.thread_priority'),
+    ('initial state wrong length', _set(S + ('initial_state',), [0.0]),
+     'plant_simulator.initial_state'),
+    ('NaN gain', _set(C + ('Y',), [float('nan')]), 'adaptive_controller.Y'),
+    ('NaN duration', _set(G + ('duration',), float('nan')), 'plant_simulator.duration'),
+    ('reference model unstable', _set(F + ('parameters', 'a0'), -16.0),
+     'reference_generator.parameters.a0/a1'),
 ]
 
 
@@ -92,7 +112,7 @@ def test_malformed_config_names_the_parameter(tmp_path, label, mutate, name):
     path.write_text(yaml.safe_dump(tree))
     with pytest.raises(ConfigurationError) as err:
         load_experiment(str(path))
-    assert name in err.value.name
+    assert err.value.name == name
     assert 'expected' in str(err.value) and 'received' in str(err.value)
 
 

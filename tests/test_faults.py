@@ -23,7 +23,7 @@ def start_ring(domain, duration='1.0', command_timeout='4.0'):
     controller = node_process('adaptive_controller', *PARAMS, *sim_time, domain_id=domain)
     reference = node_process('reference_generator', *PARAMS, *sim_time, domain_id=domain)
     simulator = node_process('plant_simulator', *PARAMS, '-p', f'duration:={duration}',
-                             '-p', 'min_clock_subscribers:=2',
+                             '-p', 'min_clock_subscribers:=2', '-p', 'min_subscribers:=1',
                              '-p', f'command_timeout:={command_timeout}', domain_id=domain)
     return controller, reference, simulator
 

@@ -1,6 +1,7 @@
 """Nodes as programs: bad configurations, --help, colcon build, ~/reset and ~/freeze."""
 
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -30,39 +31,52 @@ def write_config(tmp_path, mutate, name='one_link'):
 
 
 def section(tree, node):
-    return tree[node]['ros__parameters']
+    return tree[f'/**/{node}']['ros__parameters']
 
 
 BAD = {
     'plant_simulator': [
         (lambda t: section(t, 'plant_simulator').update(initial_state=[0.0, 0.0, 1.0]),
-         'initial_state'),
-        (lambda t: section(t, 'plant_simulator').update(substeps=2.5), 'substeps'),
-        (lambda t: section(t, 'plant_simulator').update(plant='pendulum'), 'plant'),
+         'plant_simulator.initial_state'),
+        (lambda t: section(t, 'plant_simulator').update(substeps=2.5),
+         'plant_simulator.substeps'),
+        (lambda t: section(t, 'plant_simulator').update(plant='pendulum'),
+         'plant_simulator.plant'),
     ],
     'reference_generator': [
-        (lambda t: section(t, 'reference_generator')['parameters'].update(a0=-16.0), 'a0'),
-        (lambda t: section(t, 'reference_generator').update(reference='spline'), 'reference'),
-        (lambda t: section(t, 'reference_generator').update(shape=1.0), 'shape'),
+        (lambda t: section(t, 'reference_generator')['parameters'].update(a0=-16.0),
+         'reference_generator.parameters.a0/a1'),
+        (lambda t: section(t, 'reference_generator').update(reference='spline'),
+         'reference_generator.reference'),
+        (lambda t: section(t, 'reference_generator').update(shape=1.0),
+         'reference_generator.shape'),
     ],
     'adaptive_controller': [
-        (lambda t: section(t, 'adaptive_controller').update(A_c=[1.0, 2.0, 3.0]), 'A_c'),
-        (lambda t: section(t, 'adaptive_controller').update(R=[100.0, -500.0]), 'R'),
-        (lambda t: section(t, 'adaptive_controller').update(Y=[6000]), 'Y'),
+        (lambda t: section(t, 'adaptive_controller').update(A_c=[1.0, 2.0, 3.0]),
+         'adaptive_controller.A_c'),
+        (lambda t: section(t, 'adaptive_controller').update(R=[100.0, -500.0]),
+         'adaptive_controller.R'),
+        (lambda t: section(t, 'adaptive_controller').update(Y=[6000]),
+         'adaptive_controller.Y'),
     ],
 }
+
+
+def assert_refused(proc, name):
+    """Exit code 2 and one 'bad configuration' line quoting the whole parameter name."""
+    text = proc.communicate(timeout=60)[0].decode()
+    assert proc.returncode == 2, text
+    lines = [line for line in text.splitlines() if 'bad configuration' in line]
+    assert len(lines) == 1, text
+    assert f"parameter '{name}': expected " in lines[0] and ', received ' in lines[0], text
+    assert 'Traceback' not in text, text
 
 
 @pytest.mark.parametrize('node, case', [(n, i) for n in NODES for i in range(len(BAD[n]))])
 def test_bad_configuration_exits_nonzero_naming_the_parameter(tmp_path, node, case):
     mutate, name = BAD[node][case]
     path = write_config(tmp_path, mutate)
-    proc = node_process(node, '--params-file', path, domain_id=new_domain_id())
-    out, _ = proc.communicate(timeout=60)
-    text = out.decode()
-    assert proc.returncode == 2, text
-    assert 'bad configuration' in text and name in text
-    assert 'expected' in text and 'received' in text
+    assert_refused(node_process(node, '--params-file', path, domain_id=new_domain_id()), name)
 
 
 # The offline loader's table, run against the node that owns each parameter. Left out: the
@@ -72,8 +86,9 @@ from test_config import MALFORMED, base  # noqa: E402
 
 CROSS_NODE = {'unknown joint', 'wrong reference for the structure', 'missing section',
               'unknown node'}
-OWNER = {'adaptive_controller': 'adaptive_controller', 'plant_simulator': 'plant_simulator',
-         'reference_generator': 'reference_generator', '/**': 'plant_simulator'}
+OWNER = {'/**/adaptive_controller': 'adaptive_controller',
+         '/**/plant_simulator': 'plant_simulator',
+         '/**/reference_generator': 'reference_generator', '/**': 'plant_simulator'}
 
 
 def _owner(mutate):
@@ -91,13 +106,31 @@ NODE_TABLE = [(label, mutate, name) for label, mutate, name in MALFORMED
 def test_malformed_table_on_the_owning_node(tmp_path, label, mutate, name):
     node = _owner(mutate)
     path = write_config(tmp_path, mutate)
-    proc = node_process(node, '--params-file', path, domain_id=new_domain_id())
+    assert_refused(node_process(node, '--params-file', path, domain_id=new_domain_id()), name)
+
+
+@pytest.mark.parametrize('node', NODES)
+def test_a_namespaced_node_without_its_section_says_so(node):
+    """A root-namespace section does not match /robot1/<node>: the node names itself and the
+    file's sections, and exits 2 (it used to run another experiment without a word)."""
+    import tempfile
+    with open(f'{CONFIG}/one_link.yaml', encoding='utf-8') as fh:
+        tree = yaml.safe_load(fh)
+    tree = {k.replace('/**/', ''): v for k, v in tree.items()}
+    with tempfile.NamedTemporaryFile('w', suffix='.yaml', delete=False) as fh:
+        yaml.safe_dump(tree, fh)
+    selector = {'plant_simulator': 'plant', 'reference_generator': 'reference',
+                'adaptive_controller': 'structure'}[node]
+    proc = node_process(node, '--params-file', fh.name, '-r', '__ns:=/robot1',
+                        domain_id=new_domain_id())
     text = proc.communicate(timeout=60)[0].decode()
-    assert proc.returncode != 0, text
-    assert name in text and 'expected' in text, text
+    os.unlink(fh.name)
+    assert proc.returncode == 2, text
+    assert f"parameter '/robot1/{node}.{selector}': expected a value" in text, text
+    assert f"'{node}'" in text and '/**/' in text      # its sections, and the form that works
 
 
-@pytest.mark.parametrize('node', NODES + ['mcap_recorder'])
+@pytest.mark.parametrize('node', NODES + ['mcap_recorder', 'mcap_replayer'])
 def test_help(node):
     out = subprocess.run([sys.executable, '-m', f'adaptive_ros.nodes.{node}', '--help'],
                          capture_output=True, text=True, timeout=60, env=ros_env(1))
@@ -111,7 +144,8 @@ def test_help(node):
 def test_colcon_build_installs_executables_index_and_config(tmp_path):
     src = tmp_path / 'ws' / 'src' / 'adaptive_ros'
     shutil.copytree(ROOT, src, ignore=shutil.ignore_patterns(
-        '.venv', 'runs', '.git', 'build', 'install', 'log', '__pycache__', '*.egg-info'))
+        '.venv', 'runs', '.git', 'build', 'install', 'log', '__pycache__', '*.egg-info',
+        'node_modules'))
     ws = tmp_path / 'ws'
     colcon = os.path.join(os.path.dirname(sys.executable), 'colcon')
     build = subprocess.run([colcon, 'build'], cwd=ws, capture_output=True, text=True,
@@ -134,6 +168,20 @@ def test_colcon_build_installs_executables_index_and_config(tmp_path):
                          env=ros_env(1), cwd=tmp_path)
     assert run.returncode == 0, run.stdout + run.stderr
     assert 'usage: adaptive_controller' in run.stdout and '101 samples' in run.stdout
+    # colcon test runs pytest (not unittest's "Ran 0 tests") and reports what it collected
+    selection = 'tests/test_references.py'
+    tested = subprocess.run([colcon, 'test', '--return-code-on-test-failure',
+                             '--pytest-args', selection], cwd=ws, capture_output=True,
+                            text=True, timeout=300, env=ros_env(new_domain_id()))
+    assert tested.returncode == 0, tested.stdout + tested.stderr
+    collected = subprocess.run([sys.executable, '-m', 'pytest', '--collect-only', '-q',
+                                selection], cwd=ROOT, capture_output=True, text=True)
+    expected = int(re.search(r'(\d+) tests? collected', collected.stdout).group(1))
+    result = subprocess.run([colcon, 'test-result', '--all'], cwd=ws, capture_output=True,
+                            text=True, timeout=60)
+    assert f'Summary: {expected} tests, 0 errors, 0 failures, 0 skipped' in result.stdout, \
+        result.stdout + result.stderr
+    assert expected > 10
 
 
 class Probe(Node):

@@ -9,6 +9,7 @@ import signal
 import sys
 
 import rclpy
+import yaml
 from builtin_interfaces.msg import Time
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
@@ -19,7 +20,8 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rclpy.time import Time as RclTime
 from rclpy.time_source import TimeSource
 
-from adaptive_ros.config import NODE_PARAMETERS, ConfigurationError, parameter_specs
+from adaptive_ros.config import (NODE_PARAMETERS, SELECTORS, ConfigurationError, file_sections,
+                                 parameter_specs)
 from adaptive_ros.loop import index_map
 
 #: Every topic of the loop: reliable, and deep enough that a slow subscriber (a recorder,
@@ -35,8 +37,8 @@ _TYPES = {
     'double_array': (ParameterType.PARAMETER_DOUBLE_ARRAY, Parameter.Type.DOUBLE_ARRAY),
     'string_array': (ParameterType.PARAMETER_STRING_ARRAY, Parameter.Type.STRING_ARRAY),
 }
-_SELECTOR = {'plant_simulator': 'plant', 'reference_generator': 'reference',
-             'adaptive_controller': 'structure'}
+#: the arguments this process gave rclpy.init (run() sets them), for the --params-file names
+_ARGV: list = []
 
 
 def declare_spec(node: Node, name: str, spec) -> object:
@@ -49,7 +51,7 @@ def declare_spec(node: Node, name: str, spec) -> object:
         node.declare_parameter(name, rtype if spec.default is None else spec.default,
                                descriptor)
     except rclpy.exceptions.InvalidParameterTypeException as exc:
-        raise ConfigurationError(name, f'a {spec.type.replace("_", " ")}'
+        raise ConfigurationError(f'{node.get_name()}.{name}', f'a {spec.type.replace("_", " ")}'
                                  + (' (write 2.0, not 2)' if 'double' in spec.type else ''),
                                  exc.parameter.value if hasattr(exc, 'parameter') else str(exc)
                                  ) from None
@@ -68,8 +70,11 @@ def ros_parameters(node: Node, kind: str) -> dict:
     The class selector (plant/structure/reference) is read first, since it decides which
     ``parameters.*`` exist. A name in the parameter file that is not declared is an error.
     """
-    selector = _SELECTOR[kind]
+    selector = SELECTORS[kind]
     values = {selector: declare_spec(node, selector, NODE_PARAMETERS[kind][selector])}
+    if values[selector] is None:
+        raise ConfigurationError(f'{node.get_fully_qualified_name()}.{selector}',
+                                 'a value (it has no default)', sections_seen(node))
     specs = parameter_specs(kind, values)
     for name, spec in specs.items():
         if name not in values:
@@ -79,8 +84,31 @@ def ros_parameters(node: Node, kind: str) -> dict:
     unknown = sorted(set(overrides) - set(specs) - {'qos_overrides'})
     unknown = [u for u in unknown if not u.startswith('qos_overrides.')]
     if unknown:
-        raise ConfigurationError(unknown[0], f'one of {sorted(specs)}', unknown[0])
+        raise ConfigurationError(f'{kind}.{unknown[0]}', f'one of {sorted(specs)}', unknown[0])
     return {k: v for k, v in values.items() if v is not None}
+
+
+def params_files(argv=None) -> list[str]:
+    """The --params-file paths among this process's ROS arguments."""
+    argv = _ARGV if argv is None else argv
+    return [argv[i + 1] for i, a in enumerate(argv[:-1]) if a == '--params-file']
+
+
+def sections_seen(node: Node) -> str:
+    """Why a node found no parameters of its own: what its parameter files hold."""
+    files = params_files()
+    if not files:
+        return 'nothing (no --params-file given)'
+    found = []
+    for path in files:
+        try:
+            with open(path, encoding='utf-8') as fh:
+                found += [name for name, _ in file_sections(yaml.safe_load(fh) or {}, path)]
+        except (OSError, yaml.YAMLError, ConfigurationError, AttributeError):
+            pass
+    return (f'nothing: no section of {files} matches {node.get_fully_qualified_name()} '
+            f"(the file's sections: {found}; '/**/{node.get_name()}' matches it in any "
+            'namespace)')
 
 
 class CountingPublisher:
@@ -211,6 +239,7 @@ def run(node_class, argv=None) -> int:
     # and tears down in order (executor, node, context). Letting rclpy shut the context down
     # from its signal handler while the EventsExecutor's timer thread still fires callbacks
     # crashed the process now and then (SIGSEGV at exit, seen here).
+    _ARGV[:] = argv
     rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
     stop = []
     for sig in (signal.SIGINT, signal.SIGTERM):

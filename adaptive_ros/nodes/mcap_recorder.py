@@ -30,29 +30,12 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from adaptive_ros import __version__
-from adaptive_ros.config import ConfigurationError, Spec, check_thread_priority
-from adaptive_ros.nodes.common import declare_spec, run
+from adaptive_ros.config import RECORDER_PARAMETERS, ConfigurationError, check_thread_priority
+from adaptive_ros.nodes.common import declare_spec, params_files, run
 from adaptive_ros.recording.mcap_io import CONFIG_METADATA, Ros2McapWriter, qos_yaml
 from adaptive_ros.recording.run_file import config_metadata
 
-PARAMETERS = {
-    'output': Spec('string', '', 'path of the MCAP file to write'),
-    'topics': Spec('string_array', None, 'topics to record (all discovered if not set)'),
-    'ready_topics': Spec('string_array', None, 'topics whose publishers must be matched before '
-                         'gate_topics are subscribed to'),
-    'gate_topics': Spec('string_array', None, 'topics subscribed to only once ready: a publisher '
-                        'that waits for its subscribers (the simulator) then starts only when '
-                        'the recording is ready'),
-    'gate_delay': Spec('double', 0.25, 'seconds from ready to the gate_topics subscriptions: a '
-                       "reader that has matched a writer does not prove the writer's side has "
-                       'matched it yet'),
-    'chunk_size': Spec('integer', 65536, 'bytes of messages per MCAP chunk'),
-    'flush_period': Spec('double', 0.5, 'seconds between flushes: what a crash can lose'),
-    'discovery_period': Spec('double', 0.1, 'seconds between graph scans for new topics'),
-    'config_file': Spec('string', '', 'experiment file to store in the metadata (for re-runs)'),
-    'use_sim_time': Spec('bool', False, 'log time from /clock'),
-    'thread_priority': Spec('integer', 0, 'SCHED_FIFO priority 1-99 of every thread (0: normal)'),
-}
+PARAMETERS = RECORDER_PARAMETERS
 
 
 def message_class(type_name: str):
@@ -81,8 +64,10 @@ class McapRecorder(Node):
         self.thread_priority = p['thread_priority']
         self.writer = Ros2McapWriter(p['output'], chunk_size=p['chunk_size'],
                                      library=f'adaptive_ros mcap_recorder {__version__}')
-        if p['config_file']:
-            self.writer.add_metadata(CONFIG_METADATA, config_metadata(p['config_file']))
+        # the experiment file: given, or the one this node was started with (ros2 run)
+        config_file = p['config_file'] or next(iter(params_files()), '')
+        if config_file:
+            self.writer.add_metadata(CONFIG_METADATA, config_metadata(config_file))
         self.subscriptions_by_topic = {}
         self.counts: dict[str, int] = {}
         self.ready_at = None                  # monotonic time every ready topic matched

@@ -70,19 +70,21 @@ def write_trajectory(path: str, tr: Trajectory, config_path: str | None = None) 
         return dict(w.counts)
 
 
-def read_trajectory(path: str) -> Trajectory:
+def read_trajectory(path: str, namespace: str = '') -> Trajectory:
     """Rebuild a Trajectory from a run's MCAP (offline or recorded), matched by stamp.
 
     Samples are the stamps present on both joint_states and the controller
-    state; the reference is taken at the same stamps where recorded.
+    state; the reference is taken at the same stamps where recorded. ``namespace``
+    ('/robot1') reads the topics of the nodes run in it.
     """
+    ns = '/' + namespace.strip('/') if namespace.strip('/') else ''
     by_topic: dict[str, dict[int, object]] = defaultdict(dict)
     wanted = [T.JOINT_STATES, T.REFERENCE, T.EFFORT_COMMAND, T.CONTROLLER_STATE]
-    for topic, _, msg in read_messages(path, topics=wanted):
-        by_topic[topic][stamp_ns(msg.header.stamp)] = msg
+    for topic, _, msg in read_messages(path, topics=[ns + t for t in wanted]):
+        by_topic[topic[len(ns):]][stamp_ns(msg.header.stamp)] = msg
     js, cs = by_topic[T.JOINT_STATES], by_topic[T.CONTROLLER_STATE]
     if not js or not cs:
-        raise ValueError(f'{path}: no {T.JOINT_STATES} or {T.CONTROLLER_STATE} messages')
+        raise ValueError(f'{path}: no {ns}{T.JOINT_STATES} or {ns}{T.CONTROLLER_STATE} messages')
     stamps = sorted(set(js) & set(cs))
     first_js, first_cs = js[stamps[0]], cs[stamps[0]]
     labels = list(first_cs.name)

@@ -29,10 +29,11 @@ from adaptive_ros.recording import topics as T
 from adaptive_ros.recording.run_file import read_trajectory
 from adaptive_ros.tools.sim import print_summary
 
-RECORDED = (T.JOINT_STATES, T.REFERENCE, T.EFFORT_COMMAND, T.FORWARD_COMMANDS,
-            T.CONTROLLER_STATE)
+# relative, so that they resolve in the run's namespace
+RECORDED = tuple(t.lstrip('/') for t in (T.JOINT_STATES, T.REFERENCE, T.EFFORT_COMMAND,
+                                         T.FORWARD_COMMANDS, T.CONTROLLER_STATE))
 #: what the recorder must have matched before the simulator may start
-READY = (T.REFERENCE, T.EFFORT_COMMAND, T.FORWARD_COMMANDS, T.CONTROLLER_STATE)
+READY = RECORDED[1:]
 
 
 def ros_env(domain_id: int | None = None) -> dict:
@@ -93,14 +94,18 @@ class ProcessGroup:
 def run_experiment(config: str, output: str, duration: float | None = None,
                    domain_id: int | None = None, timeout: float | None = None,
                    plot: bool = True, extra_args: dict | None = None,
-                   record: bool = True, thread_priority: int = 0) -> dict:
+                   record: bool = True, thread_priority: int = 0,
+                   namespace: str | None = None) -> dict:
     """Run ``config`` in four processes; returns the summary (raises RuntimeError on failure).
 
     ``record=False`` runs the three loop processes only (no recording, no summary of the
     trajectory; for benchmarks). ``thread_priority`` > 0 runs every process under
-    SCHED_FIFO at that priority (the nodes' ``thread_priority``).
+    SCHED_FIFO at that priority (the nodes' ``thread_priority``). ``namespace`` ('/robot1')
+    runs every node in it, with the simulated clock on ``<namespace>/clock`` (remapped from
+    /clock), so that two experiments share a ROS domain without meeting.
     """
-    exp = load_experiment(config)
+    ns = '/' + namespace.strip('/') if namespace and namespace.strip('/') else ''
+    exp = load_experiment(config, namespace=ns or '/')
     duration = exp.duration if duration is None else duration
     steps = int(round(duration * 1e9 / exp.sample_period_ns))
     os.makedirs(output, exist_ok=True)
@@ -110,9 +115,12 @@ def run_experiment(config: str, output: str, duration: float | None = None,
     group = ProcessGroup(ros_env(domain_id), os.path.join(output, 'logs'))
     common = ['--params-file', os.path.abspath(config), '-p', f'duration:={float(duration)!r}']
     extra = extra_args or {}
+    place = ['-r', f'__ns:={ns}', '-r', f'/clock:={ns}/clock'] if ns else []
 
     def params(node):
-        out = ['-p', f'thread_priority:={int(thread_priority)}'] if thread_priority else []
+        out = list(place)
+        if thread_priority:
+            out += ['-p', f'thread_priority:={int(thread_priority)}']
         for key, value in extra.get(node, {}).items():
             out += ['-p', f'{key}:={value}']
         return out
@@ -127,7 +135,7 @@ def run_experiment(config: str, output: str, duration: float | None = None,
         if record:
             group.start('mcap_recorder', node_command(
                 'mcap_recorder', '-p', f'output:={mcap_path}', '-p', f'topics:={list(RECORDED)}',
-                '-p', f'ready_topics:={list(READY)}', '-p', f'gate_topics:={[T.JOINT_STATES]}',
+                '-p', f'ready_topics:={list(READY)}', '-p', f'gate_topics:={[RECORDED[0]]}',
                 '-p', f'config_file:={os.path.abspath(config)}',
                 '-p', 'use_sim_time:=true', *params('mcap_recorder')))
         # In lock-step these two keep their clocks on simulated time by themselves, from
@@ -158,7 +166,7 @@ def run_experiment(config: str, output: str, duration: float | None = None,
               'startup_to_first_command_s': None if first is None else first - started_wall}
     if not record:
         return {'config': os.path.abspath(config), 'steps': steps, **timing}
-    tr = read_trajectory(mcap_path)
+    tr = read_trajectory(mcap_path, ns)
     summary = {'config': os.path.abspath(config), **tr.summary(), 'mcap': mcap_path, **timing}
     if plot:
         from adaptive_ros.tools.plot import plot_run
@@ -194,6 +202,9 @@ def main(argv=None) -> int:
     ap.add_argument('--output', default=None, help='run directory (default runs/<config name>)')
     ap.add_argument('--duration', type=float, help='override the duration, s')
     ap.add_argument('--domain-id', type=int, help='ROS_DOMAIN_ID for this run')
+    ap.add_argument('--namespace', default=None, metavar='NS',
+                    help="run every node in this namespace (its clock on NS/clock), e.g. "
+                    "'/robot1': two experiments then share a domain without meeting")
     ap.add_argument('--timeout', type=float, help='wall-time limit of the run, s')
     ap.add_argument('--no-plot', action='store_true', help='do not draw the figures')
     ap.add_argument('--thread-priority', type=int, default=0, metavar='N',
@@ -204,7 +215,8 @@ def main(argv=None) -> int:
     try:
         summary = run_experiment(args.config, output, args.duration, args.domain_id,
                                  args.timeout, not args.no_plot,
-                                 thread_priority=args.thread_priority)
+                                 thread_priority=args.thread_priority,
+                                 namespace=args.namespace)
     except ConfigurationError as exc:
         print(f'adaptive-ros-experiment: {exc}', file=sys.stderr)
         return 2
