@@ -1,8 +1,8 @@
 # Example C: flexible-joint robot (31)-(42) tracking the piecewise trajectory (41)-(42),
-# tuned gains: A_c with all four poles at -80 rad/s, the linear disturbance regressor
-# diag(r_d', r_d'', r_d''', r_d'''') (paper-notes section 4), G_hat = I J / K (nominal).
-# Y, P1 differ from paper-notes: its P1 = 0.01 I (gain P1^-1 = 100) diverges when sampled
-# at 10 kHz here; P1 = I with a larger Y = 10^4 I tracks with less effort (README).
+# tuned gains: A_c with all four poles at -80 rad/s, the linear disturbance regressor (the
+# row [r_d', r_d'', r_d''', r_d''''] in the last row of w_bar, the term the derivation leaves
+# over, paper-notes section 4), G_hat = I J / K (nominal). Y, Z, P1, P2 from a grid search
+# at 10 kHz (README: 1.09e-3 rad with |u| <= 0.78 N m; the notes' gains give 3.63e-3, 2.05).
 /**:
   ros__parameters:
     sample_period_ns: 100000      # 10 kHz
@@ -52,10 +52,10 @@
          0.0, 1.0, 0.0, 0.0,
          0.0, 0.0, 1.0, 0.0,
          0.0, 0.0, 0.0, 1.0]
-    Y: [10000.0]                  # 10^4 I_8
-    Z: [10.0]                     # 10 I_4
-    P1: [1.0]                     # I_4
-    P2: [1.0]                     # I_4
+    Y: [100000.0]                 # 10^5 I_8
+    Z: [30.0]                     # 30 I_4
+    P1: [0.001]                   # 10^-3 I_4: adaptation gain P1^-1 = 1000
+    P2: [0.3]                     # 0.3 I_4
 
 # What a run records (ros2 run adaptive_ros mcap_recorder --ros-args --params-file FILE
 # -p output:=run.mcap): joint_states only once the other topics are matched, so the

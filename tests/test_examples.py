@@ -1,4 +1,9 @@
-"""The paper's three examples reproduced by the offline runner (paper-notes sections 2-4)."""
+"""The paper's three examples reproduced by the offline runner (paper-notes sections 2-4).
+
+The runs are deterministic, so each is held to the figure the README states, measured to
+more digits than it prints (FIGURES), not to a bound a few times looser: a change to a
+structure, a law or a plant that moves a figure fails here.
+"""
 
 import numpy as np
 import pytest
@@ -6,6 +11,30 @@ import pytest
 from adaptive_ros.config import load_experiment
 from adaptive_ros.loop import run_closed_loop
 from adaptive_ros.tools.sim import steps_of
+
+
+#: What the README's Results table states, to the digits measured (2026-12-15, this machine).
+#: The relative tolerance covers libm differences between machines, nothing more: dropping
+#: sin q from the one-link regressor moves its max |e| by 9e-7 relative.
+FIGURES = {
+    'vdp |x(60 s)|': 1.584028038228887e-4,
+    'vdp max |u|': 6.806986440574662,
+    'vdp Phi theta1_hat': -5.002096410997559,
+    'vdp open-loop Lyapunov exponent': 0.015378334772,
+    'one_link max |e|': 2.0425135941925816e-4,
+    'one_link max |e| after 0.5 s': 1.581813531954298e-4,
+    'one_link max |u|': 67.79643490844548,
+    'flexible max |e1|': 1.0875304614330616e-3,
+    'flexible max |u|': 0.7802576458876499,
+    'flexible theta1(1.5 s)': 1.5840940280711175,
+    'paper gains max |e1|': 1.585178287601094,
+    'paper gains max |u|': 2.640539329332599e-4,
+}
+REL = 1e-9
+
+
+def held(name, value):
+    assert value == pytest.approx(FIGURES[name], rel=REL), name
 
 
 def run(path, duration=None):
@@ -35,33 +64,51 @@ def flexible():
 
 def test_van_der_pol_regulates_to_origin(vdp):
     assert vdp.t[-1] == pytest.approx(60.0)
-    assert np.linalg.norm(vdp.x[-1]) <= 1e-3
-    assert np.abs(vdp.u).max() < 7.0
+    held('vdp |x(60 s)|', np.linalg.norm(vdp.x[-1]))
+    held('vdp max |u|', np.abs(vdp.u).max())
+    # and it keeps falling: the last 10 s end lower than they start
+    last = np.linalg.norm(vdp.x[vdp.t >= 50.0], axis=1)
+    assert last[-1] < last[0]
 
 
 def test_van_der_pol_learns_to_cancel_the_forcing(vdp):
     names = vdp.state_names
     Phi = vdp.adaptive[-1, [names.index('Phi_0_0'), names.index('Phi_0_1')]]
     theta1 = vdp.adaptive[-1, [names.index('theta1_hat_0'), names.index('theta1_hat_1')]]
-    assert Phi @ theta1 == pytest.approx(-5.0, rel=0.05)
+    held('vdp Phi theta1_hat', Phi @ theta1)          # -q = -5: the forcing cancelled
 
 
 def test_van_der_pol_open_loop_is_chaotic_not_regulated(config_path):
+    """Bounded, never settling, and with a positive largest Lyapunov exponent: a neighbour
+    1e-8 away, renormalised every second (Benettin's method), separates on average over
+    300 s at a rate held to the figure measured (0.0154 /s: small, so a run from x(0) + 1e-9
+    needs some 1 400 s to part to the attractor's size; 60 s show no more than 50 times)."""
     exp = load_experiment(config_path('van_der_pol'))
-    plant, _, _ = exp.build()
-    peak = 0.0
-    for _ in range(20_000):
-        plant.step([0.0], exp.sample_period_ns)
-        peak = max(peak, np.linalg.norm(plant.x))
-    assert peak > 5.0 and np.all(np.isfinite(plant.x))
+    a, b = exp.build()[0], exp.build()[0]
+    d0 = 1e-8
+    b.x = a.x + np.array([d0, 0.0])
+    logs, peak = [], 0.0
+    for _ in range(300):
+        for _ in range(1000):
+            a.step([0.0], exp.sample_period_ns)
+            b.step([0.0], exp.sample_period_ns)
+            peak = max(peak, abs(a.x[0]))
+        d = np.linalg.norm(b.x - a.x)
+        logs.append(np.log(d / d0))
+        b.x = a.x + (b.x - a.x) * d0 / d
+    assert 2.0 < peak < 20.0 and np.all(np.isfinite(a.x))
+    assert np.mean(logs) == pytest.approx(FIGURES['vdp open-loop Lyapunov exponent'], rel=1e-3)
+    assert np.mean(logs) > 0.0
+    assert np.linalg.norm(a.x) > 0.5             # not regulated
 
 
 def test_one_link_tracks_the_reference_model(one_link):
     e1 = np.abs(one_link.x[:, 0])
     assert one_link.t[-1] == pytest.approx(2.0)
-    assert e1.max() <= 5e-4
-    after = one_link.t > 0.5
-    assert e1[after].max() <= 5e-4          # also after the mass change
+    held('one_link max |e|', e1.max())
+    held('one_link max |e| after 0.5 s', e1[one_link.t > 0.5].max())   # after the mass change
+    held('one_link max |u|', np.abs(one_link.u).max())      # the 68 N m peak while adapting
+    assert np.argmax(np.abs(one_link.u)) < np.searchsorted(one_link.t, 0.2)
 
 
 def period_mean_effort(tr, start):
@@ -95,24 +142,31 @@ def test_one_link_readapts_after_the_mass_change(one_link):
 def test_flexible_joint_tuned_tracks_the_trajectory(flexible):
     assert flexible.t[-1] == pytest.approx(1.5)
     e1 = np.abs(flexible.positions[:, 0] - flexible.reference[:, 0])
-    assert e1.max() <= 5e-3
-    assert np.abs(flexible.u).max() <= 3.0
-    assert flexible.positions[-1, 0] == pytest.approx(1.5851, abs=5e-3)
+    held('flexible max |e1|', e1.max())
+    held('flexible max |u|', np.abs(flexible.u).max())
+    held('flexible theta1(1.5 s)', flexible.positions[-1, 0])   # the move ends at 1.5851
 
 
 def test_flexible_joint_paper_gains_run_to_the_end(config_path):
     tr = run(config_path('flexible_joint_paper'))
     assert np.all(np.isfinite(tr.x)) and np.all(np.isfinite(tr.u))
     # Measured outcome (README): with the paper's gains the link barely moves.
-    assert np.abs(tr.positions[:, 0]).max() < 0.05
+    held('paper gains max |e1|', np.abs(tr.positions[:, 0] - tr.reference[:, 0]).max())
+    held('paper gains max |u|', np.abs(tr.u).max())
 
 
-def test_one_link_gains_need_the_fast_loop(config_path):
-    """At 1 kHz the paper's one-link gains diverge; the runner reports it instead of crashing."""
-    from adaptive_ros.config import load_experiment as load
-    exp = load(config_path('one_link'), overrides={'/**': {'sample_period_ns': 1_000_000}})
+@pytest.mark.parametrize('dt_ns, diverged_at', [(1_000_000, 0.028), (500_000, 0.037),
+                                                 (200_000, 0.079)],
+                         ids=['1 kHz', '2 kHz', '5 kHz'])
+def test_one_link_gains_need_the_fast_loop(config_path, dt_ns, diverged_at):
+    """At 1, 2 and 5 kHz the paper's one-link gains diverge (at the times measured); the
+    runner reports it instead of crashing."""
+    exp = load_experiment(config_path('one_link'),
+                          overrides={'/**': {'sample_period_ns': dt_ns}})
     plant, reference, controller = exp.build()
-    tr = run_closed_loop(plant, reference, controller, 1_000_000, 2000)
+    steps = int(2e9 / dt_ns)
+    tr = run_closed_loop(plant, reference, controller, dt_ns, steps)
     summary = tr.summary()
-    assert summary['all_finite'] is False and 0.0 < summary['diverged_at_s'] < 2.0
-    assert len(tr.t_ns) < 2001 and np.all(np.isfinite(tr.positions))
+    assert summary['all_finite'] is False
+    assert summary['diverged_at_s'] == pytest.approx(diverged_at, abs=dt_ns * 1e-9 / 2)
+    assert len(tr.t_ns) < steps + 1 and np.all(np.isfinite(tr.positions))

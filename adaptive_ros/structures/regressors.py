@@ -98,31 +98,45 @@ class FlexibleJointStructure(Structure):
         th1''' = (K (th2' - th1') - mgl cos th1 th1') / I.
     e = x - [r_d, r_d', r_d'', r_d'''],
     F = [e1, e2, e3, e4, sin x1, x3 cos x1, x2 cos x1, x2^2 sin x1]   (s = 8),
-    w_bar: ``linear``  diag(r_d', r_d'', r_d''', r_d'''')            (d = p = 4),
-           ``paper``   (38): last row [-sin r_d, r_d' cos r_d, -r_d'' cos r_d,
-                       r_d'^2 sin r_d, sin r_d], other rows zero      (d = 4, p = 5).
+    w_bar: ``linear``    last row [r_d', r_d'', r_d''', r_d''''], other rows zero
+                         (d = p = 4, the layout of (38), D0 = I_4): what the derivation
+                         leaves over once K_g F gives A_c e is the one term
+                         -(K beta/IJ) r_d' - (K/I + K/J) r_d'' - (beta/J) r_d''' - r_d''''
+                         of the fourth equation, i.e. this row times a constant theta1;
+           ``linear_matched``  the same row as w_bar (1, 4) with D0 = B0 (d = 1, as example
+                         B): B G_hat Psi = D0 holds for theta2_hat too;
+           ``diagonal``  diag(r_d', r_d'', r_d''', r_d'''')              (d = p = 4, D0 = I_4):
+                         disturbances in every equation, three of which no constant theta1
+                         can match (kept to compare; the proof does not cover it);
+           ``paper``     (38): last row [-sin r_d, r_d' cos r_d, -r_d'' cos r_d,
+                         r_d'^2 sin r_d, sin r_d], other rows zero     (d = 4, p = 5).
     G_hat = I J / K (nominal).
     """
 
     joint_names = ('link', 'motor')
     command_joints = ('motor',)
     reference_signals = TRAJECTORY_SIGNALS
-    n, s, d = 4, 8, 4
+    n, s = 4, 8
+    REGRESSORS = {'linear': (4, 4), 'linear_matched': (1, 4), 'diagonal': (4, 4),
+                  'paper': (4, 5)}   # (d, p)
     PARAMETERS = {
         'I': Parameter(0.00067478, 'nominal link inertia used by the state map and G_hat'),
         'J': Parameter(0.007362, 'nominal motor inertia used by G_hat'),
         'K': Parameter(3.0, 'nominal joint stiffness used by the state map and G_hat'),
         'mgl': Parameter(0.5, 'nominal gravity torque coefficient used by the state map'),
-        'regressor': Parameter('linear', "w_bar: 'linear' (paper-notes) or 'paper' (38)"),
+        'regressor': Parameter('linear', "w_bar: 'linear' (the row the derivation leaves, "
+                               "last row, d = 4), 'linear_matched' (that row, d = 1, D0 = B0), "
+                               "'diagonal' (d = 4) or 'paper' (38)"),
     }
 
     def __init__(self, parameters=None):
         super().__init__(parameters)
         kind = self.params['regressor']
-        if kind not in ('linear', 'paper'):
-            raise ConfigurationError('structure.regressor', "'linear' or 'paper'", kind)
-        self.p = 4 if kind == 'linear' else 5
-        self._linear = kind == 'linear'
+        if kind not in self.REGRESSORS:
+            raise ConfigurationError('structure.regressor', f'one of {sorted(self.REGRESSORS)}',
+                                     kind)
+        self.d, self.p = self.REGRESSORS[kind]
+        self._kind = kind
 
     def G_hat(self):
         p = self.params
@@ -138,9 +152,14 @@ class FlexibleJointStructure(Structure):
         r = reference.tolist()
         e = [th1 - r[0], w1 - r[1], x3 - r[2], x4 - r[3]]
         F = np.array(e + [s1, x3 * c1, w1 * c1, w1 * w1 * s1])
-        if self._linear:
+        if self._kind == 'linear':
             w_bar = np.zeros((4, 4))
-            w_bar.flat[::5] = r[1:5]                     # the diagonal
+            w_bar[3] = r[1:5]
+        elif self._kind == 'linear_matched':
+            w_bar = np.array([r[1:5]])
+        elif self._kind == 'diagonal':
+            w_bar = np.zeros((4, 4))
+            w_bar.flat[::5] = r[1:5]
         else:
             sr, cr = math.sin(r[0]), math.cos(r[0])
             w_bar = np.zeros((4, 5))
