@@ -453,9 +453,12 @@ def load_experiment(path: str, overrides: dict | None = None,
     except yaml.YAMLError as exc:
         raise ConfigurationError(path, 'a well-formed YAML file', str(exc).splitlines()[0]) \
             from None
-    except (OSError, UnicodeDecodeError) as exc:
+    except UnicodeDecodeError as exc:
+        raise ConfigurationError(path, 'a well-formed YAML file', f'bytes that are not text '
+                                 f'({exc.reason} at byte {exc.start})') from None
+    except OSError as exc:
         raise ConfigurationError(path, 'a readable experiment file',
-                                 f'{type(exc).__name__}: {exc}') from None
+                                 f'{type(exc).__name__}: {exc.strerror}') from None
     if not isinstance(tree, dict):
         raise ConfigurationError(path, 'a mapping of node names', type(tree).__name__)
     sections = file_sections(tree, path)

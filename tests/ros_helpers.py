@@ -65,3 +65,19 @@ class InProcess:
             node.destroy_node()
         self.executor.shutdown()
         rclpy.try_shutdown(context=self.context)
+
+
+def node_parameters(values: dict) -> list:
+    """``--params-file`` arguments for {node: {name: value}}, to follow the experiment file.
+
+    A node's own section of the experiment file wins over a ``-p name:=value`` (rcl applies
+    the file's '/**' entry, which -p joins, before the node's section); a second file's
+    section of the same name does not.
+    """
+    import tempfile
+
+    import yaml
+    fd, path = tempfile.mkstemp(prefix='node_parameters_', suffix='.yaml')
+    with os.fdopen(fd, 'w') as fh:
+        yaml.safe_dump({f'/**/{node}': {'ros__parameters': v} for node, v in values.items()}, fh)
+    return ['--params-file', path]

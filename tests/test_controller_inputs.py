@@ -14,7 +14,7 @@ from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import Trigger
 
 from adaptive_ros.nodes.adaptive_controller import AdaptiveControllerNode
-from adaptive_ros.nodes.common import to_stamp
+from adaptive_ros.nodes.common import to_ns, to_stamp
 from conftest import CONFIG
 from ros_helpers import new_domain_id
 
@@ -70,21 +70,57 @@ def controller(request):
     rclpy.try_shutdown(context=context)
 
 
+moderate = st.floats(min_value=-10.0, max_value=10.0, allow_nan=False)
+
+
+@st.composite
+def valid_pair(draw):
+    """A reference and a state of the same stamp, with the names the controller reads (in an
+    order of their own, with an extra joint): a sample it must answer."""
+    t = draw(st.integers(min_value=0, max_value=2**40))
+    ref = JointState(name=['r', 'q_r', 'q_r_dot'],
+                     position=[draw(moderate), draw(moderate), draw(moderate)])
+    ref.header.stamp = to_stamp(t)
+    js = JointState(name=['wrist', 'link'], position=[draw(moderate), draw(moderate)],
+                    velocity=[draw(moderate), draw(moderate)])
+    js.header.stamp = to_stamp(t)
+    return [(True, wire(ref)), (False, wire(js))]
+
+
+arbitrary = st.tuples(st.booleans(), st.one_of(joint_state().map(wire), st.binary()))
+
+
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow,
                                                                   HealthCheck.function_scoped_fixture])
-@given(st.lists(st.tuples(st.booleans(), st.one_of(joint_state().map(wire), st.binary())),
-                min_size=1, max_size=20))
-def test_arbitrary_messages(controller, messages):
-    """Arbitrary states and references, and arbitrary bytes (unreadable, rejected)."""
+@given(valid_pair(), st.lists(st.one_of(arbitrary.map(lambda m: [m]), valid_pair()),
+                              max_size=15))
+def test_arbitrary_messages(controller, first, rest):
+    """Valid samples among arbitrary states and references and arbitrary bytes: the first
+    is answered with what the core computes, and nothing published is ever non-finite or
+    above effort_limit."""
     controller.on_reset(Trigger.Request(), Trigger.Response())   # no fault left from before
     controller.last_stamp_ns = None
+    controller.latest_reference = None
+    controller.references.clear()
+    controller.pending.clear()
     controller.captured_command.efforts.clear()
     controller.captured_forward.efforts.clear()
-    for is_reference, msg in messages:
+    # what the core commands for the first sample, from the law as reset (the effort (5) is
+    # computed before the laws step; clipped to the limit as the node does)
+    ref, js = (deserialize_message(first[i][1], JointState) for i in (0, 1))
+    core = controller.controller
+    _, F, w_bar = core.structure.evaluate(to_ns(js.header.stamp) * 1e-9,
+                                          np.array([js.position[1]]), np.array([js.velocity[1]]),
+                                          np.array(ref.position)[[1, 2, 0]])
+    expected = np.clip(core.law.effort(F, w_bar), -LIMIT, LIMIT)
+    answered = controller.counts['answered']
+    for is_reference, msg in first + [m for group in rest for m in group]:
         if is_reference:
             controller.on_reference(msg)
         else:
             controller.on_state(msg)
+    assert controller.counts['answered'] > answered            # the valid samples reach the law
+    assert controller.captured_command.efforts[0] == list(expected)
     for efforts in (controller.captured_command.efforts, controller.captured_forward.efforts):
         for u in efforts:
             assert len(u) == 1
@@ -106,6 +142,43 @@ def test_valid_samples_are_answered_and_bad_ones_get_the_safe_output(controller)
     # every state answered once: the NaN one with the safe (held) effort
     assert len(controller.captured_command.efforts) == 3
     assert controller.captured_command.efforts[1] == controller.captured_command.efforts[0]
+
+
+@pytest.mark.parametrize('policy', ['hold', 'zero'])
+def test_a_rejected_state_gets_the_stale_policy_with_a_nonzero_held_effort(controller, policy):
+    """After valid samples the held effort is far from 0, so 'hold' and 'zero' differ."""
+    controller.on_reset(Trigger.Request(), Trigger.Response())
+    controller.stale_policy = policy
+    try:
+        for k in range(300, 305):
+            u, _ = _sample(controller, k, -0.5)
+        assert abs(u[0]) > 1.0
+        rejected = controller.counts['rejected']
+        bad, _ = _sample(controller, 305, math.nan)
+        assert controller.counts['rejected'] == rejected + 1
+        assert bad == (u if policy == 'hold' else [0.0])
+    finally:
+        controller.stale_policy = 'hold'
+
+
+def test_real_time_reference_older_than_max_input_age_gets_the_stale_policy(controller):
+    if controller.lock_step:
+        pytest.skip('the input-age rule is for real time; lock-step waits for the reference')
+    controller.on_reset(Trigger.Request(), Trigger.Response())
+    for k in range(400, 405):
+        u, _ = _sample(controller, k, -0.5)
+    age = controller.max_input_age_ns
+    assert age == 100_000_000                       # 0.1 s, the default
+    t_ref = (2 * 10**9 + 404) * 100_000
+    stale = controller.counts['stale']
+    for dt, answered in ((age, True), (age + 1, False)):   # at the age: still fresh
+        js = JointState(name=['link'], position=[-0.5], velocity=[0.0])
+        js.header.stamp = to_stamp(t_ref + dt)
+        before = controller.counts['answered']
+        controller.on_state(wire(js))
+        assert (controller.counts['answered'] == before + 1) is answered
+    assert controller.counts['stale'] == stale + 1
+    assert controller.captured_command.efforts[-1] == controller.captured_command.efforts[-2]
 
 
 def _sample(controller, k, q):

@@ -118,7 +118,15 @@ def test_closed_form_expm_of_the_reference_model(a0, a1):
         assert np.allclose(expm_companion(a0, a1, t), expm(A * t), rtol=1e-12, atol=1e-14)
 
 
-@pytest.mark.parametrize('name', ['one_link', 'flexible_joint', 'flexible_joint_paper'])
+# Relative agreement of whole runs, measured 2026-12-15: van der Pol 6.5e-16, one-link 7.4e-14,
+# the paper's flexible-joint gains 3.2e-18. The tuned flexible joint (Y = 1e5) amplifies the
+# rounding difference of the two orders of operation to 2.3e-6 over its 15 000 stiff steps
+# (2.3e-9 with the gains shipped before); its single steps agree to rounding (tests above).
+WHOLE_RUN = {'van_der_pol': 1e-12, 'one_link': 1e-12, 'flexible_joint_paper': 1e-12,
+             'flexible_joint': 1e-5}
+
+
+@pytest.mark.parametrize('name', list(WHOLE_RUN))
 def test_whole_run_equals_the_plain_implementation(name):
     exp = load_experiment(f'{CONFIG}/{name}.yaml')
     steps = int(round(exp.duration * 1e9 / exp.sample_period_ns))
@@ -128,4 +136,4 @@ def test_whole_run_equals_the_plain_implementation(name):
     plain = run_closed_loop(plant, reference, PaperController(controller), exp.sample_period_ns,
                             steps)
     for a, b in ((ours.u, plain.u), (ours.x, plain.x), (ours.adaptive, plain.adaptive)):
-        assert np.abs(a - b).max() <= 1e-8 * np.abs(b).max()
+        assert np.abs(a - b).max() <= WHOLE_RUN[name] * np.abs(b).max()

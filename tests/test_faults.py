@@ -3,6 +3,7 @@
 import json
 import re
 import signal
+import threading
 import time
 
 import numpy as np
@@ -13,17 +14,18 @@ from sensor_msgs.msg import JointState
 
 from adaptive_ros.nodes.common import to_ns
 from conftest import CONFIG
-from ros_helpers import InProcess, new_domain_id, node_process
+from ros_helpers import InProcess, new_domain_id, node_parameters, node_process
 
 PARAMS = ['--params-file', f'{CONFIG}/one_link.yaml']
+# three processes and no recorder: the simulator waits for the controller and the reference
+RING = node_parameters({'plant_simulator': {'min_subscribers': 1, 'min_clock_subscribers': 2}})
 
 
 def start_ring(domain, duration='1.0', command_timeout='4.0'):
     sim_time = ['-p', 'use_sim_time:=true', '-p', f'duration:={duration}']
     controller = node_process('adaptive_controller', *PARAMS, *sim_time, domain_id=domain)
     reference = node_process('reference_generator', *PARAMS, *sim_time, domain_id=domain)
-    simulator = node_process('plant_simulator', *PARAMS, '-p', f'duration:={duration}',
-                             '-p', 'min_clock_subscribers:=2', '-p', 'min_subscribers:=1',
+    simulator = node_process('plant_simulator', *PARAMS, *RING, '-p', f'duration:={duration}',
                              '-p', f'command_timeout:={command_timeout}', domain_id=domain)
     return controller, reference, simulator
 
@@ -93,10 +95,20 @@ def test_controller_killed_then_restarted_the_loop_resumes():
         wait_for(lambda: len(watcher.states) > 500, 60, 'the loop to run')
         controller.send_signal(signal.SIGKILL)
         controller.wait(10)
+        # the watcher lags behind the loop: wait until it has caught up with the last state
+        # the simulator sent before the command stopped coming (its count stops growing)
+        seen = [-1]
+
+        def settled():
+            now = len(set(watcher.states))
+            was, seen[0] = seen[0], now
+            time.sleep(0.3)
+            return now == was
+        wait_for(settled, 30, 'the watcher to catch up with the stalled loop')
         stalled_at = len(set(watcher.states))
         time.sleep(1.0)                      # the simulator waits (retrying), it does not crash
         assert simulator.poll() is None
-        assert len(set(watcher.states)) <= stalled_at + 1
+        assert len(set(watcher.states)) == stalled_at    # retries repeat the stalled stamp
         controller = node_process('adaptive_controller', *PARAMS, '-p', 'use_sim_time:=true',
                                   domain_id=domain)
         sim_out = simulator.communicate(timeout=120)[0].decode()
@@ -117,16 +129,19 @@ def test_controller_killed_for_good_the_simulator_gives_up_instead_of_hanging():
     domain = new_domain_id()
     controller, reference, simulator = start_ring(domain, duration='5.0', command_timeout='2.0')
     try:
-        # Let the loop start, then kill the controller.
-        deadline = time.monotonic() + 60
-        while True:
-            line = simulator.stdout.readline().decode()
-            if 'starting' in line or time.monotonic() > deadline:
-                break
+        # Let the loop start (its log says so; read by a thread, so a silent simulator
+        # cannot block the test), then kill the controller.
+        lines = []
+        reader = threading.Thread(target=lambda: lines.extend(
+            iter(lambda: simulator.stdout.readline().decode(), '')), daemon=True)
+        reader.start()
+        wait_for(lambda: any('starting' in line for line in lines), 60, 'the loop to start')
         time.sleep(0.5)
         controller.send_signal(signal.SIGKILL)
         killed = time.monotonic()
-        out = simulator.communicate(timeout=30)[0].decode()
+        simulator.wait(30)
+        reader.join(10)
+        out = ''.join(lines)
         assert time.monotonic() - killed < 2.0 + 5.0
         assert simulator.returncode == 1
         assert re.search(r'no effort_command for t = [\d.]+ s in 2.0 s: giving up', out)
@@ -143,8 +158,8 @@ def test_simulator_killed_watchdog_commands_zero_effort():
     controller = node_process('adaptive_controller', *PARAMS, *sim_time,
                               '-p', 'watchdog_timeout:=0.3', domain_id=domain)
     reference = node_process('reference_generator', *PARAMS, *sim_time, domain_id=domain)
-    simulator = node_process('plant_simulator', *PARAMS, '-p', 'duration:=30.0',
-                             '-p', 'min_clock_subscribers:=2', domain_id=domain)
+    simulator = node_process('plant_simulator', *PARAMS, *RING, '-p', 'duration:=30.0',
+                             domain_id=domain)
     try:
         # the watcher's effort_command subscription may match the controller after the loop
         # has begun (discovery, up to some seconds here): wait for commands too
@@ -166,22 +181,23 @@ def test_simulator_killed_watchdog_commands_zero_effort():
     # killed mid-run (30 s of simulated time not reached): an error, not the clean end
     assert re.search(r'\[ERROR\].*no joint_states for 0.3 s: commanding zero effort', outs[0])
     assert "ended after the run's duration" not in outs[0]
-    assert controller.returncode == 0
+    assert controller.returncode == 0, outs[0]
 
 
 def test_experiment_runner_stops_everything_when_a_process_fails(tmp_path):
     import pytest
-    from adaptive_ros.tools.experiment import run_experiment
-    with pytest.raises(RuntimeError) as err:
+    from adaptive_ros.tools.experiment import ExperimentFailed, run_experiment
+    from adaptive_ros.tools.stress import alive
+    with pytest.raises(ExperimentFailed) as err:
         run_experiment(f'{CONFIG}/one_link.yaml', str(tmp_path), duration=0.1,
                        domain_id=new_domain_id(), plot=False,
                        extra_args={'adaptive_controller': {'bogus_gain': 1.0}})
     text = str(err.value)
     assert "'adaptive_controller': 2" in text and 'bogus_gain' in text
-    # no orphan: every child has exited
-    import subprocess
-    ps = subprocess.run(['pgrep', '-f', f'output:={tmp_path}'], capture_output=True, text=True)
-    assert ps.stdout.strip() == ''
+    # no orphan: every child it started, by PID, has exited
+    assert set(err.value.pids) == {'mcap_recorder', 'adaptive_controller',
+                                   'reference_generator', 'plant_simulator'}
+    assert [name for name, pid in err.value.pids.items() if alive(pid)] == []
 
 
 def test_every_node_stops_cleanly_on_sigint_and_sigterm(tmp_path):
@@ -213,11 +229,12 @@ def test_real_time_simulator_closes_the_loop_before_its_clock_starts():
     args = ['--params-file', f'{CONFIG}/van_der_pol.yaml', '-p', 'mode:=real_time',
             '-p', 'duration:=0.5']
     controller = node_process('adaptive_controller', *args, domain_id=domain)
-    simulator = node_process('plant_simulator', *args, domain_id=domain)
+    simulator = node_process('plant_simulator', *args, *node_parameters(
+        {'plant_simulator': {'min_subscribers': 1}}), domain_id=domain)
     try:
         out = simulator.communicate(timeout=60)[0].decode()
     finally:
-        stop(controller)
+        stop(controller, simulator)
     assert simulator.returncode == 0, out
     # sample 0 is answered before the wall clock runs; then every period is a sample
     assert out.index('sample 0 until it is answered') < out.index('loop closed') < \
@@ -225,3 +242,38 @@ def test_real_time_simulator_closes_the_loop_before_its_clock_starts():
     stats = json.loads(re.search(r'^real-time stats: (\{.*\})$', out, re.M).group(1))
     assert stats['samples'] == 500
     assert stats['commands'] >= 0.9 * stats['samples']
+
+
+class _Group:
+    """What _judge reads of a ProcessGroup: the signals it needed, logs, PIDs."""
+
+    def __init__(self, forced):
+        self.forced, self.pids = forced, {'mcap_recorder': 1}
+
+    def tail(self, name, lines=15):
+        return 'recorded counts: {...}\nThread 0x7f (most recent call first):\n  File ...'
+
+
+def test_a_recorder_killed_after_a_complete_file_is_a_warning_not_a_lost_run(tmp_path):
+    import pytest
+    from adaptive_ros.tools import sim
+    from adaptive_ros.tools.experiment import ExperimentFailed, _judge
+    assert sim.main([f'{CONFIG}/one_link.yaml', '--output', str(tmp_path), '--duration',
+                     '0.01']) == 0
+    complete = tmp_path / 'run.mcap'
+    codes = {'plant_simulator': 0, 'adaptive_controller': 0, 'reference_generator': 0,
+             'mcap_recorder': -9}
+    warnings = _judge(codes, _Group({'mcap_recorder': 'SIGKILL'}), str(complete))
+    assert [(w['process'], w['stopped_by'], w['exit_code']) for w in warnings] == \
+        [('mcap_recorder', 'SIGKILL', -9)]
+    assert 'most recent call first' in warnings[0]['log_tail']    # the stacks it wrote
+    # the same with a file that was not finished: the run is lost
+    cut = tmp_path / 'cut.mcap'
+    cut.write_bytes(complete.read_bytes()[:-100])
+    with pytest.raises(ExperimentFailed, match='not complete'):
+        _judge(codes, _Group({'mcap_recorder': 'SIGKILL'}), str(cut))
+    # a process that failed by itself (a positive code) fails the run whatever the file
+    with pytest.raises(ExperimentFailed, match='processes failed'):
+        _judge({**codes, 'adaptive_controller': 1}, _Group({}), str(complete))
+    # and a clean stop is no warning at all
+    assert _judge({**codes, 'mcap_recorder': 0}, _Group({}), str(complete)) == []

@@ -8,10 +8,14 @@ V' = -x^T R x.
 """
 
 import numpy as np
+import pytest
 
 from adaptive_ros.core import AdaptiveLaw, AdaptiveState
 
 MU, Q, OMEGA, BETA = 5.0, 5.0, 2.463, 0.8
+# the sampled fused step's largest rise of V in one sample, measured 1.16e-12 of V(0); with the
+# sign of the theta1_hat law flipped it is 6.4e-6 and V grows by 174 in 4 s
+MAX_SAMPLED_INCREASE = 1e-11
 
 
 def make_law():
@@ -71,3 +75,46 @@ def test_composite_V_never_increases():
     assert abs((values[0] - values[-1]) - dissipated) <= 0.02 * dissipated
     # and the plant state itself was regulated.
     assert np.linalg.norm(z[:2]) < 0.5 * np.sqrt(2.0)
+
+
+def composite_V(law, x, st, K_g, Psi, theta1, theta2):
+    dK, dPhi = st.K - K_g, st.Phi + Psi
+    return (x @ law.P @ x + (st.theta1_hat - theta1) @ law.P1 @ (st.theta1_hat - theta1)
+            + (st.theta2_hat - theta2) @ law.P2 @ (st.theta2_hat - theta2)
+            + np.trace(dK @ np.linalg.inv(law.Y) @ dK.T)
+            + np.trace(dPhi @ np.linalg.inv(law.Z) @ dPhi.T))
+
+
+def test_composite_V_never_increases_under_the_sampled_fused_step():
+    """The law as the controller runs it (step_with_lyapunov: u, then the forward-Euler laws)
+    on the plant integrated under zero-order hold, sampled at 10 kHz: V (10) falls by what
+    R dissipates, and no sample raises it by more than the sampling's own second-order
+    error (MAX_SAMPLED_INCREASE)."""
+    law = make_law()
+    K_g = np.array([[-(MU + BETA), MU]])
+    Psi, theta1, theta2 = np.array([[1.0]]), np.array([Q]), np.array([0.0])
+    x, dt, substeps = np.array([1.0, 1.0]), 1e-4, 4
+
+    def plant(t, x, u):
+        return np.array([x[1], MU * (1 - x[0] ** 2) * x[1] - x[0] + u + Q * np.cos(OMEGA * t)])
+
+    V0 = composite_V(law, x, law.state, K_g, Psi, theta1, theta2)
+    values, dissipated = [V0], 0.0
+    for k in range(40_000):
+        t = k * dt
+        F = np.array([x[1], x[0] ** 2 * x[1]])
+        u, V_s = law.step_with_lyapunov(x, F, np.array([[np.cos(OMEGA * t)]]), dt)
+        assert V_s == pytest.approx(x @ law.P @ x, rel=1e-12)
+        dissipated += dt * x @ law.R @ x
+        h = dt / substeps
+        for j in range(substeps):                      # RK4 under the held effort
+            s = t + j * h
+            k1 = plant(s, x, u[0])
+            k2 = plant(s + h / 2, x + h / 2 * k1, u[0])
+            k3 = plant(s + h / 2, x + h / 2 * k2, u[0])
+            k4 = plant(s + h, x + h * k3, u[0])
+            x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        values.append(composite_V(law, x, law.state, K_g, Psi, theta1, theta2))
+    values = np.array(values)
+    assert np.diff(values).max() <= MAX_SAMPLED_INCREASE * V0
+    assert abs((values[0] - values[-1]) - dissipated) <= 0.01 * dissipated

@@ -22,6 +22,7 @@ from adaptive_ros.recording.run_file import read_trajectory
 from adaptive_ros.tools.experiment import run_experiment
 from adaptive_ros.tools.sim import steps_of
 from conftest import CONFIG
+from test_examples import FIGURES
 from foxglove_check import assert_foxglove_decodes_everything
 from ros_helpers import InProcess, new_domain_id
 
@@ -70,7 +71,10 @@ def offline(name, duration):
                            steps_of(duration, exp.sample_period_ns))
 
 
-CASES = {'one_link': 2.0, 'flexible_joint': 1.5, 'van_der_pol': 20.0}
+# each example's whole run but van der Pol's (20 s of its 60 s) and the paper's flexible-joint
+# gains (0.3 s of 1.5 s), to keep the suite short; README, Nodes, says so.
+CASES = {'one_link': 2.0, 'flexible_joint': 1.5, 'van_der_pol': 20.0,
+         'flexible_joint_paper': 0.3}
 
 
 @pytest.fixture(scope='module', params=list(CASES))
@@ -98,29 +102,36 @@ def test_bounds_on_what_a_subscriber_received(experiment):
     assert len(stamps) > samples // 2 and stamps[-1] == max(js)
     recorded = read_trajectory(summary['mcap'])
     u = np.array([cmd[t].effort[0] for t in stamps])
+    # within the figures the offline runs are held to (test_examples.FIGURES): the same
+    # numbers reach a subscriber in another process
+    within = 1 + 1e-9
     if name == 'one_link':
         e = np.array([js[t].position[0] - ref[t].position[0] for t in stamps])
-        assert np.abs(e).max() <= 5e-4
-        assert np.abs(recorded.x[:, 0]).max() <= 5e-4
+        assert np.abs(e).max() <= FIGURES['one_link max |e|'] * within
+        assert np.abs(recorded.x[:, 0]).max() == pytest.approx(FIGURES['one_link max |e|'],
+                                                               rel=1e-9)
     elif name == 'flexible_joint':
         e = np.array([js[t].position[0] - ref[t].position[0] for t in stamps])
-        assert np.abs(e).max() <= 5e-3 and np.abs(u).max() <= 3.0
-        assert np.abs(recorded.positions[:, 0] - recorded.reference[:, 0]).max() <= 5e-3
-        assert np.abs(recorded.u).max() <= 3.0
+        assert np.abs(e).max() <= FIGURES['flexible max |e1|'] * within
+        assert np.abs(u).max() <= FIGURES['flexible max |u|'] * within
+        assert np.abs(recorded.u).max() == pytest.approx(FIGURES['flexible max |u|'], rel=1e-9)
+    elif name == 'flexible_joint_paper':
+        assert np.abs(recorded.u).max() <= FIGURES['paper gains max |u|'] * within
+        assert np.abs(recorded.positions[:, 0]).max() < 1e-3      # the link barely moves
     else:
         x = np.array([[js[t].position[0], js[t].velocity[0]] for t in sorted(js)])
         assert np.linalg.norm(x[-1]) < 0.15 * np.linalg.norm(x[0])
-        assert np.abs(u).max() < 7.0 and np.abs(recorded.u).max() < 7.0
+        assert np.abs(u).max() <= FIGURES['vdp max |u|'] * within
 
 
 def test_lock_step_equals_the_offline_runner(experiment):
     name, summary, _ = experiment
     recorded = read_trajectory(summary['mcap'])
     reference = offline(name, CASES[name])
+    # the same numbers, not close ones: difference 0, as the README says
     assert np.array_equal(recorded.t_ns, reference.t_ns)
-    assert np.abs(recorded.positions - reference.positions).max() <= 1e-9
-    assert np.abs(recorded.u - reference.u).max() <= 1e-9
-    assert np.abs(recorded.adaptive - reference.adaptive).max() <= 1e-9
+    for field in ('positions', 'velocities', 'reference', 'u', 'x', 'V_s', 'adaptive'):
+        assert np.array_equal(getattr(recorded, field), getattr(reference, field)), field
 
 
 def test_every_recorded_message_decodes_in_foxglove(experiment):
@@ -129,12 +140,11 @@ def test_every_recorded_message_decodes_in_foxglove(experiment):
 
 
 def test_a_clean_run_logs_no_error(experiment):
-    """The simulator finishing is the end of the run, not a fault (the watchdog says so at
-    INFO); test_faults.py holds that a simulator killed mid-run still trips it as an error."""
+    """The simulator finishing is the end of the run, not a fault; test_recipe.py lets the
+    controller outlive the simulator past its watchdog (INFO there, no ERROR), and
+    test_faults.py holds that a simulator killed mid-run still trips it as an error."""
     _, summary, _ = experiment
     logs = Path(summary['mcap']).parent / 'logs'
     for node in summary['exit_codes']:
         text = (logs / f'{node}.log').read_text()
         assert '[ERROR]' not in text and 'Traceback' not in text, node
-    assert "joint_states ended after the run's duration" in \
-        (logs / 'adaptive_controller.log').read_text()

@@ -23,6 +23,7 @@ from ros_helpers import new_domain_id, ros_env
 
 BIN = os.path.dirname(sys.executable)
 DURATION = 0.2
+WATCHDOG = 0.5          # the controller's watchdog_timeout (its default)
 ORDERS = [
     ('mcap_recorder', 'adaptive_controller', 'reference_generator', 'plant_simulator'),
     ('plant_simulator', 'reference_generator', 'adaptive_controller', 'mcap_recorder'),
@@ -54,12 +55,17 @@ def test_the_readme_recipe_records_every_sample_in_any_start_order(tmp_path, ord
             time.sleep(0.5)                  # a person starting the next shell
         out = procs['plant_simulator'].communicate(timeout=120)[0].decode()
         assert procs['plant_simulator'].returncode == 0, out
+        # the others run on, as in four shells, past the controller's watchdog_timeout
+        time.sleep(WATCHDOG + 0.5)
     finally:
         for node, proc in procs.items():
             if proc.poll() is None:
                 proc.send_signal(signal.SIGINT)
         logs = {node: proc.communicate(timeout=30)[0].decode() for node, proc in procs.items()}
     assert all(p.returncode == 0 for p in procs.values()), logs
+    # the run's end is not a fault: the watchdog says so at INFO, nobody logs an error
+    assert all('[ERROR]' not in log and 'Traceback' not in log for log in logs.values()), logs
+    assert "joint_states ended after the run's duration (0.2 s)" in logs['adaptive_controller']
     samples = set(range(0, int(round(DURATION * 1e4)) + 1))
     stamps = {topic: set() for topic in T.RUN_TOPICS}
     counts = dict.fromkeys(T.RUN_TOPICS, 0)
@@ -70,10 +76,11 @@ def test_the_readme_recipe_records_every_sample_in_any_start_order(tmp_path, ord
     for topic, seen in stamps.items():
         if topic != T.FORWARD_COMMANDS:
             assert samples <= seen, (topic, sorted(samples - seen)[:5])
-    # the forward command has no stamp: all of them, as many as the controller published
+    # the forward command has no stamp: one per sample at least, and no more than the
+    # controller published (after the run it repeats the zero effort, while both stop)
     published = json.loads(re.search(r'^published counts: (\{.*\})$',
                                      logs['adaptive_controller'], re.M).group(1))
-    assert counts[T.FORWARD_COMMANDS] == published[T.FORWARD_COMMANDS] >= len(samples)
+    assert len(samples) <= counts[T.FORWARD_COMMANDS] <= published[T.FORWARD_COMMANDS]
     metadata = read_metadata(str(output))[CONFIG_METADATA]
     assert metadata['config_path'] == str(config)
     assert yaml.safe_load(metadata['config']) == tree

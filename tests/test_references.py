@@ -29,22 +29,31 @@ def test_jerk_jumps_where_the_paper_says():
     assert TRAJ.sample(0.333 + 1e-9)[3] == 0.0
 
 
+def derivative_by_differences(f, t, h=1e-3):
+    """Richardson's O(h^4) central difference of f at t, and a bound of its error.
+
+    The bound is the difference between the central differences at h and h/2 (which
+    exceeds the O(h^2) error of either, and so the O(h^4) error of their combination) plus
+    the rounding of the subtraction (a few eps |f| / h).
+    """
+    d1 = (f(t + h) - f(t - h)) / (2 * h)
+    d2 = (f(t + h / 2) - f(t - h / 2)) / h
+    rounding = 8 * np.finfo(float).eps * max(abs(f(t + h)), abs(f(t - h)), 1.0) / (h / 2)
+    return (4 * d2 - d1) / 3, abs(d2 - d1) + rounding
+
+
 @pytest.mark.parametrize('t', [0.1, 0.2, 0.3, 0.4, 0.5, 0.7, 0.8, 0.95, 1.2])
 @pytest.mark.parametrize('order', [1, 2, 3, 4])
 def test_derivatives_match_finite_differences(t, order):
-    h = 1e-5
-    # central difference of the (order - 1)-th signal
-    diff = (TRAJ.sample(t + h)[order - 1] - TRAJ.sample(t - h)[order - 1]) / (2 * h)
-    scale = max(1.0, abs(TRAJ.sample(t)[order]))
-    assert TRAJ.sample(t)[order] == pytest.approx(diff, abs=1e-5 * scale * 10 ** order)
+    value, bound = derivative_by_differences(lambda tau: TRAJ.sample(tau)[order - 1], t)
+    assert abs(TRAJ.sample(t)[order] - value) <= bound
 
 
 def test_sine_derivatives():
     s = Sine({'amplitude': 0.5, 'omega': 3.0, 'phase': 0.2, 'offset': 0.1})
-    t, h = 0.7, 1e-6
     for order in range(1, 5):
-        diff = (s.sample(t + h)[order - 1] - s.sample(t - h)[order - 1]) / (2 * h)
-        assert s.sample(t)[order] == pytest.approx(diff, rel=1e-6)
+        value, bound = derivative_by_differences(lambda tau: s.sample(tau)[order - 1], 0.7)
+        assert abs(s.sample(0.7)[order] - value) <= bound
 
 
 def test_reference_model_is_the_solution_of_27():

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import faulthandler
 import gc
 import json
 import os
@@ -12,6 +13,7 @@ import rclpy
 import yaml
 from builtin_interfaces.msg import Time
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType
+from rclpy._rclpy_pybind11 import RCLError
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.signals import SignalHandlerOptions
 from rclpy.node import Node
@@ -22,6 +24,7 @@ from rclpy.time_source import TimeSource
 
 from adaptive_ros.config import (NODE_PARAMETERS, SELECTORS, ConfigurationError, file_sections,
                                  parameter_specs)
+from adaptive_ros.inputs import BadInput, input_file
 from adaptive_ros.loop import index_map
 
 #: Every topic of the loop: reliable, and deep enough that a slow subscriber (a recorder,
@@ -225,6 +228,43 @@ def wants_help(argv, name: str, doc: str) -> bool:
     return False
 
 
+#: seconds of teardown after which every thread's stack is written to stderr
+TEARDOWN_DEADLINE = 5.0
+
+
+def teardown(node, executor) -> None:
+    """Stop the node's timers, take it out of the executor, then destroy both and the context.
+
+    In this order because a node still held by the EventsExecutor (a timer callback under
+    way, or not yet released) is "in use", and rclpy's destroy_node then waits for it for
+    ever: seen here as a controller that never exited after SIGINT while its watchdog timer
+    was publishing (about one stop in a dozen).
+    """
+    if node is not None:
+        for timer in list(getattr(node, 'timers', [])):
+            timer.cancel()
+    if executor is not None:
+        if node is not None:
+            try:
+                executor.remove_node(node)
+            except Exception:                    # noqa: BLE001 - teardown goes on regardless
+                pass
+        executor.shutdown(timeout_sec=1.0)
+    if node is not None:
+        counts = published_counts(node)
+        if counts:
+            # one JSON line: the recorder's completeness is checked against it
+            print(f'published counts: {json.dumps(counts, sort_keys=True)}', flush=True)
+        node.destroy_node()
+    rclpy.try_shutdown()
+
+
+def check_params_files(paths) -> None:
+    """Each --params-file exists and is a readable file (rcl's own message is a traceback)."""
+    for path in paths:
+        input_file(path, '--params-file')
+
+
 def run(node_class, argv=None) -> int:
     """Create ``node_class()``, spin until it finishes or is shut down, return the exit code.
 
@@ -240,10 +280,24 @@ def run(node_class, argv=None) -> int:
     # from its signal handler while the EventsExecutor's timer thread still fires callbacks
     # crashed the process now and then (SIGSEGV at exit, seen here).
     _ARGV[:] = argv
-    rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
+    try:
+        check_params_files(params_files(argv))
+        rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
+    except (BadInput, RCLError) as exc:
+        reason = str(exc).splitlines()[0] if isinstance(exc, BadInput) else (
+            f"--params-file: expected a parameter file rcl can parse, received "
+            f"{params_files(argv)} ({str(exc).split('Error: ')[-1].split(', at ')[0]})")
+        print(f'[ERROR] [{name}]: bad configuration: {reason}', file=sys.stderr, flush=True)
+        return 2
     stop = []
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda signum, frame: stop.append(signum))
+    # A process that hangs shows where: every thread's stack on SIGTERM (which a runner
+    # sends only after SIGINT did not stop it) and on SIGUSR1, and after TEARDOWN_DEADLINE
+    # of teardown (faulthandler writes from its own C handler, whatever holds the GIL).
+    faulthandler.enable(all_threads=True)            # and on a crash (SIGSEGV, SIGABRT)
+    faulthandler.register(signal.SIGTERM, all_threads=True, chain=True)
+    faulthandler.register(signal.SIGUSR1, all_threads=True)
     node = None
     executor = None
     code = 0
@@ -264,19 +318,13 @@ def run(node_class, argv=None) -> int:
             else:
                 executor.spin_until_future_complete(done, timeout_sec=0.1)
         code = int(done.result()) if done is not None and done.done() else 0
-    except ConfigurationError as exc:
+    except (ConfigurationError, BadInput) as exc:
         rclpy.logging.get_logger(name).error(f'bad configuration: {exc}')
         code = 2
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
-        if executor is not None:
-            executor.shutdown(timeout_sec=1.0)
-        if node is not None:
-            counts = published_counts(node)
-            if counts:
-                # one JSON line: the recorder's completeness is checked against it
-                print(f'published counts: {json.dumps(counts, sort_keys=True)}', flush=True)
-            node.destroy_node()
-        rclpy.try_shutdown()
+        faulthandler.dump_traceback_later(TEARDOWN_DEADLINE)
+        teardown(node, executor)
+        faulthandler.cancel_dump_traceback_later()
     return code

@@ -31,6 +31,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 from adaptive_ros import __version__
 from adaptive_ros.config import RECORDER_PARAMETERS, ConfigurationError, check_thread_priority
+from adaptive_ros.inputs import output_file
 from adaptive_ros.nodes.common import declare_spec, params_files, run
 from adaptive_ros.recording.mcap_io import CONFIG_METADATA, Ros2McapWriter, qos_yaml
 from adaptive_ros.recording.run_file import config_metadata
@@ -49,12 +50,11 @@ class McapRecorder(Node):
     def __init__(self, **kwargs):
         super().__init__(self.NODE_NAME, **kwargs)
         p = {name: declare_spec(self, name, spec) for name, spec in PARAMETERS.items()}
-        if not p['output']:
-            raise ConfigurationError('output', 'a file path', p['output'])
+        output_file(p['output'], 'output')
         check_thread_priority('thread_priority', p['thread_priority'])
         if p['gate_delay'] < 0.0:
             raise ConfigurationError('gate_delay', 'a number >= 0', p['gate_delay'])
-        if p['chunk_size'] <= 0 or p['flush_period'] <= 0.0:
+        if p['chunk_size'] <= 0 or not 0.0 < p['flush_period'] < float('inf'):
             raise ConfigurationError('chunk_size/flush_period', 'positive values',
                                      (p['chunk_size'], p['flush_period']))
         self.wanted = None if p['topics'] is None else {self.resolve_topic_name(t) for t in p['topics']}

@@ -26,6 +26,7 @@ from rclpy.task import Future
 from rosgraph_msgs.msg import Clock as ClockMsg
 
 from adaptive_ros.config import ConfigurationError, Spec
+from adaptive_ros.inputs import mcap_file
 from adaptive_ros.nodes.common import CountingPublisher, declare_spec, run, to_stamp
 from adaptive_ros.nodes.mcap_recorder import message_class
 
@@ -67,9 +68,8 @@ class McapReplayer(Node):
     def __init__(self, **kwargs):
         super().__init__(self.NODE_NAME, **kwargs)
         p = {name: declare_spec(self, name, spec) for name, spec in PARAMETERS.items()}
-        if not p['input']:
-            raise ConfigurationError('input', 'an MCAP file path', p['input'])
-        if p['rate'] < 0.0:
+        mcap_file(p['input'], 'input')
+        if not 0.0 <= p['rate'] < float('inf'):
             raise ConfigurationError('rate', 'a number >= 0', p['rate'])
         self.rate, self.publish_clock = p['rate'], p['publish_clock']
         self.min_subscribers, self.wait_timeout = p['wait_for_subscribers'], p['wait_timeout']
@@ -79,8 +79,8 @@ class McapReplayer(Node):
         reader = make_reader(self._fh)
         summary = reader.get_summary()
         if summary is None:
-            raise ConfigurationError('input', 'a finished MCAP file (adaptive-ros-recover '
-                                     'repairs an interrupted one)', p['input'])
+            raise ConfigurationError('input', 'a finished MCAP file with a summary (adaptive-ros-'
+                                     'recover rewrites one that has none)', p['input'])
         self.topic_publishers = {}
         for channel in summary.channels.values():
             if wanted is not None and channel.topic not in wanted:

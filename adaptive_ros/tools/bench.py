@@ -14,7 +14,6 @@ Prints a table and writes JSON (``--output``).
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import platform
@@ -27,6 +26,8 @@ import numpy as np
 
 from adaptive_ros.config import load_experiment
 from adaptive_ros.loop import run_closed_loop
+from adaptive_ros.inputs import output_file
+from adaptive_ros.tools.cli import Parser, as_type, integer_in
 from adaptive_ros.tools.experiment import ProcessGroup, node_command, ros_env, run_experiment
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -208,10 +209,11 @@ def _ms(value) -> str:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog='adaptive-ros-bench', description=__doc__.splitlines()[0])
-    ap.add_argument('--output', help='write the figures as JSON to this file')
-    ap.add_argument('--domain-id', type=int, default=int(os.environ.get('ROS_DOMAIN_ID', 0))
-                    or (os.getpid() % 100 + 1))
+    ap = Parser(prog='adaptive-ros-bench', description=__doc__.splitlines()[0])
+    ap.add_argument('--output', type=as_type('--output', output_file),
+                    help='write the figures as JSON to this file')
+    ap.add_argument('--domain-id', type=integer_in('--domain-id', 0, 232),
+                    default=int(os.environ.get('ROS_DOMAIN_ID', 0)) or (os.getpid() % 100 + 1))
     ap.add_argument('--quick', action='store_true', help='offline parts only')
     args = ap.parse_args(argv)
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')

@@ -16,7 +16,6 @@ the caller set it; ``--domain-id`` gives the run its own ROS_DOMAIN_ID.
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import signal
@@ -24,9 +23,13 @@ import subprocess
 import sys
 import time
 
+import yaml
+
 from adaptive_ros.config import ConfigurationError, load_experiment
+from adaptive_ros.inputs import BadInput, input_file, mcap_file, output_dir
 from adaptive_ros.recording import topics as T
 from adaptive_ros.recording.run_file import read_trajectory
+from adaptive_ros.tools.cli import Parser, as_type, integer_in, nonnegative, positive
 from adaptive_ros.tools.sim import print_summary
 
 # relative, so that they resolve in the run's namespace
@@ -49,13 +52,26 @@ def node_command(node: str, *ros_args: str) -> list[str]:
     return [sys.executable, '-m', f'adaptive_ros.nodes.{node}', '--ros-args', *ros_args]
 
 
+class ExperimentFailed(RuntimeError):
+    """A run that produced no usable result; ``pids`` names every child it started."""
+
+    def __init__(self, message: str, pids: dict):
+        super().__init__(message)
+        self.pids = dict(pids)
+
+
 class ProcessGroup:
     """Named child processes, each logging to its own file, stopped together."""
 
     def __init__(self, env: dict, log_dir: str):
         self.env, self.log_dir = env, log_dir
         self.procs: dict[str, subprocess.Popen] = {}
+        self.forced: dict[str, str] = {}     # name -> the signal that finally stopped it
         os.makedirs(log_dir, exist_ok=True)
+
+    @property
+    def pids(self) -> dict:
+        return {n: p.pid for n, p in self.procs.items()}
 
     def start(self, name: str, cmd: list[str]) -> None:
         log = open(os.path.join(self.log_dir, f'{name}.log'), 'wb')
@@ -69,12 +85,18 @@ class ProcessGroup:
                 if p.poll() is not None and p.returncode != 0}
 
     def stop(self, names=None, grace: float = 10.0) -> dict:
-        """SIGINT, then SIGTERM, then SIGKILL; returns each exit code."""
+        """SIGINT, then SIGTERM, then SIGKILL; returns each exit code.
+
+        A process still there after SIGINT's grace gets SIGTERM, on which the nodes write
+        every thread's stack to their log (faulthandler) before they stop: where it hung.
+        """
         names = list(self.procs) if names is None else names
         codes = {}
         for sig, wait in ((signal.SIGINT, grace), (signal.SIGTERM, 5.0), (signal.SIGKILL, 5.0)):
             alive = [n for n in names if self.procs[n].poll() is None]
             for n in alive:
+                if sig != signal.SIGINT:
+                    self.forced[n] = sig.name
                 self.procs[n].send_signal(sig)
             deadline = time.monotonic() + wait
             for n in alive:
@@ -96,7 +118,7 @@ def run_experiment(config: str, output: str, duration: float | None = None,
                    plot: bool = True, extra_args: dict | None = None,
                    record: bool = True, thread_priority: int = 0,
                    namespace: str | None = None) -> dict:
-    """Run ``config`` in four processes; returns the summary (raises RuntimeError on failure).
+    """Run ``config`` in four processes; returns the summary (ExperimentFailed on failure).
 
     ``record=False`` runs the three loop processes only (no recording, no summary of the
     trajectory; for benchmarks). ``thread_priority`` > 0 runs every process under
@@ -113,17 +135,29 @@ def run_experiment(config: str, output: str, duration: float | None = None,
     if os.path.exists(mcap_path):
         os.remove(mcap_path)
     group = ProcessGroup(ros_env(domain_id), os.path.join(output, 'logs'))
-    common = ['--params-file', os.path.abspath(config), '-p', f'duration:={float(duration)!r}']
-    extra = extra_args or {}
+    # What the runner sets goes in a parameter file of its own after the experiment's: a
+    # '-p name:=value' loses to a node's own section of the file when the file also has a
+    # '/**' section (rcl applies them in that order), a second file's section does not.
+    values = {'/**': {'duration': float(duration)},
+              'plant_simulator': {'min_subscribers': 2 if record else 1,
+                                  'min_clock_subscribers': 2 if record else 1},
+              'mcap_recorder': {'output': mcap_path, 'topics': list(RECORDED),
+                                'ready_topics': list(READY), 'gate_topics': [RECORDED[0]],
+                                'config_file': os.path.abspath(config),
+                                'use_sim_time': True},
+              'adaptive_controller': {}, 'reference_generator': {}}
+    for node, extra in (extra_args or {}).items():
+        values[node].update(extra)
+    if thread_priority:
+        for node in values:
+            if node != '/**':
+                values[node]['thread_priority'] = int(thread_priority)
+    runner_params = os.path.join(output, 'logs', 'runner_parameters.yaml')
+    with open(runner_params, 'w', encoding='utf-8') as fh:
+        yaml.safe_dump({(node if node == '/**' else f'/**/{node}'): {'ros__parameters': v}
+                        for node, v in values.items() if v}, fh, sort_keys=False)
     place = ['-r', f'__ns:={ns}', '-r', f'/clock:={ns}/clock'] if ns else []
-
-    def params(node):
-        out = list(place)
-        if thread_priority:
-            out += ['-p', f'thread_priority:={int(thread_priority)}']
-        for key, value in extra.get(node, {}).items():
-            out += ['-p', f'{key}:={value}']
-        return out
+    args = ['--params-file', os.path.abspath(config), '--params-file', runner_params, *place]
 
     started = time.monotonic()
     started_wall = time.time()
@@ -132,21 +166,10 @@ def run_experiment(config: str, output: str, duration: float | None = None,
     # simulator starts the loop only once joint_states has every subscriber it waits
     # for: so the first sample is published when the recording is ready.
     try:
-        if record:
-            group.start('mcap_recorder', node_command(
-                'mcap_recorder', '-p', f'output:={mcap_path}', '-p', f'topics:={list(RECORDED)}',
-                '-p', f'ready_topics:={list(READY)}', '-p', f'gate_topics:={[RECORDED[0]]}',
-                '-p', f'config_file:={os.path.abspath(config)}',
-                '-p', 'use_sim_time:=true', *params('mcap_recorder')))
-        # In lock-step these two keep their clocks on simulated time by themselves, from
-        # /clock ticks and state stamps they receive anyway (nodes.common.StampClock).
-        for node in ('adaptive_controller', 'reference_generator'):
-            group.start(node, node_command(node, *common, *params(node)))
-        # joint_states: controller (+ recorder); /clock: reference generator (+ the
-        # recorder's time source).
-        group.start('plant_simulator', node_command(
-            'plant_simulator', *common, '-p', f'min_subscribers:={2 if record else 1}',
-            '-p', f'min_clock_subscribers:={2 if record else 1}', *params('plant_simulator')))
+        nodes = (['mcap_recorder'] if record else []) + [
+            'adaptive_controller', 'reference_generator', 'plant_simulator']
+        for node in nodes:
+            group.start(node, node_command(node, *args))
         limit = timeout if timeout is not None else 60.0 + steps / 100.0
         _wait(lambda: group.procs['plant_simulator'].poll() is not None, group, limit,
               'the simulator to finish')
@@ -154,16 +177,17 @@ def run_experiment(config: str, output: str, duration: float | None = None,
         wall = time.monotonic() - started
         codes = group.stop([n for n in group.procs if n != 'plant_simulator'])
         codes['plant_simulator'] = sim_code
+    except ExperimentFailed as exc:
+        group.stop()
+        raise ExperimentFailed(str(exc), group.pids) from None
     except BaseException:
         group.stop()
         raise
-    bad = {n: c for n, c in codes.items() if c != 0}
-    if bad:
-        raise RuntimeError(f'processes failed: {bad}\n' + '\n'.join(
-            f'--- {n} ---\n{group.tail(n)}' for n in bad))
+    warnings = _judge(codes, group, mcap_path if record else None)
     first = _first_command_wall(group.tail('plant_simulator', 10_000))
     timing = {'wall_time_s': wall, 'steps_per_s': steps / wall, 'exit_codes': codes,
-              'startup_to_first_command_s': None if first is None else first - started_wall}
+              'startup_to_first_command_s': None if first is None else first - started_wall,
+              'pids': group.pids, 'warnings': warnings}
     if not record:
         return {'config': os.path.abspath(config), 'steps': steps, **timing}
     tr = read_trajectory(mcap_path, ns)
@@ -174,6 +198,44 @@ def run_experiment(config: str, output: str, duration: float | None = None,
     with open(os.path.join(output, 'summary.json'), 'w', encoding='utf-8') as fh:
         json.dump(summary, fh, indent=2)
     return summary
+
+
+def _judge(codes: dict, group: ProcessGroup, mcap_path: str | None) -> list:
+    """Judge the run by its results; returns warnings, raises ExperimentFailed.
+
+    The simulator must have finished by itself with 0, the others must not have failed by
+    themselves (a positive exit code). One that wrote all it had to and then had to be
+    killed (SIGTERM or SIGKILL after SIGINT's grace) is a warning, with the stacks it wrote,
+    as long as the recording is complete and readable; an incomplete one fails the run.
+    """
+    failed = {n: c for n, c in codes.items()
+              if c is None or c > 0 or (n == 'plant_simulator' and c != 0)}
+    if failed:
+        raise ExperimentFailed(f'processes failed: {failed}\n' + '\n'.join(
+            f'--- {n} ---\n{group.tail(n)}' for n in failed), group.pids)
+    warnings = []
+    for name, code in codes.items():
+        if code == 0 and name not in group.forced:
+            continue
+        if mcap_path is not None and not _complete(mcap_path):
+            raise ExperimentFailed(
+                f'{name} stopped by {group.forced.get(name, code)} and the recording '
+                f'is not complete: {mcap_path}\n{group.tail(name, 60)}', group.pids)
+        warnings.append({'process': name, 'exit_code': code,
+                         'stopped_by': group.forced.get(name, 'SIGINT'),
+                         'log_tail': group.tail(name, 60)})
+    return warnings
+
+
+def _complete(path: str) -> bool:
+    """A finished MCAP file whose summary reads back."""
+    try:
+        mcap_file(path)
+        from mcap.reader import make_reader
+        with open(path, 'rb') as fh:
+            return make_reader(fh).get_summary() is not None
+    except Exception:                     # noqa: BLE001 - any failure means "not complete"
+        return False
 
 
 def _first_command_wall(log: str) -> float | None:
@@ -188,44 +250,52 @@ def _wait(condition, group: ProcessGroup, limit: float, what: str) -> None:
     while not condition():
         failed = group.failed()
         if failed:
-            raise RuntimeError(f'while waiting for {what}: processes failed {failed}\n' +
-                               '\n'.join(f'--- {n} ---\n{group.tail(n)}' for n in failed))
+            raise ExperimentFailed(f'while waiting for {what}: processes failed {failed}\n' +
+                                   '\n'.join(f'--- {n} ---\n{group.tail(n)}' for n in failed),
+                                   group.pids)
         if time.monotonic() > deadline:
-            raise RuntimeError(f'timed out after {limit:.0f} s waiting for {what}')
+            raise ExperimentFailed(f'timed out after {limit:.0f} s waiting for {what}',
+                                   group.pids)
         time.sleep(0.02)
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog='adaptive-ros-experiment',
-                                 description=__doc__.splitlines()[0])
-    ap.add_argument('config', help='experiment YAML (config/*.yaml)')
-    ap.add_argument('--output', default=None, help='run directory (default runs/<config name>)')
-    ap.add_argument('--duration', type=float, help='override the duration, s')
-    ap.add_argument('--domain-id', type=int, help='ROS_DOMAIN_ID for this run')
+    ap = Parser(prog='adaptive-ros-experiment', description=__doc__.splitlines()[0])
+    ap.add_argument('config', type=as_type('config', input_file),
+                    help='experiment YAML (config/*.yaml)')
+    ap.add_argument('--output', type=as_type('--output', output_dir),
+                    help='run directory (default runs/<config name>)')
+    ap.add_argument('--duration', type=nonnegative('--duration'), help='override the duration, s')
+    ap.add_argument('--domain-id', type=integer_in('--domain-id', 0, 232),
+                    help='ROS_DOMAIN_ID for this run')
     ap.add_argument('--namespace', default=None, metavar='NS',
                     help="run every node in this namespace (its clock on NS/clock), e.g. "
                     "'/robot1': two experiments then share a domain without meeting")
-    ap.add_argument('--timeout', type=float, help='wall-time limit of the run, s')
+    ap.add_argument('--timeout', type=positive('--timeout'), help='wall-time limit of the run, s')
     ap.add_argument('--no-plot', action='store_true', help='do not draw the figures')
-    ap.add_argument('--thread-priority', type=int, default=0, metavar='N',
+    ap.add_argument('--thread-priority', type=integer_in('--thread-priority', 0, 99), default=0,
+                    metavar='N',
                     help='SCHED_FIFO priority 1-99 for every process (needs the right to)')
     args = ap.parse_args(argv)
     output = args.output or os.path.join(
         'runs', os.path.splitext(os.path.basename(args.config))[0])
     try:
+        load_experiment(args.config, namespace=args.namespace or '/')   # before any process
         summary = run_experiment(args.config, output, args.duration, args.domain_id,
                                  args.timeout, not args.no_plot,
                                  thread_priority=args.thread_priority,
                                  namespace=args.namespace)
-    except ConfigurationError as exc:
-        print(f'adaptive-ros-experiment: {exc}', file=sys.stderr)
-        return 2
+    except (ConfigurationError, BadInput) as exc:
+        return ap.fail(exc)
     except (RuntimeError, OSError) as exc:
         print(f'adaptive-ros-experiment: {exc}', file=sys.stderr)
         return 1
     except KeyboardInterrupt:
         return 130
     print_summary(summary)
+    for warning in summary.get('warnings', []):
+        print(f"  warning: {warning['process']} stopped by {warning['stopped_by']} "
+              f"(exit code {warning['exit_code']}); its log: {output}/logs")
     for path in summary.get('figures', []):
         print(f'  figure {path}')
     return 0 if summary['all_finite'] else 1

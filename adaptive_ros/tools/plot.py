@@ -7,7 +7,6 @@ adaptive parameters (Figs. 2, 8, 9).
 
 from __future__ import annotations
 
-import argparse
 import os
 import sys
 
@@ -17,7 +16,9 @@ matplotlib.use('Agg')
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from adaptive_ros.inputs import BadInput, mcap_file, output_dir  # noqa: E402
 from adaptive_ros.recording.run_file import read_trajectory  # noqa: E402
+from adaptive_ros.tools.cli import Parser, as_type  # noqa: E402
 
 
 def _save(fig, path):
@@ -98,15 +99,16 @@ def plot_run(mcap_path: str, output: str) -> list[str]:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog='adaptive-ros-plot', description=__doc__.splitlines()[0])
-    ap.add_argument('mcap', help='a run.mcap written by adaptive-ros-sim or the recorder')
-    ap.add_argument('--output', help='directory for the PNG files (default: beside the MCAP)')
+    ap = Parser(prog='adaptive-ros-plot', description=__doc__.splitlines()[0])
+    ap.add_argument('mcap', type=as_type('mcap', mcap_file),
+                    help='a run.mcap written by adaptive-ros-sim or the recorder')
+    ap.add_argument('--output', type=as_type('--output', output_dir),
+                    help='directory for the PNG files (default: beside the MCAP)')
     args = ap.parse_args(argv)
     try:
         paths = plot_run(args.mcap, args.output or os.path.dirname(os.path.abspath(args.mcap)))
-    except (OSError, ValueError) as exc:
-        print(f'adaptive-ros-plot: {exc}', file=sys.stderr)
-        return 2
+    except (OSError, ValueError, BadInput) as exc:
+        return ap.fail(exc)
     for p in paths:
         print(p)
     return 0

@@ -8,7 +8,6 @@ it reports what other parameters would have commanded on the same data.
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import sys
@@ -20,7 +19,9 @@ from adaptive_ros.config import ConfigurationError, build_controller, load_exper
 from adaptive_ros.core.controller import sample_period
 from adaptive_ros.loop import index_map
 from adaptive_ros.recording.mcap_io import CONFIG_METADATA, read_metadata
+from adaptive_ros.inputs import BadInput, input_file, mcap_file, output_dir
 from adaptive_ros.recording.run_file import read_trajectory
+from adaptive_ros.tools.cli import Parser, as_type, nonnegative
 
 
 def rerun(log_path: str, params: str | None = None) -> dict:
@@ -70,19 +71,22 @@ def rerun(log_path: str, params: str | None = None) -> dict:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog='adaptive-ros-rerun', description=__doc__.splitlines()[0])
-    ap.add_argument('log', help='run.mcap of an offline run or a recording')
-    ap.add_argument('--params', help='experiment YAML to use instead of the stored one')
-    ap.add_argument('--output', help='write rerun.csv (t, logged and re-run efforts) and '
-                                     'rerun.json here')
-    ap.add_argument('--tolerance', type=float, default=1e-9,
+    ap = Parser(prog='adaptive-ros-rerun', description=__doc__.splitlines()[0])
+    ap.add_argument('log', type=as_type('log', mcap_file),
+                    help='run.mcap of an offline run or a recording')
+    ap.add_argument('--params', type=as_type('--params', input_file),
+                    help='experiment YAML to use instead of the stored one')
+    ap.add_argument('--output', type=as_type('--output', output_dir),
+                    help='write rerun.csv (t, logged and re-run efforts) and rerun.json here')
+    ap.add_argument('--tolerance', type=nonnegative('--tolerance'), default=1e-9,
                     help='largest difference that counts as agreement (default 1e-9)')
     args = ap.parse_args(argv)
     try:
+        if args.params:
+            load_experiment(args.params)
         result = rerun(args.log, args.params)
-    except (ConfigurationError, KeyError, ValueError, OSError) as exc:
-        print(f'adaptive-ros-rerun: {exc}', file=sys.stderr)
-        return 2
+    except (ConfigurationError, BadInput, KeyError, ValueError, OSError) as exc:
+        return ap.fail(exc)
     agree = result['max_abs_difference'] <= args.tolerance
     print(f"{result['samples']} samples, configuration {result['config']}")
     print(f"  largest |u_rerun - u_logged| = {result['max_abs_difference']:.3e}, "

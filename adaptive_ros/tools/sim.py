@@ -5,14 +5,15 @@ Writes DIR/run.mcap (the nodes' topics, rosbag2's form) and DIR/summary.json.
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import sys
 
 from adaptive_ros.config import ConfigurationError, load_experiment
+from adaptive_ros.inputs import BadInput, input_file, output_dir
 from adaptive_ros.loop import run_closed_loop
 from adaptive_ros.recording.run_file import write_trajectory
+from adaptive_ros.tools.cli import Parser, as_type, nonnegative
 
 
 def steps_of(duration: float, dt_ns: int) -> int:
@@ -49,16 +50,18 @@ def print_summary(s: dict, out=sys.stdout) -> None:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog='adaptive-ros-sim', description=__doc__.splitlines()[0])
-    ap.add_argument('config', help='experiment YAML (config/*.yaml)')
-    ap.add_argument('--duration', type=float, help='override the duration, s')
-    ap.add_argument('--output', help='directory for run.mcap and summary.json')
+    ap = Parser(prog='adaptive-ros-sim', description=__doc__.splitlines()[0])
+    ap.add_argument('config', type=as_type('config', input_file),
+                    help='experiment YAML (config/*.yaml)')
+    ap.add_argument('--duration', type=nonnegative('--duration'), help='override the duration, s')
+    ap.add_argument('--output', type=as_type('--output', output_dir),
+                    help='directory for run.mcap and summary.json')
     args = ap.parse_args(argv)
     try:
+        load_experiment(args.config)             # the whole file is judged before any work
         summary = simulate(args.config, args.duration, args.output)
-    except (ConfigurationError, OSError) as exc:
-        print(f'adaptive-ros-sim: {exc}', file=sys.stderr)
-        return 2
+    except (ConfigurationError, BadInput, OSError) as exc:
+        return ap.fail(exc)
     print_summary(summary)
     return 0 if summary['all_finite'] else 1
 

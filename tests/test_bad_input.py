@@ -1,0 +1,129 @@
+"""Every executable answers bad input with one line and exit code 2, before doing any work.
+
+Each row runs one executable as a separate process on one bad input: the exit code is 2,
+stderr and stdout hold no traceback, and exactly one line names the argument, what was
+expected and what was received. Every console script of setup.py must have rows here.
+"""
+
+import ast
+import os
+import subprocess
+import sys
+
+import pytest
+
+from conftest import CONFIG, ROOT
+from ros_helpers import new_domain_id, ros_env
+
+BIN = os.path.dirname(sys.executable)
+NODES = {'plant_simulator', 'reference_generator', 'adaptive_controller', 'mcap_recorder',
+         'mcap_replayer'}
+
+
+def console_scripts() -> set:
+    tree = ast.parse(open(os.path.join(ROOT, 'setup.py'), encoding='utf-8').read())
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Dict):
+            for key, value in zip(node.keys, node.values):
+                if isinstance(key, ast.Constant) and key.value == 'console_scripts':
+                    return {ast.literal_eval(v).split('=')[0].strip() for v in value.elts}
+    raise AssertionError('no console_scripts in setup.py')
+
+
+@pytest.fixture(scope='module')
+def files(tmp_path_factory):
+    """A file that is not MCAP, one that is not YAML, a truncated recording, a directory."""
+    d = tmp_path_factory.mktemp('inputs')
+    (d / 'notes.txt').write_text('not a recording\n')
+    (d / 'binary.yaml').write_bytes(b'\x00\xff\xfe: [\n\x89')
+    (d / 'a_dir').mkdir()
+    from adaptive_ros.tools import sim
+    assert sim.main([f'{CONFIG}/one_link.yaml', '--output', str(d / 'run'),
+                     '--duration', '0.05']) == 0
+    data = (d / 'run' / 'run.mcap').read_bytes()
+    (d / 'cut.mcap').write_bytes(data[:len(data) // 2])
+    return d
+
+
+def rows():
+    one = f'{CONFIG}/one_link.yaml'
+    out = []
+
+    def add(exe, args, *expected):
+        out.append((exe, args, expected))
+
+    for exe in ('adaptive-ros-sim', 'adaptive-ros-experiment'):
+        add(exe, ['{d}/missing.yaml'], 'config', 'an existing file')
+        add(exe, ['{d}/a_dir'], 'config', 'not a directory')
+        add(exe, ['{d}/binary.yaml'], 'a well-formed YAML file')
+        add(exe, [one, '--duration', '-1'], '--duration', 'a finite number >= 0', "'-1'")
+        add(exe, [one, '--duration', 'nan'], '--duration', 'a finite number >= 0', "'nan'")
+        add(exe, [one, '--duration', 'inf'], '--duration', "'inf'")
+        add(exe, [one, '--output', '{d}/notes.txt'], '--output', 'a directory')
+    add('adaptive-ros-experiment', [one, '--domain-id', '300'], '--domain-id', 'an integer 0-232')
+    add('adaptive-ros-experiment', [one, '--thread-priority', '150'], '--thread-priority',
+        'an integer 0-99')
+    add('adaptive-ros-experiment', [one, '--timeout', '0'], '--timeout', 'a finite number > 0')
+    for exe in ('adaptive-ros-plot', 'adaptive-ros-rerun'):
+        add(exe, ['{d}/notes.txt'], 'an MCAP file', 'not MCAP')
+        add(exe, ['{d}/cut.mcap'], 'a complete MCAP file', 'adaptive-ros-recover')
+        add(exe, ['{d}/missing.mcap'], 'an existing file')
+        add(exe, ['{d}/a_dir'], 'not a directory')
+    add('adaptive-ros-plot', ['{d}/run/run.mcap', '--output', '{d}/notes.txt'], '--output',
+        'a directory')
+    add('adaptive-ros-rerun', ['{d}/run/run.mcap', '--params', '{d}/missing.yaml'], '--params',
+        'an existing file')
+    add('adaptive-ros-rerun', ['{d}/run/run.mcap', '--tolerance', 'nan'], '--tolerance')
+    add('adaptive-ros-rerun', ['{d}/run/run.mcap', '--output', '{d}/notes.txt'], '--output',
+        'a directory')
+    add('adaptive-ros-recover', ['{d}/notes.txt', '{d}/out.mcap'], 'source', 'an MCAP file')
+    add('adaptive-ros-recover', ['{d}/missing.mcap', '{d}/out.mcap'], 'source',
+        'an existing file')
+    add('adaptive-ros-recover', ['{d}/cut.mcap', '{d}/a_dir'], 'target', 'not a directory')
+    add('adaptive-ros-recover', ['{d}/cut.mcap', '{d}/cut.mcap'], 'target',
+        'a file other than the source')
+    add('adaptive-ros-bench', ['--output', '{d}/a_dir'], '--output', 'not a directory')
+    add('adaptive-ros-bench', ['--domain-id', '-3'], '--domain-id', 'an integer 0-232')
+    for exe in ('plant_simulator', 'reference_generator', 'adaptive_controller'):
+        add(exe, ['--ros-args', '--params-file', '{d}/missing.yaml'], '--params-file',
+            'an existing file')
+        add(exe, ['--ros-args', '--params-file', '{d}/binary.yaml'], '--params-file',
+            'a parameter file rcl can parse')
+    add('mcap_recorder', ['--ros-args', '-p', 'output:={d}/a_dir'], 'output', 'not a directory')
+    add('mcap_recorder', ['--ros-args', '-p', 'output:={d}/notes.txt/run.mcap'], 'output',
+        'a directory')
+    add('mcap_recorder', ['--ros-args', '-p', 'output:={d}/out.mcap', '-p', 'flush_period:=-1.0'],
+        'flush_period')
+    add('mcap_replayer', ['--ros-args', '-p', 'input:={d}/notes.txt'], 'input', 'an MCAP file')
+    add('mcap_replayer', ['--ros-args', '-p', 'input:={d}/cut.mcap'], 'input',
+        'adaptive-ros-recover')
+    add('mcap_replayer', ['--ros-args', '-p', 'input:={d}/missing.mcap'], 'input',
+        'an existing file')
+    add('mcap_replayer', ['--ros-args', '-p', 'input:={d}/run/run.mcap', '-p', 'rate:=-2.0'],
+        'rate')
+    return out
+
+
+ROWS = rows()
+
+
+def test_every_executable_is_in_the_table():
+    assert {exe for exe, _, _ in ROWS} == console_scripts()
+
+
+@pytest.mark.parametrize('exe, args, expected', ROWS,
+                         ids=[f'{r[0]} {" ".join(r[1])}'.replace('{d}/', '') for r in ROWS])
+def test_bad_input_gets_one_line_and_exit_code_2(files, tmp_path, exe, args, expected):
+    argv = [os.path.join(BIN, exe)] + [a.format(d=files) for a in args]
+    done = subprocess.run(argv, capture_output=True, text=True, timeout=60, cwd=tmp_path,
+                          env=ros_env(new_domain_id()), stdin=subprocess.DEVNULL)
+    text = done.stdout + done.stderr
+    assert done.returncode == 2, text
+    assert 'Traceback' not in text, text
+    lines = [line for line in text.splitlines() if 'expected' in line]
+    assert len(lines) == 1, text
+    assert all(e in lines[0] for e in expected), lines[0]
+    assert 'received' in lines[0], lines[0]
+    # before any work: nothing written where an output would go
+    assert not (files / 'out.mcap').exists()
+    assert not list(tmp_path.iterdir()), list(tmp_path.iterdir())
