@@ -7,9 +7,12 @@ from adaptive_ros.tools.bench import EXAMPLES, bench_offline, bench_step
 
 @pytest.mark.parametrize('name', EXAMPLES)
 def test_step_equals_the_paper_direct_baseline(name):
-    r = bench_step(name, n=300)
+    """From the same random parameters (every law moves the effort from the first step), the
+    fast step and the paper-direct one give the same efforts and parameters: measured
+    2e-16 to 1e-15 relative over 300 steps."""
+    r = bench_step(name, n=300, random_start=True)
     assert r['max_rel_effort_difference'] <= 1e-12
-    assert r['median_us'] > 0 and r['baseline_median_us'] > 0
+    assert r['max_rel_parameter_difference'] <= 1e-12
 
 
 @pytest.mark.parametrize('name', EXAMPLES)

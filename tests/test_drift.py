@@ -62,3 +62,26 @@ def test_noise_is_seeded_and_reproducible():
     b, _, _ = noisy_run(duration=5.0)
     assert np.array_equal(a.positions, b.positions)
     assert not np.array_equal(a.positions, a.true_positions)
+
+
+# The README's drift figures (seeded, deterministic): parameter norm at 20, 40, 80 and 100 s.
+DRIFT = {'plain': (20.225, 25.833, 37.502, 43.554), 'sigma': (13.842, 12.336, 11.681, 11.753),
+         'e_modification': (14.883, 14.800, 14.716, 14.782),
+         'dead_zone': (19.092, 20.835, 23.006, 24.099)}
+
+
+@pytest.mark.parametrize('name, option', [('sigma', {'sigma': 0.05}),
+                                          ('e_modification', {'e_modification': 0.01}),
+                                          ('dead_zone', {'dead_zone': 0.5})])
+def test_drift_figures(plain, name, option):
+    """e-modification holds the norm at 14.8; a dead zone of 0.5 only slows the growth
+    (19 to 24); sigma holds it at 11.7; the plain laws go from 20 to 44."""
+    _, at, _ = noisy_run(**option)
+    for label, figures in (('plain', plain[1]), (name, at)):
+        measured = tuple(figures[s] for s in (20, 40, 80, 100))
+        assert measured == pytest.approx(DRIFT[label], abs=5e-4), label
+    if name == 'dead_zone':
+        assert at[100] > at[80] > at[40]                     # still growing, more slowly
+        assert at[100] - at[20] < 0.3 * (plain[1][100] - plain[1][20])
+    else:
+        assert abs(at[100] - at[40]) < 0.05 * at[40]         # held

@@ -213,7 +213,13 @@ def test_every_node_stops_cleanly_on_sigint_and_sigterm(tmp_path):
                                           f'output:={tmp_path}/{sig.name}.mcap',
                                           domain_id=domain),
         }
-        time.sleep(2.0)              # running (the simulator waits for subscribers)
+        # every node is up, in the graph: run() installs its handlers before it makes the node
+        ros = InProcess(domain)
+        probe = ros.add(Node('probe', context=ros.context))
+        try:
+            wait_for(lambda: set(procs) <= set(probe.get_node_names()), 60, 'the four nodes')
+        finally:
+            ros.close()
         for p in procs.values():
             p.send_signal(sig)
         for name, p in procs.items():

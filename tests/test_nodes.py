@@ -71,10 +71,10 @@ def offline(name, duration):
                            steps_of(duration, exp.sample_period_ns))
 
 
-# each example's whole run but van der Pol's (20 s of its 60 s) and the paper's flexible-joint
-# gains (0.3 s of 1.5 s), to keep the suite short; README, Nodes, says so.
+# each example's whole run but van der Pol's (20 s of its 60 s, to keep the suite short;
+# README, Nodes, says so)
 CASES = {'one_link': 2.0, 'flexible_joint': 1.5, 'van_der_pol': 20.0,
-         'flexible_joint_paper': 0.3}
+         'flexible_joint_paper': 1.5}
 
 
 @pytest.fixture(scope='module', params=list(CASES))

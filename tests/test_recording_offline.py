@@ -107,10 +107,23 @@ def get_share(pkg):
 
 
 def test_summary_json(run_dir):
-    out, summary = run_dir
+    """summary.json says what the recording holds, recomputed here from the file."""
+    out, _ = run_dir
     saved = json.loads((out / 'summary.json').read_text())
-    assert saved['max_position_error'] == summary['max_position_error']
+    tr = read_trajectory(str(out / 'run.mcap'))
+    assert saved['samples'] == len(tr.t_ns)
+    assert saved['duration_s'] == tr.t[-1]
+    e1 = np.abs(tr.x[:, 0]) if not tr.reference_names else None
+    if tr.reference_names:
+        ref0 = tr.reference[:, 0]
+        e1 = np.abs(tr.positions[:, 0] - ref0)
+    assert saved['max_position_error'] == pytest.approx(float(e1.max()), rel=1e-12)
+    assert saved['max_abs_effort'] == float(np.abs(tr.u).max())
+    assert saved['final_effort'] == [float(v) for v in tr.u[-1]]
     assert saved['all_finite'] is True
+    with open(out / 'run.mcap', 'rb') as fh:
+        stats = make_reader(fh).get_summary().statistics
+    assert sum(saved['message_counts'].values()) == stats.message_count
 
 
 def test_write_then_read_round_trip_is_exact(tmp_path):
@@ -126,13 +139,44 @@ def test_write_then_read_round_trip_is_exact(tmp_path):
     assert back.joint_names == tr.joint_names and back.state_names == tr.state_names
 
 
-def test_figures_from_a_run(run_dir, tmp_path):
+def test_figures_from_a_run(run_dir, tmp_path, monkeypatch):
+    """Each figure plots the recording's own numbers, on labelled axes with units."""
     out, _ = run_dir
+    figures = {}
+    save = plot._save
+
+    def keep(fig, path):
+        figures[Path(path).name] = [(ax.get_xlabel(), ax.get_ylabel(),
+                                     [(line.get_xdata(), line.get_ydata())
+                                      for line in ax.get_lines()]) for ax in fig.axes]
+        return save(fig, path)
+    monkeypatch.setattr(plot, '_save', keep)
     paths = plot.plot_run(str(out / 'run.mcap'), str(tmp_path))
     assert [Path(p).name for p in paths] == ['phase.png', 'states.png', 'error.png',
                                              'effort.png', 'adaptive.png']
     for p in paths:
-        assert Path(p).read_bytes()[:8] == b'\x89PNG\r\n\x1a\n' and Path(p).stat().st_size > 10_000
+        assert Path(p).read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
+    tr = read_trajectory(str(out / 'run.mcap'))
+    (xl, yl, lines), = figures['phase.png']
+    assert '[rad]' in xl and '[rad/s]' in yl
+    assert np.array_equal(lines[0][0], tr.x[:, 0]) and np.array_equal(lines[0][1], tr.x[:, 1])
+    for j, (xl, yl, lines) in enumerate(figures['states.png']):
+        assert xl == 'time [s]' and yl == 'position [rad]'
+        assert np.array_equal(lines[0][0], tr.t) and np.array_equal(lines[0][1],
+                                                                     tr.positions[:, j])
+    (_, _, state_lines), (xl, _, v_lines) = figures['error.png']
+    assert xl == 'time [s]'
+    for i, (_, y) in enumerate(state_lines):
+        assert np.array_equal(y, tr.x[:, i])
+    assert np.array_equal(v_lines[0][1], np.maximum(tr.V_s, 1e-300))
+    (xl, yl, lines), = figures['effort.png']
+    assert xl == 'time [s]' and yl == 'effort [N m]'
+    assert np.array_equal(lines[0][1], tr.u[:, 0])
+    plotted = [y for _, _, lines in figures['adaptive.png'] for _, y in lines]
+    assert len(plotted) == tr.adaptive.shape[1]
+    for i, y in enumerate(plotted):
+        assert np.array_equal(y, tr.adaptive[:, i])
+    assert figures['adaptive.png'][-1][0] == 'time [s]'
 
 
 def test_sim_cli_reports_bad_config(tmp_path, capsys):

@@ -3,12 +3,14 @@
 import json
 import re
 import signal
+import struct
 import time
 from pathlib import Path
 
 import numpy as np
 import pytest
 from mcap.reader import make_reader
+from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -20,6 +22,7 @@ from std_msgs.msg import Float64MultiArray
 
 from adaptive_ros.nodes.common import QOS, to_ns
 from adaptive_ros.recording import topics as T
+from adaptive_ros.recording.mcap_io import read_metadata
 from adaptive_ros.recording.recover import recover
 from adaptive_ros.recording.schemas import ros2msg_schema
 from adaptive_ros.tools import plot, rerun, sim
@@ -146,12 +149,35 @@ def record_then_signal(tmp_path, sig, rate_hz=500.0, seconds=2.0, flush_period=0
         while time.monotonic() < end:
             counter.send()
             time.sleep(1.0 / rate_hz)
-        time.sleep(0.05)       # the last messages are delivered before the signal
+        # every message reached the recorder's reader (reliable: acknowledged) ...
+        assert counter.pub.wait_for_all_acked(Duration(seconds=10))
+        if sig != signal.SIGKILL:
+            # ... and, for a signal that finishes the file, was taken and flushed to it: what
+            # the finished file must then still hold
+            deadline = time.monotonic() + 10
+            while flushed_messages(path) < counter.sent:
+                assert time.monotonic() < deadline, 'the recorder did not write every message'
+                time.sleep(0.02)
         recorder.send_signal(sig)
         out = recorder.communicate(timeout=20)[0].decode()
     finally:
         ros.close()
     return path, counter.sent, recorder.returncode, out
+
+
+def flushed_messages(path) -> int:
+    """Messages readable now from a file the recorder is still writing (flushed chunks)."""
+    from mcap.exceptions import McapError
+    from mcap.records import Message
+    from mcap.stream_reader import StreamReader
+    count = 0
+    try:
+        with open(path, 'rb') as fh:
+            for record in StreamReader(fh, skip_magic=False).records:
+                count += isinstance(record, Message)
+    except (McapError, OSError, EOFError, ValueError, struct.error):
+        pass                                     # the unfinished end
+    return count
 
 
 def read_counter(path):
@@ -182,8 +208,8 @@ def test_sigkill_leaves_a_file_recoverable_up_to_the_flush_bound(tmp_path):
     fixed = tmp_path / 'recovered.mcap'
     result = recover(str(path), str(fixed))
     values = read_counter(fixed)
-    # Documented bound: at most the messages of the last flush period (plus the 50 ms
-    # the test waits before the signal, which are within it).
+    # Documented bound: at most the messages of the last flush period (every message had
+    # reached the recorder, acknowledged, when it was killed).
     assert values == [float(i) for i in range(len(values))]
     assert len(values) >= sent - rate * flush - 1
     assert result['messages']['/counter'] == len(values)
@@ -249,7 +275,23 @@ def test_recover_cli_on_a_truncated_file(recorded, tmp_path):
     assert recover_cli.main([str(cut), str(tmp_path / 'fixed.mcap')]) == 0
     with open(tmp_path / 'fixed.mcap', 'rb') as fh:
         summary = make_reader(fh).get_summary()
-    assert 0 < summary.statistics.message_count
+    # every message of the readable half, byte for byte: on each topic the first ones recorded
+    def raw(path):
+        with open(path, 'rb') as fh:
+            return [(c.topic, m.sequence, m.log_time, m.data)
+                    for _, c, m in make_reader(fh).iter_messages(log_time_order=False)]
+    recovered, original = raw(tmp_path / 'fixed.mcap'), raw(recorded[0] / 'run.mcap')
+    assert summary.statistics.message_count == len(recovered) == flushed_messages(cut) > 0
+    assert len(recovered) < len(original)
+    for topic in {t for t, *_ in recovered}:
+        got = sorted(r for r in recovered if r[0] == topic)
+        assert got == sorted(r for r in original if r[0] == topic)[:len(got)]
+        assert [r[1] for r in got] == list(range(len(got)))
+    with open(recorded[0] / 'run.mcap', 'rb') as fh:
+        channels = {c.topic: dict(c.metadata) for c in make_reader(fh).get_summary().channels.values()}
+    assert {c.topic: dict(c.metadata) for c in summary.channels.values()} == channels
+    assert read_metadata(str(tmp_path / 'fixed.mcap'))['adaptive_ros'] == \
+        read_metadata(str(recorded[0] / 'run.mcap'))['adaptive_ros']
 
 
 def test_gate_topics_wait_for_the_ready_topics(tmp_path):

@@ -86,13 +86,25 @@ def _inputs(law, n, seed=0):
              rng.standard_normal((law.d, law.p))) for _ in range(n)]
 
 
-def bench_step(name, n=5000):
+def bench_step(name, n=5000, random_start=False):
+    """Median and p99 of one controller step beside the paper-direct law, and how far apart
+    their efforts and parameters end. ``random_start``: both start from the same random
+    K, Phi, theta1_hat (and theta2_hat if estimated) instead of zero, so that every path of
+    the laws moves the effort from the first step (what the tests hold equal)."""
     exp = load_experiment(os.path.join(CONFIG, f'{name}.yaml'))
     _, _, controller = exp.build()
     law = controller.law
     dt = exp.sample_period_ns * 1e-9
     data = _inputs(law, n)
     paper = PaperLaw(law)
+    if random_start:
+        st = law.state
+        rng = np.random.default_rng(1)
+        for group in (st.K, st.Phi, st.theta1_hat) + ((st.theta2_hat,) if law.use_theta2 else ()):
+            group[...] = rng.standard_normal(group.shape)
+        paper.K, paper.Phi = st.K.copy(), st.Phi.copy()
+        paper.theta1 = st.theta1_hat.reshape(-1, 1).copy()
+        paper.theta2 = st.theta2_hat.reshape(-1, 1).copy()
     ours, base = np.empty(n), np.empty(n)
     u_ours, u_base = [], []
     for k, (x, F, w) in enumerate(data):
@@ -104,13 +116,17 @@ def bench_step(name, n=5000):
         ours[k], base[k] = t1 - t0, t2 - t1
     diff = np.abs(np.array(u_ours) - np.array(u_base)).max()
     scale = max(np.abs(np.array(u_base)).max(), 1e-300)
-    params = np.abs(law.state.K - paper.K).max()
+    ours_p = law.state.as_vector()
+    base_p = np.concatenate([paper.K.ravel(), paper.Phi.ravel(), paper.theta1.ravel(),
+                             paper.theta2.ravel()])
+    params = np.abs(ours_p - base_p).max() / max(np.abs(base_p).max(), 1e-300)
     return {'example': name, 'dims': f'n={law.n} s={law.s} d={law.d} p={law.p}',
             'median_us': float(np.median(ours)) / 1e3, 'p99_us': float(np.percentile(ours, 99)) / 1e3,
             'baseline_median_us': float(np.median(base)) / 1e3,
             'baseline_p99_us': float(np.percentile(base, 99)) / 1e3,
             'speedup': float(np.median(base) / np.median(ours)),
-            'max_rel_effort_difference': float(diff / scale), 'max_K_difference': float(params)}
+            'max_rel_effort_difference': float(diff / scale),
+            'max_rel_parameter_difference': float(params)}
 
 
 def bench_offline(name, steps=2000, rounds=5):
