@@ -329,17 +329,32 @@ def build_controller(params: dict) -> AdaptiveController:
         theta1_0=opt('theta1_0', 1, pp), theta2_0=opt('theta2_0', 1, d),
         names=name,
         robustness=_robustness(p, name))
-    if p['stale_policy'] not in STALE_POLICIES:
-        raise ConfigurationError(name + 'stale_policy', f'one of {list(STALE_POLICIES)}',
-                                 p['stale_policy'])
     if p['effort_limit'] is not None and (len(p['effort_limit']) != m
                                           or min(p['effort_limit']) <= 0.0):
         raise ConfigurationError(name + 'effort_limit', f'{m} positive numbers',
                                  p['effort_limit'])
-    for key in ('watchdog_timeout', 'fault_error_bound'):
-        if p[key] < 0.0:
-            raise ConfigurationError(name + key, 'a number >= 0 (0 switches it off)', p[key])
+    for key in LIVE_CONTROLLER_PARAMETERS:
+        check_live(key, p[key])
     return AdaptiveController(structure, law, p['effort_limit'], p['anti_windup'])
+
+
+#: The controller's parameters that may change while it runs (``ros2 param set``): checked by
+#: :func:`check_live` at start and on every change, applied at the next sample.
+LIVE_CONTROLLER_PARAMETERS = ('stale_policy', 'max_input_age', 'watchdog_timeout',
+                              'fault_error_bound')
+
+
+def check_live(key: str, value):
+    """``value`` for the live controller parameter ``key``, or ConfigurationError naming it."""
+    name = f'adaptive_controller.{key}'
+    if key == 'stale_policy':
+        if value not in STALE_POLICIES:
+            raise ConfigurationError(name, f'one of {list(STALE_POLICIES)}', value)
+        return value
+    if not (isinstance(value, float) and 0.0 <= value < float('inf')):
+        raise ConfigurationError(name, 'a finite number >= 0' + (
+            '' if key == 'max_input_age' else ' (0 switches it off)'), value)
+    return value
 
 
 def _robustness(p: dict, prefix: str) -> Robustness:

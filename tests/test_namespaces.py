@@ -25,8 +25,8 @@ def test_two_experiments_in_two_namespaces_share_a_domain(tmp_path):
     def run(ns, name, duration):
         try:
             summaries[ns] = run_experiment(f'{CONFIG}/{name}.yaml', str(tmp_path / ns.strip('/')),
-                                           duration=duration, domain_id=domain, plot=False,
-                                           namespace=ns)
+                                           duration=duration, domain_id=domain,
+                                           plot=ns == '/robot1', namespace=ns)
         except Exception as exc:            # reported below, with the other robot's result
             errors[ns] = exc
 
@@ -56,3 +56,4 @@ def test_two_experiments_in_two_namespaces_share_a_domain(tmp_path):
         assert np.array_equal(recorded.positions, offline.positions)
         assert np.array_equal(recorded.u, offline.u)
         assert recorded.joint_names == exp.build()[0].joint_names
+    assert len(summaries['/robot1']['figures']) == 5          # a namespaced run is plotted

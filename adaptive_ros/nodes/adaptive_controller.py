@@ -34,13 +34,15 @@ from collections import OrderedDict
 from math import isfinite
 
 import numpy as np
+from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import SetBool, Trigger
 
-from adaptive_ros.config import build_controller
+from adaptive_ros.config import (LIVE_CONTROLLER_PARAMETERS, ConfigurationError,
+                                 build_controller, check_live)
 from adaptive_ros.core.controller import sample_period
 from adaptive_ros.loop import adaptive_state_names
 from adaptive_ros.nodes.cdr import (Float64ArrayWriter, JointStateReader, JointStateView,
@@ -107,10 +109,10 @@ class AdaptiveControllerNode(Node):
         self.msg_command = JointStateWriter(self.command_joints, (0, 0, m))
         self.msg_forward = Float64ArrayWriter(m)
         self.msg_state = JointStateWriter(self.state_names, (len(self.state_names), 0, 0))
-        if self.watchdog_timeout > 0.0:
-            self.watchdog = self.create_timer(
-                min(0.05, self.watchdog_timeout / 4), self.on_watchdog,
-                clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.watchdog = None
+        self.arm_watchdog()
+        # live parameters: checked as at start, applied from the next sample on
+        self.add_on_set_parameters_callback(self.on_set_parameters)
         self.get_logger().info(
             f'{type(st).__name__}: n={law.n} m={law.m} s={law.s} d={law.d} p={law.p}, joints '
             f'{list(self.joints)} -> {list(self.command_joints)}, reference '
@@ -316,6 +318,39 @@ class AdaptiveControllerNode(Node):
         """The states seen so far cover the experiment's whole duration (a clean end)."""
         return (self.duration_ns > 0 and self.last_stamp_ns is not None and
                 self.last_stamp_ns - self.first_stamp_ns >= self.duration_ns)
+
+    def arm_watchdog(self) -> None:
+        """The watchdog's timer, at a quarter of its timeout (at most 0.05 s); none if off."""
+        if self.watchdog is not None:
+            self.destroy_timer(self.watchdog)
+            self.watchdog = None
+        if self.watchdog_timeout > 0.0:
+            self.watchdog = self.create_timer(
+                min(0.05, self.watchdog_timeout / 4), self.on_watchdog,
+                clock=Clock(clock_type=ClockType.STEADY_TIME))
+
+    def on_set_parameters(self, parameters) -> SetParametersResult:
+        """``ros2 param set`` of a live parameter: refused with the reason, or applied.
+
+        Read-only parameters never get here (rclpy refuses them); a live one is checked
+        with the rules of the start (config.check_live) and used from the next sample on.
+        """
+        updates = {}
+        for parameter in parameters:
+            if parameter.name in LIVE_CONTROLLER_PARAMETERS:
+                try:
+                    updates[parameter.name] = check_live(parameter.name, parameter.value)
+                except ConfigurationError as exc:
+                    return SetParametersResult(successful=False, reason=str(exc))
+        for key, value in updates.items():
+            if key == 'max_input_age':
+                self.max_input_age_ns = int(value * 1e9)
+            else:
+                setattr(self, key, value)
+            self.get_logger().info(f'{key} set to {value!r}, from the next sample on')
+        if 'watchdog_timeout' in updates:
+            self.arm_watchdog()
+        return SetParametersResult(successful=True)
 
     # ------------------------------------------------------------------ services
     def on_reset(self, request, response):

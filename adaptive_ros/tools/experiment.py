@@ -194,7 +194,7 @@ def run_experiment(config: str, output: str, duration: float | None = None,
     summary = {'config': os.path.abspath(config), **tr.summary(), 'mcap': mcap_path, **timing}
     if plot:
         from adaptive_ros.tools.plot import plot_run
-        summary['figures'] = plot_run(mcap_path, output)
+        summary['figures'] = plot_run(mcap_path, output, ns)
     with open(os.path.join(output, 'summary.json'), 'w', encoding='utf-8') as fh:
         json.dump(summary, fh, indent=2)
     return summary

@@ -28,9 +28,12 @@ def _save(fig, path):
     return path
 
 
-def plot_run(mcap_path: str, output: str) -> list[str]:
-    """Write the figures of ``mcap_path`` into ``output``; returns their paths."""
-    tr = read_trajectory(mcap_path)
+def plot_run(mcap_path: str, output: str, namespace: str = '') -> list[str]:
+    """Write the figures of ``mcap_path`` into ``output``; returns their paths.
+
+    ``namespace``: the nodes' namespace in a recording of a namespaced run ('/robot1').
+    """
+    tr = read_trajectory(mcap_path, namespace)
     os.makedirs(output, exist_ok=True)
     t = tr.t
     out = []
@@ -104,9 +107,12 @@ def main(argv=None) -> int:
                     help='a run.mcap written by adaptive-ros-sim or the recorder')
     ap.add_argument('--output', type=as_type('--output', output_dir),
                     help='directory for the PNG files (default: beside the MCAP)')
+    ap.add_argument('--namespace', default='', metavar='NS',
+                    help="the nodes' namespace, for a recording of a namespaced run")
     args = ap.parse_args(argv)
     try:
-        paths = plot_run(args.mcap, args.output or os.path.dirname(os.path.abspath(args.mcap)))
+        paths = plot_run(args.mcap, args.output or os.path.dirname(os.path.abspath(args.mcap)),
+                         args.namespace)
     except (OSError, ValueError, BadInput) as exc:
         return ap.fail(exc)
     for p in paths:
