@@ -22,9 +22,9 @@ from adaptive_ros.core.adaptive_law import AdaptiveLaw, Robustness
 from adaptive_ros.core.controller import AdaptiveController
 from adaptive_ros.core.matrices import ConfigurationError, matrix_from_flat, square_from_flat
 from adaptive_ros.core.registry import resolve
-from adaptive_ros.models import PLANTS, InputDisturbance, MeasurementNoise, ParameterEvent
-from adaptive_ros.references import REFERENCES
-from adaptive_ros.structures import STRUCTURES
+from adaptive_ros.models import PLANTS, InputDisturbance, MeasurementNoise, ParameterEvent, Plant
+from adaptive_ros.references import REFERENCES, Reference
+from adaptive_ros.structures import STRUCTURES, Structure
 
 NODES = ('plant_simulator', 'reference_generator', 'adaptive_controller')
 MODES = ('lock_step', 'real_time')
@@ -186,12 +186,13 @@ def _check_type(name: str, spec: Spec, value):
 def class_for(node: str, params: dict) -> type:
     """The plant, reference or structure class a node's parameters choose (required)."""
     key = SELECTORS[node]
-    table = {'plant': PLANTS, 'reference': REFERENCES, 'structure': STRUCTURES}[key]
+    table, base = {'plant': (PLANTS, Plant), 'reference': (REFERENCES, Reference),
+                   'structure': (STRUCTURES, Structure)}[key]
     if params.get(key) is None:
         raise ConfigurationError(f'{node}.{key}', f'one of {sorted(table)} or '
                                  "'module:Class' (it has no default)", None)
     with node_names(node):
-        return resolve(key, params[key], table)
+        return resolve(key, params[key], table, base)
 
 
 @contextmanager

@@ -37,6 +37,10 @@ def files(tmp_path_factory):
     (d / 'notes.txt').write_text('not a recording\n')
     (d / 'binary.yaml').write_bytes(b'\x00\xff\xfe: [\n\x89')
     (d / 'a_dir').mkdir()
+    import yaml
+    tree = yaml.safe_load(open(f'{CONFIG}/one_link.yaml', encoding='utf-8'))
+    tree['/**/plant_simulator']['ros__parameters']['plant'] = 'builtins:print'
+    (d / 'print_plant.yaml').write_text(yaml.safe_dump(tree))
     from adaptive_ros.tools import sim
     assert sim.main([f'{CONFIG}/one_link.yaml', '--output', str(d / 'run'),
                      '--duration', '0.05']) == 0
@@ -60,6 +64,8 @@ def rows():
         add(exe, [one, '--duration', 'nan'], '--duration', 'a finite number >= 0', "'nan'")
         add(exe, [one, '--duration', 'inf'], '--duration', "'inf'")
         add(exe, [one, '--output', '{d}/notes.txt'], '--output', 'a directory')
+        add(exe, ['{d}/print_plant.yaml'], 'plant_simulator.plant',
+            'a subclass of adaptive_ros.models.base.Plant', 'builtins:print')
     add('adaptive-ros-experiment', [one, '--domain-id', '300'], '--domain-id', 'an integer 0-232')
     add('adaptive-ros-experiment', [one, '--thread-priority', '150'], '--thread-priority',
         'an integer 0-99')
@@ -89,6 +95,8 @@ def rows():
             'an existing file')
         add(exe, ['--ros-args', '--params-file', '{d}/binary.yaml'], '--params-file',
             'a parameter file rcl can parse')
+    add('plant_simulator', ['--ros-args', '--params-file', '{d}/print_plant.yaml'],
+        'plant_simulator.plant', 'a subclass of adaptive_ros.models.base.Plant')
     add('mcap_recorder', ['--ros-args', '-p', 'output:={d}/a_dir'], 'output', 'not a directory')
     add('mcap_recorder', ['--ros-args', '-p', 'output:={d}/notes.txt/run.mcap'], 'output',
         'a directory')

@@ -21,16 +21,24 @@ class Parameter:
     description: str
 
 
-def resolve(kind: str, name: str, builtins: dict) -> type:
-    """Return the class called ``name``: a key of ``builtins`` or ``module:Class``."""
+def resolve(kind: str, name: str, builtins: dict, base: type | None = None) -> type:
+    """Return the class called ``name``: a key of ``builtins`` or ``module:Class``.
+
+    A ``module:Class`` must name a subclass of ``base`` (the plant, structure or reference
+    base class); anything else importable (``builtins:print``) is refused before it is called.
+    """
     if name in builtins:
         return builtins[name]
     if ':' in name:
         module_name, _, attr = name.partition(':')
         try:
-            return getattr(importlib.import_module(module_name), attr)
+            found = getattr(importlib.import_module(module_name), attr)
         except (ImportError, AttributeError) as exc:
             raise ConfigurationError(kind, f"an importable 'module:Class' ({exc})", name) from None
+        if base is not None and not (isinstance(found, type) and issubclass(found, base)):
+            raise ConfigurationError(kind, f"a subclass of {base.__module__}.{base.__qualname__}",
+                                     f'{name} ({type(found).__name__})')
+        return found
     raise ConfigurationError(kind, f"one of {sorted(builtins)} or 'module:Class'", name)
 
 

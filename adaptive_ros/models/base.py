@@ -56,8 +56,12 @@ class InputDisturbance:
 class Plant:
     """x' = f(t, x, u) with x (n,), u (m,), and a map from x to named joints.
 
-    Subclasses set ``joint_names``, ``state_size``, ``input_size`` and
-    ``PARAMETERS`` and implement :meth:`rhs` (or :meth:`f`) and :meth:`joints`.
+    The base of every plant, the package's and a user's own (``module:Class``; anything
+    else is refused). Subclasses set ``joint_names`` (the published joints),
+    ``input_joints`` (the joints the m efforts act on, in u's order), ``state_size`` (n),
+    ``input_size`` (m) and ``PARAMETERS`` ({name: registry.Parameter}, read as
+    ``self.params``, changed by parameter events), and implement :meth:`rhs` (or :meth:`f`)
+    and :meth:`joints`.
     """
 
     joint_names: tuple = ()

@@ -18,6 +18,13 @@ TRAJECTORY_SIGNALS = ('r_d', 'r_d_1', 'r_d_2', 'r_d_3', 'r_d_4')
 
 
 class Reference:
+    """The base of every reference, the package's and a user's own (``module:Class``).
+
+    A subclass sets ``signals`` (tuple of str: the names it publishes, in order) and
+    ``PARAMETERS`` ({name: registry.Parameter}, read as ``self.params``), and implements
+    :meth:`sample`, a pure function of time (any process may sample any t, in any order).
+    """
+
     signals: tuple = ()
     PARAMETERS: dict = {}
 
@@ -25,6 +32,7 @@ class Reference:
         self.params = merge_parameters('reference', self.PARAMETERS, parameters or {})
 
     def sample(self, t: float) -> np.ndarray:
+        """The signals' values at t seconds, (len(signals),)."""
         raise NotImplementedError
 
 

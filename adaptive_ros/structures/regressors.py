@@ -23,6 +23,21 @@ from adaptive_ros.references.signals import TRAJECTORY_SIGNALS
 
 
 class Structure:
+    """The base of every structure, the package's and a user's own (``module:Class``).
+
+    A subclass sets, as class or instance attributes:
+
+    - ``joint_names`` (tuple of str): the joints it reads from joint_states, in the order
+      :meth:`evaluate` receives them; ``command_joints``: the joints its m efforts go to;
+    - ``reference_signals`` (tuple of str): the reference signals it reads, in that order;
+    - ``n, s, d, p, m``: the sizes of x, F, w (rows of w_bar), theta1 (columns of w_bar), u;
+    - ``PARAMETERS``: {name: registry.Parameter} it accepts under ``parameters.`` (nominal
+      values the paper lets the controller know), read as ``self.params``;
+
+    and implements :meth:`evaluate`; :meth:`G_hat` if its input gain is not the identity.
+    The configuration names only a subclass of this class; anything else is refused.
+    """
+
     joint_names: tuple = ()
     command_joints: tuple = ()
     reference_signals: tuple = ()
@@ -39,7 +54,9 @@ class Structure:
 
     def evaluate(self, t: float, positions: np.ndarray, velocities: np.ndarray,
                  reference: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """x (n,), F (s,), w_bar (d, p) from joints (in ``joint_names`` order) and reference."""
+        """x (n,), F (s,), w_bar (d, p) at time t (s, the structure's time origin is the
+        stamps'), from positions and velocities (len(joint_names),) in ``joint_names``
+        order and reference (len(reference_signals),) in ``reference_signals`` order."""
         raise NotImplementedError
 
 
