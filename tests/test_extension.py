@@ -32,11 +32,11 @@ class GravityRow(Structure):
 
 
 def user_experiment(tmp_path):
-    (tmp_path / 'my_structures.py').write_text(MODULE)
+    (tmp_path / 'extension_structures.py').write_text(MODULE)
     with open(f'{CONFIG}/one_link.yaml', encoding='utf-8') as fh:
         tree = yaml.safe_load(fh)
     section = tree['/**/adaptive_controller']['ros__parameters']
-    section['structure'] = 'my_structures:GravityRow'
+    section['structure'] = 'extension_structures:GravityRow'
     section['P1'] = [10.0, 0.05]
     path = tmp_path / 'mine.yaml'
     path.write_text(yaml.safe_dump(tree, sort_keys=False))
