@@ -113,3 +113,30 @@ def test_square_from_flat(values, expected):
 def test_square_from_flat_rejects_other_lengths():
     with pytest.raises(ConfigurationError, match="'G'.*1, 3 or 9 numbers"):
         square_from_flat('G', [1.0, 2.0], 3)
+
+
+@pytest.mark.parametrize('name', ['van_der_pol', 'one_link', 'flexible_joint'])
+def test_a_deep_copy_is_a_law_of_its_own(name):
+    """copy.deepcopy keeps the fused step's views: the copy steps as the original would,
+    and neither moves the other (a plain deep copy of the views gave NaN efforts)."""
+    import copy
+    from adaptive_ros.config import load_experiment
+    from conftest import CONFIG
+    law = load_experiment(f'{CONFIG}/{name}.yaml').build()[2].law
+    rng = np.random.default_rng(3)
+    inputs = [(0.01 * rng.standard_normal(law.n), rng.standard_normal(law.s),
+               rng.standard_normal((law.d, law.p))) for _ in range(40)]
+    for x, F, w in inputs[:20]:
+        law.step_with_lyapunov(x, F, w, 1e-4)
+    twin = copy.deepcopy(law)
+    before = law.state.as_vector().copy()
+    for x, F, w in inputs[20:]:
+        u_twin, V_twin = twin.step_with_lyapunov(x, F, w, 1e-4)
+    assert np.array_equal(law.state.as_vector(), before)        # the original did not move
+    for x, F, w in inputs[20:]:
+        u, V = law.step_with_lyapunov(x, F, w, 1e-4)
+    assert np.array_equal(u, u_twin) and V == V_twin
+    assert np.array_equal(law.state.as_vector(), twin.state.as_vector())
+    twin.reset()
+    assert np.array_equal(twin.state.as_vector(), law.initial_state.as_vector())
+    assert not np.array_equal(law.state.as_vector(), law.initial_state.as_vector())

@@ -27,6 +27,8 @@ with ``A_c^T P + P A_c + R = 0`` (25).
 
 from __future__ import annotations
 
+import copy
+
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -92,6 +94,9 @@ class AdaptiveState:
             vec[:] = values
         a, b, c = m * s, m * s + m * d, m * s + m * d + p
         return cls(vec[:a].reshape(m, s), vec[a:b].reshape(m, d), vec[b:c], vec[c:], vec)
+
+    def __deepcopy__(self, memo) -> 'AdaptiveState':
+        return self.copy()         # the fields stay views into one vector
 
     def copy(self) -> 'AdaptiveState':
         if self.vector is not None:
@@ -183,12 +188,7 @@ class AdaptiveLaw:
             # [D0^T P; P; B0^T P] x lands g, P x and b in place.
             self._G = block_diag(self.Y, self.Z, self.P1_inv,
                                  self.P2_inv if self.use_theta2 else np.zeros((d, d)))
-            buf = np.zeros(s + d + p + d + n + 1)
-            sd, sdp = s + d, s + d + p
-            self._z = buf[:sdp + d]
-            self._z_top, self._z_F, self._z_w = buf[:sd], buf[:s], buf[s:sd]
-            self._z_t1, self._z_g = buf[sd:sdp], buf[sdp:sdp + d]
-            self._gPb, self._Px = buf[sdp:], buf[sdp + d:-1]
+            self._make_scratch()
             self._DPB = np.vstack([self._D0tP, self.P, self._B0tP])      # (d + n + 1, n)
             self._G_dt, self._dt = self._G, None                         # dt G, for the last dt
 
@@ -202,6 +202,29 @@ class AdaptiveLaw:
         self.state = init
         self._K_Phi = init.vector[:m * (s + d)]     # [K, Phi] row-major: one row each if m = 1
         self.robustness = robustness or Robustness()
+
+    def _make_scratch(self) -> None:
+        """The one-input step's scratch: z, then P x and b, as views into one buffer."""
+        n, s, d, p = self.n, self.s, self.d, self.p
+        buf = np.zeros(s + d + p + d + n + 1)
+        sd, sdp = s + d, s + d + p
+        self._z = buf[:sdp + d]
+        self._z_top, self._z_F, self._z_w = buf[:sd], buf[:s], buf[s:sd]
+        self._z_t1, self._z_g = buf[sd:sdp], buf[sdp:sdp + d]
+        self._gPb, self._Px = buf[sdp:], buf[sdp + d:-1]
+
+    def __deepcopy__(self, memo):
+        """A law of its own whose views are views again: a plain deep copy copies each view
+        apart, and the fused step would then read a stale scratch and a stale [K, Phi]."""
+        new = object.__new__(type(self))
+        memo[id(self)] = new
+        for key, value in self.__dict__.items():
+            setattr(new, key, copy.deepcopy(value, memo))
+        new.state, new.initial_state = self.state.copy(), self.initial_state.copy()
+        new._K_Phi = new.state.vector[:self.m * (self.s + self.d)]
+        if self.m == 1:
+            new._make_scratch()
+        return new
 
     # ------------------------------------------------------------------ state
     def reset(self) -> None:
