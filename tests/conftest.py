@@ -11,3 +11,27 @@ sys.path.insert(0, ROOT)
 @pytest.fixture
 def config_path():
     return lambda name: os.path.join(CONFIG, f'{name}.yaml')
+
+
+#: Every test module's tier (README, Tests): ``core`` imports no ROS and starts nothing,
+#: ``ros`` runs rclpy in this process, ``processes`` starts other processes (nodes, colcon,
+#: node.js). ``pytest -m core`` runs the core alone; a new module must be listed here.
+TIERS = {
+    'core': ('test_adaptive_law', 'test_bench', 'test_config', 'test_drift', 'test_examples',
+             'test_fast_paths', 'test_lyapunov', 'test_recording_offline', 'test_references',
+             'test_structures'),
+    'ros': ('test_cdr', 'test_controller_inputs', 'test_lock_step_protocol',
+            'test_readme_claims', 'test_sections'),
+    'processes': ('test_bad_input', 'test_extension', 'test_faults', 'test_foxglove',
+                  'test_live_parameters', 'test_namespaces', 'test_node_cli', 'test_nodes',
+                  'test_recipe', 'test_recording_ros', 'test_robot_driver', 'test_stress'),
+}
+TIER_OF = {module: tier for tier, modules in TIERS.items() for module in modules}
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        module = item.module.__name__.rsplit('.', 1)[-1]
+        if module not in TIER_OF:
+            raise pytest.UsageError(f'{module} has no tier: add it to TIERS in tests/conftest.py')
+        item.add_marker(getattr(pytest.mark, TIER_OF[module]))
