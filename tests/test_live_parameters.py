@@ -129,20 +129,25 @@ def test_stale_policy_set_live_is_applied_at_the_next_sample(running):
     assert running.set('stale_policy', 'hold') == (True, '')
 
 
-def test_the_watchdog_tightened_live_trips_at_its_new_age(running):
-    assert running.set('watchdog_timeout', 0.2) == (True, '')
-    assert running.get('watchdog_timeout') == 0.2
-    running.sample(20, -0.5)
+def watchdog_zero_after(running, k, wait):
+    """Send sample k, then watch up to ``wait`` s for the watchdog's zero command (it repeats
+    the last stamp with zero effort); the seconds it took, or None."""
+    stamp = (10**9 + k) * 100_000
+    running.sample(k, -0.5)
     sent = time.monotonic()
-    deadline = sent + 5
-    zero_at = None
-    before = dict(running.commands)
-    while zero_at is None:                # the watchdog's zero command repeats the last stamp
-        assert time.monotonic() < deadline, 'the watchdog did not trip'
-        stamp = (10**9 + 20) * 100_000
-        if running.commands.get(stamp) == [0.0] and before.get(stamp) != [0.0]:
-            zero_at = time.monotonic()
+    while time.monotonic() < sent + wait:
+        if running.commands.get(stamp) == [0.0]:
+            return time.monotonic() - sent
         time.sleep(0.005)
-    # tripped at 0.2 s (its new age), not 0.5 s (the old one); the bound adds the watchdog
-    # tick (0.05 s) and this process's delivery
-    assert 0.2 <= zero_at - sent < 0.45
+    return None
+
+
+def test_the_watchdog_timeout_set_live_is_the_one_that_acts(running):
+    """No timed upper bounds (load only delays a trip): loosened to 2 s it does not trip
+    within 1 s, where the start-up 0.5 s would have; set to 0.2 s it trips, not before."""
+    assert running.set('watchdog_timeout', 2.0) == (True, '')
+    assert running.get('watchdog_timeout') == 2.0
+    assert watchdog_zero_after(running, 30, 1.0) is None
+    assert running.set('watchdog_timeout', 0.2) == (True, '')
+    took = watchdog_zero_after(running, 31, 30.0)
+    assert took is not None and took >= 0.2

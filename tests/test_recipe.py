@@ -56,7 +56,7 @@ def test_the_readme_recipe_records_every_sample_in_any_start_order(tmp_path, ord
         out = procs['plant_simulator'].communicate(timeout=120)[0].decode()
         assert procs['plant_simulator'].returncode == 0, out
         # the others run on, as in four shells, past the controller's watchdog_timeout
-        time.sleep(WATCHDOG + 0.5)
+        time.sleep(WATCHDOG + 1.5)
     finally:
         for node, proc in procs.items():
             if proc.poll() is None:
