@@ -318,6 +318,9 @@ def run(node_class, argv=None) -> int:
             else:
                 executor.spin_until_future_complete(done, timeout_sec=0.1)
         code = int(done.result()) if done is not None and done.done() else 0
+        drain = getattr(node, 'drain', None)
+        if stop and drain is not None:      # stopped: take what is queued (the recorder)
+            drain(executor)
     except (ConfigurationError, BadInput) as exc:
         rclpy.logging.get_logger(name).error(f'bad configuration: {exc}')
         code = 2

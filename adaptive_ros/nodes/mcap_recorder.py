@@ -141,6 +141,22 @@ class McapRecorder(Node):
             cls, topic, on_message, qos, raw=True)
         self.get_logger().info(f'recording {topic} ({type_name})')
 
+    def drain(self, executor, quiet: float = 0.3, limit: float = 5.0) -> None:
+        """Take what is still queued before the file is finished.
+
+        Stopped right after the last sample (the runner's SIGINT follows the simulator's
+        exit), the reader's history still holds the samples this node had not taken yet:
+        spin until nothing new came for ``quiet`` seconds, ``limit`` at most. Seen without
+        it: a van der Pol recording short of its last 62 samples under load.
+        """
+        deadline = time.monotonic() + limit
+        last, since = sum(self.counts.values()), time.monotonic()
+        while time.monotonic() < deadline and time.monotonic() - since < quiet:
+            executor.spin_once(timeout_sec=0.05)
+            total = sum(self.counts.values())
+            if total != last:
+                last, since = total, time.monotonic()
+
     def destroy_node(self):
         self.writer.finish()
         print(f'recorded counts: {json.dumps(self.counts, sort_keys=True)}', flush=True)
