@@ -170,3 +170,15 @@ def test_one_link_gains_need_the_fast_loop(config_path, dt_ns, diverged_at):
     assert summary['all_finite'] is False
     assert summary['diverged_at_s'] == pytest.approx(diverged_at, abs=dt_ns * 1e-9 / 2)
     assert len(tr.t_ns) < steps + 1 and np.all(np.isfinite(tr.positions))
+
+
+def test_one_link_smaller_adaptation_gains_alone_do_not_cure_1_khz(config_path):
+    """README: Y and Z a hundred times smaller still diverge at 1 kHz (at 0.069 s, later
+    than the paper's gains at 0.028 s)."""
+    exp = load_experiment(config_path('one_link'), overrides={
+        '/**': {'sample_period_ns': 1_000_000},
+        'adaptive_controller': {'Y': [60.0], 'Z': [80.0]}})
+    plant, reference, controller = exp.build()
+    summary = run_closed_loop(plant, reference, controller, 1_000_000, 2000).summary()
+    assert summary['all_finite'] is False
+    assert summary['diverged_at_s'] == pytest.approx(0.069, abs=5e-4)
