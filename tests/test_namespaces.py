@@ -57,3 +57,6 @@ def test_two_experiments_in_two_namespaces_share_a_domain(tmp_path):
         assert np.array_equal(recorded.u, offline.u)
         assert recorded.joint_names == exp.build()[0].joint_names
     assert len(summaries['/robot1']['figures']) == 5          # a namespaced run is plotted
+    # and re-run from its recording: the stored configuration reproduces the efforts
+    from adaptive_ros.tools import rerun
+    assert rerun.main([summaries['/robot2']['mcap'], '--namespace', '/robot2']) == 0

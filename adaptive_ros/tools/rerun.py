@@ -24,8 +24,12 @@ from adaptive_ros.recording.run_file import read_trajectory
 from adaptive_ros.tools.cli import Parser, as_type, nonnegative
 
 
-def rerun(log_path: str, params: str | None = None) -> dict:
-    """Re-run the controller on the log; returns the comparison and the new efforts."""
+def rerun(log_path: str, params: str | None = None, namespace: str = '') -> dict:
+    """Re-run the controller on the log; returns the comparison and the new efforts.
+
+    ``namespace``: the nodes' namespace in a recording of a namespaced run ('/robot1'); the
+    experiment file's sections are matched for it.
+    """
     if params is None:
         meta = read_metadata(log_path).get(CONFIG_METADATA)
         if not meta:
@@ -34,18 +38,18 @@ def rerun(log_path: str, params: str | None = None) -> dict:
         with tempfile.NamedTemporaryFile('w', suffix='.yaml', delete=False) as fh:
             fh.write(meta['config'])
         try:
-            exp = load_experiment(fh.name)
+            exp = load_experiment(fh.name, namespace=namespace or '/')
         finally:
             os.unlink(fh.name)
         source = meta.get('config_path', 'stored in the log')
     else:
-        exp = load_experiment(params)
+        exp = load_experiment(params, namespace=namespace or '/')
         source = os.path.abspath(params)
     node_params = exp.nodes['adaptive_controller']
     controller = build_controller(node_params)
     lock_step = node_params['mode'] == 'lock_step'
     dt_ns = node_params['sample_period_ns']
-    tr = read_trajectory(log_path)
+    tr = read_trajectory(log_path, namespace)
     st = controller.structure
     j_idx = index_map(st.joint_names, tr.joint_names, 'controller joints')
     r_idx = index_map(st.reference_signals, tr.reference_names, 'reference signals')
@@ -78,13 +82,15 @@ def main(argv=None) -> int:
                     help='experiment YAML to use instead of the stored one')
     ap.add_argument('--output', type=as_type('--output', output_dir),
                     help='write rerun.csv (t, logged and re-run efforts) and rerun.json here')
+    ap.add_argument('--namespace', default='', metavar='NS',
+                    help="the nodes' namespace, for a recording of a namespaced run")
     ap.add_argument('--tolerance', type=nonnegative('--tolerance'), default=1e-9,
                     help='largest difference that counts as agreement (default 1e-9)')
     args = ap.parse_args(argv)
     try:
         if args.params:
-            load_experiment(args.params)
-        result = rerun(args.log, args.params)
+            load_experiment(args.params, namespace=args.namespace or '/')
+        result = rerun(args.log, args.params, args.namespace)
     except (ConfigurationError, BadInput, KeyError, ValueError, OSError) as exc:
         return ap.fail(exc)
     agree = result['max_abs_difference'] <= args.tolerance
