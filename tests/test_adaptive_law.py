@@ -140,3 +140,42 @@ def test_a_deep_copy_is_a_law_of_its_own(name):
     twin.reset()
     assert np.array_equal(twin.state.as_vector(), law.initial_state.as_vector())
     assert not np.array_equal(law.state.as_vector(), law.initial_state.as_vector())
+
+
+def two_input_law():
+    """m = 2, n = 4, s = 3, d = 2, p = 3 with off-diagonal gains and a G_hat not I."""
+    A_c = np.array([[0.0, 1.0, 0.0, 0.0], [-4.0, -2.0, 0.5, 0.0],
+                    [0.0, 0.0, 0.0, 1.0], [0.3, 0.0, -9.0, -3.0]])
+    spd = lambda a, b, c: np.array([[a, b, 0.0], [b, c, 0.1], [0.0, 0.1, 1.0]])  # noqa: E731
+    B0 = np.array([[0.0, 0.0], [1.0, 0.2], [0.0, 0.0], [0.1, 1.0]])
+    return AdaptiveLaw(A_c=A_c, R=np.diag([1.0, 2.0, 3.0, 4.0]), B0=B0, Y=spd(2.0, 0.3, 1.5),
+                       Z=[[1.0, 0.2], [0.2, 0.5]], D0=B0, P1=spd(3.0, -0.4, 2.0),
+                       P2=[[2.0, 0.1], [0.1, 1.0]], G_hat=[[1.5, 0.3], [0.0, 0.8]],
+                       K0=np.arange(6.0).reshape(2, 3) / 10, Phi0=[[0.5, -0.2], [0.1, 0.7]],
+                       theta1_0=[0.3, -0.1, 0.2], theta2_0=[0.05, -0.4])
+
+
+def test_two_input_effort_and_laws_by_hand():
+    """The general (m > 1) path of (5)-(9), written out here as the paper reads."""
+    law = two_input_law()
+    x, F = np.array([0.1, -0.2, 0.3, 0.05]), np.array([1.0, -0.5, 2.0])
+    w_bar = np.array([[1.0, 0.0, 0.5], [0.2, -1.0, 0.3]])
+    K, Phi = law.state.K.copy(), law.state.Phi.copy()
+    th1, th2 = law.state.theta1_hat.copy(), law.state.theta2_hat.copy()
+    G = np.array([[1.5, 0.3], [0.0, 0.8]])
+    w_hat = w_bar @ th1 + th2
+    assert np.allclose(law.effort(F, w_bar), G @ (K @ F + Phi @ w_hat), rtol=1e-14)
+    Vs = 2 * law.P @ x                                      # V_s'^T
+    b = law.B0.T @ Vs                                       # (m,)
+    der = law.derivatives(x, F, w_bar)
+    assert np.allclose(der.K, -0.5 * np.outer(b, F) @ law.Y, rtol=1e-13)            # (6)
+    assert np.allclose(der.Phi, -0.5 * np.outer(b, w_hat) @ law.Z, rtol=1e-13)      # (7)
+    g = law.D0.T @ Vs
+    assert np.allclose(der.theta1_hat, 0.5 * np.linalg.inv(law.P1) @ w_bar.T @ g,
+                       rtol=1e-13)                                                  # (8)
+    assert np.allclose(der.theta2_hat, 0.5 * np.linalg.inv(law.P2) @ g, rtol=1e-13)  # (9)
+    # and step() is forward Euler on derivatives(), returning the effort before the step
+    before = law.state.as_vector().copy()
+    u = law.step(x, F, w_bar, 1e-3)
+    assert np.allclose(u, G @ (K @ F + Phi @ w_hat), rtol=1e-14)
+    assert np.allclose(law.state.as_vector(), before + 1e-3 * der.as_vector(), rtol=1e-13)

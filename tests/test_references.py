@@ -69,3 +69,22 @@ def test_reference_model_is_the_solution_of_27():
     assert exact[:2] == pytest.approx(x, abs=1e-9)
     assert exact[2] == pytest.approx(np.sin(40.0))
     assert ref.sample(0.0)[:2] == pytest.approx([0.0, 0.0], abs=1e-15)
+
+
+@pytest.mark.parametrize('times', [(0.3, 0.7, 1.2), (0.25, 0.25, 0.9)])
+def test_other_switch_times_stay_continuous_and_end_where_they_should(times):
+    """The paper's times make sin(pi (t + T_b)/(T_c - T_b)) equal sin(pi (t - T_b)/...) at the
+    switches by chance; other times do not, so the pieces must be written as (41)-(42) say."""
+    ta, tb, tc = times
+    traj = FlexibleJointTrajectory({'T_a': ta, 'T_b': tb, 'T_c': tc})
+    for t_s in times:
+        eps = 1e-9
+        assert traj.sample(t_s + eps)[:3] == pytest.approx(traj.sample(t_s - eps)[:3], abs=1e-6)
+    assert traj.sample(tc + 1.0)[0] == pytest.approx(2.38 * (tc + tb - ta) / 2, rel=1e-12)
+    for t in np.linspace(0.01, tc + 0.2, 23):
+        for order in range(1, 5):
+            if any(abs(t - s) < 2e-3 for s in times):
+                continue
+            value, bound = derivative_by_differences(
+                lambda tau: traj.sample(tau)[order - 1], t)
+            assert abs(traj.sample(t)[order] - value) <= bound
