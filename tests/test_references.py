@@ -88,3 +88,13 @@ def test_other_switch_times_stay_continuous_and_end_where_they_should(times):
             value, bound = derivative_by_differences(
                 lambda tau: traj.sample(tau)[order - 1], t)
             assert abs(traj.sample(t)[order] - value) <= bound
+
+
+def test_constant_and_step_references():
+    from adaptive_ros.references import Constant, Step
+    c = Constant({'value': 0.7})
+    assert c.signals == ('r_d', 'r_d_1', 'r_d_2', 'r_d_3', 'r_d_4')
+    assert c.sample(0.0).tolist() == c.sample(12.5).tolist() == [0.7, 0.0, 0.0, 0.0, 0.0]
+    s = Step({'initial': -0.2, 'final': 1.3, 'time': 0.5})
+    assert s.sample(0.0).tolist() == s.sample(0.4999).tolist() == [-0.2, 0.0, 0.0, 0.0, 0.0]
+    assert s.sample(0.5).tolist() == s.sample(9.0).tolist() == [1.3, 0.0, 0.0, 0.0, 0.0]
