@@ -253,3 +253,26 @@ def test_reset_and_freeze_on_a_running_controller():
         controller.send_signal(2)
         out = controller.communicate(timeout=20)[0].decode()
     assert controller.returncode == 0, out
+
+
+def test_a_command_line_value_the_file_shadows_is_named_in_a_warning():
+    """rcl applies the file's /** section (which -p joins) before the node's own section, so
+    a -p of a value that section sets does not take effect: the node says so."""
+    domain = new_domain_id()
+    proc = node_process('reference_generator', '--params-file', f'{CONFIG}/one_link.yaml',
+                        '-p', 'parameters.a0:=10.0', '-p', 'preview:=false', domain_id=domain)
+    ros = InProcess(domain)
+    probe = ros.add(Node('probe', context=ros.context))
+    try:
+        deadline = time.monotonic() + 30
+        while 'reference_generator' not in probe.get_node_names():
+            assert time.monotonic() < deadline, 'reference_generator not up'
+            time.sleep(0.02)
+    finally:
+        ros.close()
+    proc.send_signal(2)
+    text = proc.communicate(timeout=20)[0].decode()
+    assert proc.returncode == 0, text
+    warnings = [line for line in text.splitlines() if 'did not take effect' in line]
+    assert len(warnings) == 1 and '-p parameters.a0:=10.0' in warnings[0], text
+    assert '(parameters.a0 = 16.0)' in warnings[0] and '/**/reference_generator' in warnings[0]

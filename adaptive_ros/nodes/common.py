@@ -88,7 +88,41 @@ def ros_parameters(node: Node, kind: str) -> dict:
     unknown = [u for u in unknown if not u.startswith('qos_overrides.')]
     if unknown:
         raise ConfigurationError(f'{kind}.{unknown[0]}', f'one of {sorted(specs)}', unknown[0])
+    warn_shadowed_overrides(node, values)
     return {k: v for k, v in values.items() if v is not None}
+
+
+def command_line_values(argv=None) -> dict:
+    """The ``-p name:=value`` (``--param``) values among the ROS arguments, parsed as rcl does
+    (YAML)."""
+    argv = _ARGV if argv is None else argv
+    out = {}
+    for flag, arg in zip(argv, argv[1:]):
+        if flag in ('-p', '--param') and ':=' in arg:
+            name, _, text = arg.partition(':=')
+            try:
+                out[name] = yaml.safe_load(text)
+            except yaml.YAMLError:
+                pass
+    return out
+
+
+def warn_shadowed_overrides(node: Node, values: dict) -> None:
+    """A ``-p`` that did not take effect says so.
+
+    rcl applies a parameter file's ``/**`` section, which ``-p`` joins, before the node's own
+    section: a value that section sets wins over the command line. Silently, unless told.
+    """
+    for name, wanted in command_line_values().items():
+        if name not in values or values[name] is None:
+            continue
+        got = values[name]
+        same = (list(got) == list(wanted)) if isinstance(wanted, list) else got == wanted
+        if not same:
+            node.get_logger().warning(
+                f'-p {name}:={wanted!r} did not take effect ({name} = {got!r}): the parameter '
+                f"file's section for this node sets it, and rcl applies that after -p; give "
+                f'it in a second --params-file under /**/{node.get_name()} instead')
 
 
 def params_files(argv=None) -> list[str]:
