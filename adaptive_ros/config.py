@@ -23,6 +23,7 @@ from adaptive_ros.core.controller import AdaptiveController
 from adaptive_ros.core.matrices import ConfigurationError, matrix_from_flat, square_from_flat
 from adaptive_ros.core.registry import resolve
 from adaptive_ros.models import PLANTS, InputDisturbance, MeasurementNoise, ParameterEvent, Plant
+from adaptive_ros.recording.topics import namespace_prefix  # a leaf: names only
 from adaptive_ros.references import REFERENCES, Reference
 from adaptive_ros.structures import STRUCTURES, Structure
 
@@ -162,8 +163,6 @@ RECORDER_PARAMETERS: dict[str, Spec] = {
 #: The class selector of each node: required, since it decides what the experiment is.
 SELECTORS = {'plant_simulator': 'plant', 'reference_generator': 'reference',
              'adaptive_controller': 'structure'}
-#: Parameters a '/**' section may carry for every node (a node without one ignores it).
-SHARED = frozenset(_COMMON)
 
 _PYTHON_TYPES = {'integer': int, 'double': float, 'bool': bool, 'string': str}
 
@@ -417,8 +416,23 @@ def node_name_pattern(section: str) -> re.Pattern:
 
 def fully_qualified(namespace: str, node: str) -> str:
     """'/robot1' + 'plant_simulator' -> '/robot1/plant_simulator'; '' or '/' is the root."""
-    namespace = '/' + namespace.strip('/') if namespace.strip('/') else ''
-    return f'{namespace}/{node}'
+    return f'{namespace_prefix(namespace)}/{node}'
+
+
+def _is_wildcard(section: str) -> bool:
+    """A section whose last token is '*' or '**' ('/**', '/ns/*'): rcl gives a node only
+    the parameters it has of it."""
+    return section.rstrip('/').rsplit('/', 1)[-1] in ('*', '**')
+
+
+def _merge_sections(matching, known) -> dict:
+    """The parameters of the matching sections in file order, later ones winning; of a
+    wildcard section only the ``known`` ones."""
+    merged = {}
+    for name, values in matching:
+        wildcard = _is_wildcard(name)
+        merged.update({k: v for k, v in values.items() if k in known or not wildcard})
+    return merged
 
 
 def file_sections(tree: dict, path: str) -> list[tuple[str, dict]]:
@@ -487,23 +501,19 @@ def load_experiment(path: str, overrides: dict | None = None,
             if matching:
                 exp.recorder = _merge_recorder(matching)
             continue
-        own = {k: v for k, v in (overrides or {}).get(node, {}).items()}
+        own = dict((overrides or {}).get(node, {}))
         common = (overrides or {}).get('/**', {})
         selector = SELECTORS[node]
         chosen = own.get(selector, next((v[selector] for _, v in reversed(matching)
                                          if selector in v), None))
         if chosen is None:
-            found = ('no section matches it' if not any(
-                not n.rstrip('/').endswith('*') for n, _ in matching)
-                else 'the sections that match it do not set it')
+            found = ('no section matches it' if all(_is_wildcard(n) for n, _ in matching)
+                     else 'the sections that match it do not set it')
             raise ConfigurationError(
                 f'{fqn}.{selector}', f"a value (it has no default): {found}; the file's "
                 f'sections are {names}', None)
         specs = parameter_specs(node, {selector: chosen})
-        merged = {}
-        for name, values in matching:
-            wildcard = name.rstrip('/').rsplit('/', 1)[-1] in ('*', '**')
-            merged.update({k: v for k, v in values.items() if k in specs or not wildcard})
+        merged = _merge_sections(matching, specs)
         merged.update({k: v for k, v in common.items() if k in specs})
         merged.update(own)
         exp.nodes[node] = validate_node(node, merged)
@@ -516,11 +526,7 @@ def load_experiment(path: str, overrides: dict | None = None,
 
 
 def _merge_recorder(matching) -> dict:
-    merged = {}
-    for name, values in matching:
-        wildcard = name.rstrip('/').rsplit('/', 1)[-1] in ('*', '**')
-        merged.update({k: v for k, v in values.items()
-                       if k in RECORDER_PARAMETERS or not wildcard})
+    merged = _merge_sections(matching, RECORDER_PARAMETERS)
     for key, value in merged.items():
         if key not in RECORDER_PARAMETERS:
             raise ConfigurationError(f'{RECORDER}.{key}', f'one of {sorted(RECORDER_PARAMETERS)}',

@@ -81,3 +81,26 @@ def node_parameters(values: dict) -> list:
     with os.fdopen(fd, 'w') as fh:
         yaml.safe_dump({f'/**/{node}': {'ros__parameters': v} for node, v in values.items()}, fh)
     return ['--params-file', path]
+
+
+def call_service(client, request, limit: float = 10.0):
+    """The response of ``client`` to ``request`` (an executor spins the client's node)."""
+    import time
+    future = client.call_async(request)
+    deadline = time.monotonic() + limit
+    while not future.done():
+        assert time.monotonic() < deadline, f'no answer from {client.srv_name}'
+        time.sleep(0.005)
+    return future.result()
+
+
+def one_link_sample(t_ns: int, q: float):
+    """The one-link controller's reference (at rest) and a state at link angle ``q``, both
+    stamped ``t_ns``: a sample it answers."""
+    from sensor_msgs.msg import JointState
+
+    from adaptive_ros.nodes.common import to_stamp
+    ref = JointState(name=['q_r', 'q_r_dot', 'r'], position=[0.0, 0.0, 0.0])
+    js = JointState(name=['link'], position=[q], velocity=[0.0])
+    ref.header.stamp = js.header.stamp = to_stamp(t_ns)
+    return ref, js

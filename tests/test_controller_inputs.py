@@ -16,7 +16,7 @@ from std_srvs.srv import Trigger
 from adaptive_ros.nodes.adaptive_controller import AdaptiveControllerNode
 from adaptive_ros.nodes.common import to_ns, to_stamp
 from conftest import CONFIG
-from ros_helpers import new_domain_id
+from ros_helpers import new_domain_id, one_link_sample
 
 LIMIT = 5.0
 
@@ -182,12 +182,8 @@ def test_real_time_reference_older_than_max_input_age_gets_the_stale_policy(cont
 
 
 def _sample(controller, k, q):
-    t = (2 * 10**9 + k) * 100_000
-    ref = JointState(name=['q_r', 'q_r_dot', 'r'], position=[0.0, 0.0, 0.0])
-    ref.header.stamp = to_stamp(t)
+    ref, js = one_link_sample((2 * 10**9 + k) * 100_000, q)
     controller.on_reference(wire(ref))
-    js = JointState(name=['link'], position=[q], velocity=[0.0])
-    js.header.stamp = to_stamp(t)
     states = []
     controller.pub_state.publish = lambda data: states.append(
         deserialize_message(data, JointState))

@@ -15,9 +15,9 @@ from rcl_interfaces.srv import GetParameters, SetParameters
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
-from adaptive_ros.nodes.common import QOS, to_ns, to_stamp
+from adaptive_ros.nodes.common import QOS, to_ns
 from conftest import CONFIG
-from ros_helpers import InProcess, new_domain_id, node_process
+from ros_helpers import InProcess, call_service, new_domain_id, node_process, one_link_sample
 
 
 class Operator(Node):
@@ -33,14 +33,6 @@ class Operator(Node):
         self.create_subscription(JointState, 'effort_command', lambda m: self.commands.__setitem__(
             to_ns(m.header.stamp), list(m.effort)), QOS)
 
-    def call(self, client, request):
-        future = client.call_async(request)
-        deadline = time.monotonic() + 10
-        while not future.done():
-            assert time.monotonic() < deadline, 'no answer from the parameter service'
-            time.sleep(0.005)
-        return future.result()
-
     def set(self, name, value):
         if isinstance(value, list):
             v = ParameterValue(type=ParameterType.PARAMETER_DOUBLE_ARRAY, double_array_value=value)
@@ -48,23 +40,20 @@ class Operator(Node):
             kind = {str: (ParameterType.PARAMETER_STRING, 'string_value'),
                     float: (ParameterType.PARAMETER_DOUBLE, 'double_value')}[type(value)]
             v = ParameterValue(type=kind[0], **{kind[1]: value})
-        result = self.call(self.set_client, SetParameters.Request(
+        result = call_service(self.set_client, SetParameters.Request(
             parameters=[ParameterMsg(name=name, value=v)])).results[0]
         return result.successful, result.reason
 
     def get(self, name):
-        value = self.call(self.get_client, GetParameters.Request(names=[name])).values[0]
+        value = call_service(self.get_client, GetParameters.Request(names=[name])).values[0]
         return {ParameterType.PARAMETER_STRING: value.string_value,
                 ParameterType.PARAMETER_DOUBLE: value.double_value}[value.type]
 
     def sample(self, k, q):
         """A reference and a state of stamp k; returns the command that answers it."""
         t = (10**9 + k) * 100_000
-        ref = JointState(name=['q_r', 'q_r_dot', 'r'], position=[0.0, 0.0, 0.0])
-        ref.header.stamp = to_stamp(t)
+        ref, js = one_link_sample(t, q)
         self.pub_ref.publish(ref)
-        js = JointState(name=['link'], position=[q], velocity=[0.0])
-        js.header.stamp = to_stamp(t)
         self.pub_js.publish(js)
         deadline = time.monotonic() + 10
         while t not in self.commands:

@@ -14,9 +14,10 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool, Trigger
 
-from adaptive_ros.nodes.common import QOS, to_ns, to_stamp
+from adaptive_ros.nodes.common import QOS, to_ns
 from conftest import CONFIG, ROOT
-from ros_helpers import InProcess, new_domain_id, node_process, ros_env
+from ros_helpers import (InProcess, call_service, new_domain_id, node_process, one_link_sample,
+                         ros_env)
 
 NODES = ['plant_simulator', 'reference_generator', 'adaptive_controller']
 
@@ -200,11 +201,8 @@ class Probe(Node):
 
     def send(self, k, q=0.05):
         t = k * 100_000
-        ref = JointState(name=['q_r', 'q_r_dot', 'r'], position=[0.0, 0.0, 0.0])
-        ref.header.stamp = to_stamp(t)
+        ref, js = one_link_sample(t, q)
         self.pub_ref.publish(ref)
-        js = JointState(name=['link'], position=[q], velocity=[0.0], effort=[0.0])
-        js.header.stamp = to_stamp(t)
         self.pub_js.publish(js)
         deadline = time.monotonic() + 10
         while t not in self.states:
@@ -213,14 +211,6 @@ class Probe(Node):
         msg = self.states[t]
         return np.array([msg.position[msg.name.index('K_0_0')],
                          msg.position[msg.name.index('K_0_1')]])
-
-    def call(self, client, request):
-        future = client.call_async(request)
-        deadline = time.monotonic() + 10
-        while not future.done():
-            assert time.monotonic() < deadline
-            time.sleep(0.005)
-        return future.result()
 
 
 def test_reset_and_freeze_on_a_running_controller():
@@ -240,13 +230,13 @@ def test_reset_and_freeze_on_a_running_controller():
         K = [probe.send(k) for k in range(4)]           # K used at each sample
         assert np.array_equal(K[0], [0.0, 0.0])
         assert not np.array_equal(K[3], K[2])            # adapting with e != 0
-        assert probe.call(probe.freeze, SetBool.Request(data=True)).success
+        assert call_service(probe.freeze, SetBool.Request(data=True)).success
         frozen = [probe.send(k) for k in range(4, 8)]
         assert all(np.array_equal(f, frozen[0]) for f in frozen[1:])
-        assert probe.call(probe.freeze, SetBool.Request(data=False)).success
+        assert call_service(probe.freeze, SetBool.Request(data=False)).success
         moving = [probe.send(k) for k in range(8, 11)]
         assert not np.array_equal(moving[-1], moving[0])
-        assert probe.call(probe.reset, Trigger.Request()).success
+        assert call_service(probe.reset, Trigger.Request()).success
         assert np.array_equal(probe.send(11), [0.0, 0.0])
     finally:
         ros.close()

@@ -18,14 +18,13 @@ from adaptive_ros.config import NODE_PARAMETERS, RECORDER_PARAMETERS, load_exper
 from adaptive_ros.core.controller import sample_period
 from adaptive_ros.loop import run_closed_loop
 from adaptive_ros.nodes.adaptive_controller import AdaptiveControllerNode
-from adaptive_ros.nodes.common import to_stamp
 from adaptive_ros.nodes.mcap_recorder import McapRecorder
 from adaptive_ros.nodes.plant_simulator import PlantSimulator
 from adaptive_ros.nodes.reference_generator import ReferenceGenerator
 from adaptive_ros.recording.run_file import read_trajectory, write_trajectory
 from adaptive_ros.tools import rerun, sim
 from conftest import CONFIG
-from ros_helpers import new_domain_id
+from ros_helpers import new_domain_id, one_link_sample
 
 NODES = {"plant_simulator": PlantSimulator, "reference_generator": ReferenceGenerator,
          'adaptive_controller': AdaptiveControllerNode, 'mcap_recorder': McapRecorder}
@@ -107,12 +106,8 @@ def test_a_non_finite_effort_latches_the_fault_until_reset():
     from rclpy.serialization import deserialize_message, serialize_message
     try:
         def sample(k, q):
-            t = (3 * 10**9 + k) * 100_000
-            ref = JointState(name=['q_r', 'q_r_dot', 'r'], position=[0.0, 0.0, 0.0])
-            ref.header.stamp = to_stamp(t)
+            ref, js = one_link_sample((3 * 10**9 + k) * 100_000, q)
             node.on_reference(serialize_message(ref))
-            js = JointState(name=['link'], position=[q], velocity=[0.0])
-            js.header.stamp = to_stamp(t)
             node.on_state(serialize_message(js))
             return list(deserialize_message(sent[-1], JointState).effort)
         assert node.fault_error_bound == 0.0         # off: only non-finiteness can latch

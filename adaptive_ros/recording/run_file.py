@@ -77,7 +77,7 @@ def read_trajectory(path: str, namespace: str = '') -> Trajectory:
     state; the reference is taken at the same stamps where recorded. ``namespace``
     ('/robot1') reads the topics of the nodes run in it.
     """
-    ns = '/' + namespace.strip('/') if namespace.strip('/') else ''
+    ns = T.namespace_prefix(namespace)
     by_topic: dict[str, dict[int, object]] = defaultdict(dict)
     wanted = [T.JOINT_STATES, T.REFERENCE, T.EFFORT_COMMAND, T.CONTROLLER_STATE]
     for topic, _, msg in read_messages(path, topics=[ns + t for t in wanted]):

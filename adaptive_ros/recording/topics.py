@@ -5,6 +5,14 @@ self-describing vector: ``name`` lists the signals, ``position`` holds their
 values (no custom .msg, so the package stays pure Python).
 """
 
+
+def namespace_prefix(namespace: str | None) -> str:
+    """What a namespace puts before the topics: '/robot1' for '/robot1', 'robot1' or
+    'robot1/'; '' for the root ('', '/' or None)."""
+    name = (namespace or '').strip('/')
+    return f'/{name}' if name else ''
+
+
 JOINT_STATE = 'sensor_msgs/msg/JointState'
 FLOAT64_ARRAY = 'std_msgs/msg/Float64MultiArray'
 CLOCK = 'rosgraph_msgs/msg/Clock'

@@ -19,6 +19,11 @@ class Parser(argparse.ArgumentParser):
     def error(self, message: str):
         self.exit(2, f'{self.prog}: {message}\n')
 
+    def add_namespace(self, help: str = "the nodes' namespace, for a recording of a "
+                      'namespaced run') -> None:
+        """``--namespace NS`` ('/robot1'; the root if not given)."""
+        self.add_argument('--namespace', default='', metavar='NS', help=help)
+
     def fail(self, exc: Exception) -> int:
         """Print ``exc`` as the command's one error line; returns 2 (for ``return``)."""
         print(f'{self.prog}: {exc}', file=sys.stderr)

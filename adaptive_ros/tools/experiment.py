@@ -126,7 +126,7 @@ def run_experiment(config: str, output: str, duration: float | None = None,
     runs every node in it, with the simulated clock on ``<namespace>/clock`` (remapped from
     /clock), so that two experiments share a ROS domain without meeting.
     """
-    ns = '/' + namespace.strip('/') if namespace and namespace.strip('/') else ''
+    ns = T.namespace_prefix(namespace)
     exp = load_experiment(config, namespace=ns or '/')
     duration = exp.duration if duration is None else duration
     steps = int(round(duration * 1e9 / exp.sample_period_ns))
@@ -268,9 +268,8 @@ def main(argv=None) -> int:
     ap.add_argument('--duration', type=nonnegative('--duration'), help='override the duration, s')
     ap.add_argument('--domain-id', type=integer_in('--domain-id', 0, 232),
                     help='ROS_DOMAIN_ID for this run')
-    ap.add_argument('--namespace', default=None, metavar='NS',
-                    help="run every node in this namespace (its clock on NS/clock), e.g. "
-                    "'/robot1': two experiments then share a domain without meeting")
+    ap.add_namespace("run every node in this namespace (its clock on NS/clock), e.g. "
+                     "'/robot1': two experiments then share a domain without meeting")
     ap.add_argument('--timeout', type=positive('--timeout'), help='wall-time limit of the run, s')
     ap.add_argument('--no-plot', action='store_true', help='do not draw the figures')
     ap.add_argument('--thread-priority', type=integer_in('--thread-priority', 0, 99), default=0,
@@ -280,7 +279,6 @@ def main(argv=None) -> int:
     output = args.output or os.path.join(
         'runs', os.path.splitext(os.path.basename(args.config))[0])
     try:
-        load_experiment(args.config, namespace=args.namespace or '/')   # before any process
         summary = run_experiment(args.config, output, args.duration, args.domain_id,
                                  args.timeout, not args.no_plot,
                                  thread_priority=args.thread_priority,

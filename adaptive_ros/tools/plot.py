@@ -107,8 +107,7 @@ def main(argv=None) -> int:
                     help='a run.mcap written by adaptive-ros-sim or the recorder')
     ap.add_argument('--output', type=as_type('--output', output_dir),
                     help='directory for the PNG files (default: beside the MCAP)')
-    ap.add_argument('--namespace', default='', metavar='NS',
-                    help="the nodes' namespace, for a recording of a namespaced run")
+    ap.add_namespace()
     args = ap.parse_args(argv)
     try:
         paths = plot_run(args.mcap, args.output or os.path.dirname(os.path.abspath(args.mcap)),

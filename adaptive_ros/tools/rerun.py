@@ -17,9 +17,9 @@ import numpy as np
 
 from adaptive_ros.config import ConfigurationError, build_controller, load_experiment
 from adaptive_ros.core.controller import sample_period
+from adaptive_ros.inputs import BadInput, input_file, mcap_file, output_dir
 from adaptive_ros.loop import index_map
 from adaptive_ros.recording.mcap_io import CONFIG_METADATA, read_metadata
-from adaptive_ros.inputs import BadInput, input_file, mcap_file, output_dir
 from adaptive_ros.recording.run_file import read_trajectory
 from adaptive_ros.tools.cli import Parser, as_type, nonnegative
 
@@ -38,12 +38,12 @@ def rerun(log_path: str, params: str | None = None, namespace: str = '') -> dict
         with tempfile.NamedTemporaryFile('w', suffix='.yaml', delete=False) as fh:
             fh.write(meta['config'])
         try:
-            exp = load_experiment(fh.name, namespace=namespace or '/')
+            exp = load_experiment(fh.name, namespace=namespace)
         finally:
             os.unlink(fh.name)
         source = meta.get('config_path', 'stored in the log')
     else:
-        exp = load_experiment(params, namespace=namespace or '/')
+        exp = load_experiment(params, namespace=namespace)
         source = os.path.abspath(params)
     node_params = exp.nodes['adaptive_controller']
     controller = build_controller(node_params)
@@ -82,14 +82,11 @@ def main(argv=None) -> int:
                     help='experiment YAML to use instead of the stored one')
     ap.add_argument('--output', type=as_type('--output', output_dir),
                     help='write rerun.csv (t, logged and re-run efforts) and rerun.json here')
-    ap.add_argument('--namespace', default='', metavar='NS',
-                    help="the nodes' namespace, for a recording of a namespaced run")
+    ap.add_namespace()
     ap.add_argument('--tolerance', type=nonnegative('--tolerance'), default=1e-9,
                     help='largest difference that counts as agreement (default 1e-9)')
     args = ap.parse_args(argv)
     try:
-        if args.params:
-            load_experiment(args.params, namespace=args.namespace or '/')
         result = rerun(args.log, args.params, args.namespace)
     except (ConfigurationError, BadInput, KeyError, ValueError, OSError) as exc:
         return ap.fail(exc)

@@ -58,7 +58,6 @@ def main(argv=None) -> int:
                     help='directory for run.mcap and summary.json')
     args = ap.parse_args(argv)
     try:
-        load_experiment(args.config)             # the whole file is judged before any work
         summary = simulate(args.config, args.duration, args.output)
     except (ConfigurationError, BadInput, OSError) as exc:
         return ap.fail(exc)
