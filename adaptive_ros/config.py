@@ -16,12 +16,15 @@ import re
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 
+import numpy as np
 import yaml
 
 from adaptive_ros.core.adaptive_law import AdaptiveLaw, Robustness
 from adaptive_ros.core.controller import AdaptiveController
-from adaptive_ros.core.matrices import ConfigurationError, matrix_from_flat, square_from_flat
+from adaptive_ros.core.matrices import (ConfigurationError, check_spd, matrix_from_flat,
+                                        square_from_flat)
 from adaptive_ros.core.registry import resolve
+from adaptive_ros.core.supervisor import STALE_POLICIES, Supervisor
 from adaptive_ros.models import PLANTS, InputDisturbance, MeasurementNoise, ParameterEvent, Plant
 from adaptive_ros.recording.topics import namespace_prefix  # a leaf: names only
 from adaptive_ros.references import REFERENCES, Reference
@@ -29,7 +32,6 @@ from adaptive_ros.structures import STRUCTURES, Structure
 
 NODES = ('plant_simulator', 'reference_generator', 'adaptive_controller')
 MODES = ('lock_step', 'real_time')
-STALE_POLICIES = ('hold', 'zero')
 
 
 @dataclass(frozen=True)
@@ -61,6 +63,8 @@ _COMMON = {
 NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
     'plant_simulator': {
         **_COMMON,
+        'autostart': Spec('bool', True, 'configure and activate on start; false: a managed '
+                          'bring-up, wait for ~/change_state (lifecycle)'),
         'plant': Spec('string', None, f'plant model: one of {sorted(PLANTS)} or '
                       "'module:Class' (required)"),
         'initial_state': Spec('double_array', None, 'x(0) of the plant (zeros if not set)'),
@@ -97,6 +101,8 @@ NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
     },
     'adaptive_controller': {
         **_COMMON,
+        'autostart': Spec('bool', True, 'configure and activate on start; false: a managed '
+                          'bring-up, wait for ~/change_state (lifecycle)'),
         'structure': Spec('string', None, f'regressor structure: one of '
                           f"{sorted(STRUCTURES)} or 'module:Class' (required)"),
         'joints': Spec('string_array', None, "joint names read from joint_states, in the "
@@ -107,11 +113,11 @@ NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
         'R': Spec('double_array', None, 'SPD n x n of the Lyapunov equation (25)'),
         'B0': Spec('double_array', None, 'n x m input structure B0, row-major'),
         'D0': Spec('double_array', None, 'n x d disturbance structure D0, row-major'),
-        'Y': Spec('double_array', None, 'SPD s x s adaptation gain of K (16)'),
-        'Z': Spec('double_array', None, 'SPD d x d adaptation gain of Phi (17)'),
-        'P1': Spec('double_array', None, 'SPD p x p weight of theta1 (8); gain is P1^-1'),
+        'Y': Spec('double_array', None, 'SPD s x s adaptation gain of K (16)', False),
+        'Z': Spec('double_array', None, 'SPD d x d adaptation gain of Phi (17)', False),
+        'P1': Spec('double_array', None, 'SPD p x p weight of theta1 (8); gain is P1^-1', False),
         'P2': Spec('double_array', None, 'SPD d x d weight of theta2 (9); not set: theta2_hat '
-                   'switched off'),
+                   'switched off (and then read-only)', False),
         'G_hat': Spec('double_array', None, "m x m input-gain normaliser (the structure's own "
                       'if not set)'),
         'K0': Spec('double_array', None, 'K(0), m x s (zeros if not set)'),
@@ -123,7 +129,7 @@ NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
         'max_input_age': Spec('double', 0.1, 'real time: largest age of an input before '
                               'stale_policy applies, s', False),
         'effort_limit': Spec('double_array', None, 'per command joint |effort| bound (none if '
-                             'not set)'),
+                             'not set)', False),
         'anti_windup': Spec('bool', False, 'hold the adaptive parameters while the effort '
                             'saturates'),
         'sigma': Spec('double', 0.0, 'sigma-modification leakage (0: off)'),
@@ -339,9 +345,11 @@ def build_controller(params: dict) -> AdaptiveController:
 
 
 #: The controller's parameters that may change while it runs (``ros2 param set``): checked by
-#: :func:`check_live` at start and on every change, applied at the next sample.
+#: :func:`check_live` at start and on every change, applied at the next sample. The safety
+#: settings (the supervisor's) and the adaptation gains; A_c and R, which define P, are not.
 LIVE_CONTROLLER_PARAMETERS = ('stale_policy', 'max_input_age', 'watchdog_timeout',
                               'fault_error_bound')
+LIVE_GAINS = ('effort_limit', 'Y', 'Z', 'P1', 'P2')
 
 
 def check_live(key: str, value):
@@ -355,6 +363,38 @@ def check_live(key: str, value):
         raise ConfigurationError(name, 'a finite number >= 0' + (
             '' if key == 'max_input_age' else ' (0 switches it off)'), value)
     return value
+
+
+def check_live_gain(key: str, value, controller: AdaptiveController):
+    """``value`` (a flat list) of the live gain ``key`` as ``controller`` takes it: the effort
+    limit (m positive numbers) or a matrix of the law checked as at start (shape, SPD)."""
+    name = f'adaptive_controller.{key}'
+    law = controller.law
+    if key == 'effort_limit':
+        if value is None or len(value) != law.m or not all(
+                isinstance(v, float) and 0.0 < v < float('inf') for v in value):
+            raise ConfigurationError(name, f'{law.m} positive numbers', value)
+        return np.array(value, dtype=float)
+    if key == 'P2' and not law.use_theta2:
+        raise ConfigurationError(name, 'no change: theta2_hat was switched off at start (P2 '
+                                 'not set)', value)
+    size = {'Y': law.s, 'Z': law.d, 'P1': law.p, 'P2': law.d}[key]
+    matrix = square_from_flat(name, list(value) if value is not None else value, size)
+    check_spd(name, matrix)
+    return matrix
+
+
+def build_supervisor(params: dict, controller: AdaptiveController,
+                     lock_step: bool | None = None, log=None) -> Supervisor:
+    """The Supervisor (core.supervisor) of ``controller`` from ``adaptive_controller``
+    parameters; ``lock_step`` from ``mode`` if not given."""
+    p = validate_node('adaptive_controller', params)
+    for key in LIVE_CONTROLLER_PARAMETERS:
+        check_live(key, p[key])
+    return Supervisor(controller, p['sample_period_ns'],
+                      p['mode'] == 'lock_step' if lock_step is None else lock_step,
+                      p['stale_policy'], p['max_input_age'], p['watchdog_timeout'],
+                      p['fault_error_bound'], int(round(p['duration'] * 1e9)), log)
 
 
 def _robustness(p: dict, prefix: str) -> Robustness:
@@ -398,6 +438,10 @@ class Experiment:
         return (build_plant(self.nodes['plant_simulator']),
                 build_reference(self.nodes['reference_generator']),
                 build_controller(self.nodes['adaptive_controller']))
+
+    def supervisor(self, controller: AdaptiveController, log=None) -> Supervisor:
+        """The offline (lock-step) Supervisor of ``controller`` with this file's settings."""
+        return build_supervisor(self.nodes['adaptive_controller'], controller, True, log)
 
 
 def node_name_pattern(section: str) -> re.Pattern:

@@ -15,6 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from adaptive_ros.core.supervisor import Supervisor, adaptive_state_names
+
 
 def index_map(wanted, available, what: str) -> np.ndarray:
     """Indices of the names ``wanted`` in ``available``; KeyError naming a missing one."""
@@ -43,6 +45,7 @@ class Trajectory:
     state_names: tuple
     adaptive: np.ndarray         # (N+1, P): K, Phi, theta1_hat, theta2_hat used at t_k
     saturated: np.ndarray = None  # (N+1,) bool: u_k was clipped to the effort limit
+    fault: np.ndarray = None      # (N+1,) bool: a fault was latched (zero effort, x NaN)
     true_positions: np.ndarray = None  # (N+1, joints): the plant's, before measurement noise
     wall_time: float = 0.0
 
@@ -51,12 +54,14 @@ class Trajectory:
     def truncate(self, n: int) -> None:
         """Keep the first n samples."""
         for name in ('t_ns', 'positions', 'velocities', 'applied_effort', 'reference', 'u', 'x',
-                     'V_s', 'adaptive', 'saturated', 'true_positions'):
+                     'V_s', 'adaptive', 'saturated', 'fault', 'true_positions'):
             setattr(self, name, getattr(self, name)[:n])
 
     def __post_init__(self):
         if self.saturated is None:
             self.saturated = np.zeros(len(self.t_ns), dtype=bool)
+        if self.fault is None:
+            self.fault = np.zeros(len(self.t_ns), dtype=bool)
         if self.true_positions is None:
             self.true_positions = self.positions
 
@@ -81,23 +86,25 @@ class Trajectory:
             'all_finite': bool(np.all(np.isfinite(self.x)) and np.all(np.isfinite(self.u))
                                and self.diverged_at_ns is None),
             'diverged_at_s': None if self.diverged_at_ns is None else self.diverged_at_ns * 1e-9,
+            'fault_at_s': float(self.t[np.argmax(self.fault)]) if self.fault.any() else None,
             'wall_time_s': float(self.wall_time),
             'steps_per_s': float(steps / self.wall_time) if self.wall_time > 0 else None,
         }
 
 
-def adaptive_state_names(law) -> tuple:
-    """Labels of AdaptiveState.as_vector() entries: K_i_j, Phi_i_j, theta1_hat_i, theta2_hat_i."""
-    names = [f'K_{i}_{j}' for i in range(law.m) for j in range(law.s)]
-    names += [f'Phi_{i}_{j}' for i in range(law.m) for j in range(law.d)]
-    names += [f'theta1_hat_{i}' for i in range(law.p)]
-    names += [f'theta2_hat_{i}' for i in range(law.d)]
-    return tuple(names)
+def run_closed_loop(plant, reference, controller, dt_ns: int, steps: int,
+                    supervisor: Supervisor | None = None) -> Trajectory:
+    """Run ``steps`` lock-step periods (steps + 1 samples) and return the record.
 
-
-def run_closed_loop(plant, reference, controller, dt_ns: int, steps: int) -> Trajectory:
-    """Run ``steps`` lock-step periods (steps + 1 samples) and return the record."""
+    Each paired sample goes through ``supervisor`` (core.supervisor: the fault latch and its
+    zero effort, as in the node); one with its defaults (every check off but the non-finite
+    one) if not given.
+    """
     st, law = controller.structure, controller.law
+    if supervisor is None:
+        supervisor = Supervisor(controller, dt_ns)
+    elif supervisor.controller is not controller:
+        raise ValueError('the supervisor watches another controller')
     j_idx = index_map(st.joint_names, plant.joint_names, 'controller joints')
     r_idx = index_map(st.reference_signals, reference.signals, 'reference signals')
     u_to_plant = index_map(plant.input_joints, st.command_joints, 'command joints')
@@ -111,8 +118,7 @@ def run_closed_loop(plant, reference, controller, dt_ns: int, steps: int) -> Tra
         command_joints=tuple(st.command_joints), u=np.zeros((N, law.m)),
         x=np.zeros((N, law.n)), V_s=np.zeros(N), state_names=adaptive_state_names(law),
         adaptive=np.zeros((N, len(adaptive_state_names(law)))), saturated=np.zeros(N, bool),
-        true_positions=np.zeros((N, nj)))
-    dt = dt_ns * 1e-9
+        fault=np.zeros(N, bool), true_positions=np.zeros((N, nj)))
     applied = np.zeros(nj)
     # Identity maps are common (the structure reads the plant's joints in its order).
     j_sel = None if np.array_equal(j_idx, np.arange(nj)) else j_idx
@@ -122,19 +128,20 @@ def run_closed_loop(plant, reference, controller, dt_ns: int, steps: int) -> Tra
     true_pos, positions, velocities = rec.true_positions, rec.positions, rec.velocities
     applied_effort, reference_rec, u_rec = rec.applied_effort, rec.reference, rec.u
     x_rec, V_rec, adaptive, saturated = rec.x, rec.V_s, rec.adaptive, rec.saturated
-    step, measure, sample = controller.step, plant.measure, reference.sample
+    fault = rec.fault
+    step, measure, sample = supervisor.sample, plant.measure, reference.sample
     start = time.perf_counter()
     for k in range(N):
         t = k * int(dt_ns) * 1e-9
         pos, vel = measure()
         true_pos[k] = pos if plant.noise is None else plant.joints(plant.x)[0]
         ref = sample(t)
-        out = step(t, pos if j_sel is None else pos[j_sel], vel if j_sel is None else vel[j_sel],
-                   ref if r_sel is None else ref[r_sel], dt)
+        out = step(k * int(dt_ns), pos if j_sel is None else pos[j_sel],
+                   vel if j_sel is None else vel[j_sel], ref if r_sel is None else ref[r_sel])
         positions[k], velocities[k], applied_effort[k] = pos, vel, applied
         reference_rec[k], u_rec[k], x_rec[k], V_rec[k] = ref, out.u, out.x, out.V_s
         adaptive[k] = out.params
-        saturated[k] = out.saturated
+        saturated[k], fault[k] = out.saturated, out.fault
         if k < N - 1:
             u_plant = out.u if u_sel is None else out.u[u_sel]
             if not step_plant(plant, u_plant, dt_ns):

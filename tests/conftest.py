@@ -19,10 +19,11 @@ def config_path():
 TIERS = {
     'core': ('test_adaptive_law', 'test_bench', 'test_config', 'test_drift', 'test_examples',
              'test_fast_paths', 'test_lyapunov', 'test_recording_offline', 'test_references',
-             'test_structures'),
+             'test_structures', 'test_supervisor'),
     'ros': ('test_cdr', 'test_controller_inputs', 'test_lock_step_protocol',
             'test_readme_claims', 'test_sections'),
     'processes': ('test_bad_input', 'test_extension', 'test_faults', 'test_foxglove',
+                  'test_lifecycle',
                   'test_live_parameters', 'test_namespaces', 'test_node_cli', 'test_nodes',
                   'test_recipe', 'test_recording_ros', 'test_robot_driver', 'test_stress'),
 }

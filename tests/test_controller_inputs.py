@@ -99,10 +99,10 @@ def test_arbitrary_messages(controller, first, rest):
     is answered with what the core computes, and nothing published is ever non-finite or
     above effort_limit."""
     controller.on_reset(Trigger.Request(), Trigger.Response())   # no fault left from before
-    controller.last_stamp_ns = None
-    controller.latest_reference = None
-    controller.references.clear()
-    controller.pending.clear()
+    controller.supervisor.last_stamp_ns = None
+    controller.supervisor.latest_reference = None
+    controller.supervisor.references.clear()
+    controller.supervisor.pending.clear()
     controller.captured_command.efforts.clear()
     controller.captured_forward.efforts.clear()
     # what the core commands for the first sample, from the law as reset (the effort (5) is
@@ -148,7 +148,7 @@ def test_valid_samples_are_answered_and_bad_ones_get_the_safe_output(controller)
 def test_a_rejected_state_gets_the_stale_policy_with_a_nonzero_held_effort(controller, policy):
     """After valid samples the held effort is far from 0, so 'hold' and 'zero' differ."""
     controller.on_reset(Trigger.Request(), Trigger.Response())
-    controller.stale_policy = policy
+    controller.supervisor.stale_policy = policy
     try:
         for k in range(300, 305):
             u, _ = _sample(controller, k, -0.5)
@@ -158,7 +158,7 @@ def test_a_rejected_state_gets_the_stale_policy_with_a_nonzero_held_effort(contr
         assert controller.counts['rejected'] == rejected + 1
         assert bad == (u if policy == 'hold' else [0.0])
     finally:
-        controller.stale_policy = 'hold'
+        controller.supervisor.stale_policy = 'hold'
 
 
 def test_real_time_reference_older_than_max_input_age_gets_the_stale_policy(controller):
@@ -167,7 +167,7 @@ def test_real_time_reference_older_than_max_input_age_gets_the_stale_policy(cont
     controller.on_reset(Trigger.Request(), Trigger.Response())
     for k in range(400, 405):
         u, _ = _sample(controller, k, -0.5)
-    age = controller.max_input_age_ns
+    age = controller.supervisor._max_input_age_ns
     assert age == 100_000_000                       # 0.1 s, the default
     t_ref = (2 * 10**9 + 404) * 100_000
     stale = controller.counts['stale']
@@ -215,7 +215,7 @@ def test_watchdog_trips_at_its_age_and_not_before(controller, monkeypatch):
     controller.on_reset(Trigger.Request(), Trigger.Response())
     now = [1000.0]
     monkeypatch.setattr(module.time, 'monotonic', lambda: now[0])
-    controller.watchdog_timeout = 0.3
+    controller.supervisor.watchdog_timeout = 0.3
     for k in range(100, 105):                              # states arrive at t = 1000 s
         u, _ = _sample(controller, k, -0.5)
     assert u != [0.0]
@@ -226,9 +226,9 @@ def test_watchdog_trips_at_its_age_and_not_before(controller, monkeypatch):
     now[0] = 1000.31
     controller.on_watchdog()
     assert controller.captured_command.efforts[-1] == [0.0]
-    assert controller.watchdog_tripped
+    assert controller.supervisor.watchdog_tripped
     _sample(controller, 105, 0.001)                         # a new state re-arms it
-    assert not controller.watchdog_tripped
+    assert not controller.supervisor.watchdog_tripped
 
 
 def test_the_last_stamp_seen_again_gets_the_same_answer_and_no_second_step(controller):

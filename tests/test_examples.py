@@ -155,12 +155,13 @@ def test_flexible_joint_paper_gains_run_to_the_end(config_path):
     held('paper gains max |u|', np.abs(tr.u).max())
 
 
-@pytest.mark.parametrize('dt_ns, diverged_at', [(1_000_000, 0.028), (500_000, 0.037),
-                                                 (200_000, 0.079)],
+@pytest.mark.parametrize('dt_ns, fault_at', [(1_000_000, 0.027), (500_000, 0.0365),
+                                              (200_000, 0.0788)],
                          ids=['1 kHz', '2 kHz', '5 kHz'])
-def test_one_link_gains_need_the_fast_loop(config_path, dt_ns, diverged_at):
-    """At 1, 2 and 5 kHz the paper's one-link gains diverge (at the times measured); the
-    runner reports it instead of crashing."""
+def test_one_link_gains_need_the_fast_loop(config_path, dt_ns, fault_at):
+    """At 1, 2 and 5 kHz the paper's one-link gains blow up (at the samples measured): the
+    supervisor latches a fault on the non-finite effort, as the node does, and the runner
+    goes on with zero effort instead of crashing."""
     exp = load_experiment(config_path('one_link'),
                           overrides={'/**': {'sample_period_ns': dt_ns}})
     plant, reference, controller = exp.build()
@@ -168,17 +169,20 @@ def test_one_link_gains_need_the_fast_loop(config_path, dt_ns, diverged_at):
     tr = run_closed_loop(plant, reference, controller, dt_ns, steps)
     summary = tr.summary()
     assert summary['all_finite'] is False
-    assert summary['diverged_at_s'] == pytest.approx(diverged_at, abs=dt_ns * 1e-9 / 2)
-    assert len(tr.t_ns) < steps + 1 and np.all(np.isfinite(tr.positions))
+    assert summary['fault_at_s'] == pytest.approx(fault_at, abs=dt_ns * 1e-9 / 2)
+    k = int(np.argmax(tr.fault))
+    assert tr.fault[k:].all() and not tr.fault[:k].any()
+    assert np.all(tr.u[k:] == 0.0) and np.all(np.isnan(tr.x[k:]))
+    assert len(tr.t_ns) == steps + 1 and np.all(np.isfinite(tr.positions))
 
 
 def test_one_link_smaller_adaptation_gains_alone_do_not_cure_1_khz(config_path):
-    """README: Y and Z a hundred times smaller still diverge at 1 kHz (at 0.069 s, later
-    than the paper's gains at 0.028 s)."""
+    """README: Y and Z a hundred times smaller still blow up at 1 kHz (a fault at 0.068 s,
+    later than the paper's gains at 0.027 s)."""
     exp = load_experiment(config_path('one_link'), overrides={
         '/**': {'sample_period_ns': 1_000_000},
         'adaptive_controller': {'Y': [60.0], 'Z': [80.0]}})
     plant, reference, controller = exp.build()
     summary = run_closed_loop(plant, reference, controller, 1_000_000, 2000).summary()
     assert summary['all_finite'] is False
-    assert summary['diverged_at_s'] == pytest.approx(0.069, abs=5e-4)
+    assert summary['fault_at_s'] == pytest.approx(0.068, abs=5e-4)

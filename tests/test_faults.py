@@ -193,7 +193,9 @@ def test_experiment_runner_stops_everything_when_a_process_fails(tmp_path):
                        domain_id=new_domain_id(), plot=False,
                        extra_args={'adaptive_controller': {'bogus_gain': 1.0}})
     text = str(err.value)
-    assert "'adaptive_controller': 2" in text and 'bogus_gain' in text
+    # the managed bring-up: configure is refused, the reason in the controller's log
+    assert '/adaptive_controller: configure refused' in text
+    assert "bad configuration: parameter 'adaptive_controller.bogus_gain'" in text
     # no orphan: every child it started, by PID, has exited
     assert set(err.value.pids) == {'mcap_recorder', 'adaptive_controller',
                                    'reference_generator', 'plant_simulator'}
@@ -283,3 +285,27 @@ def test_a_recorder_killed_after_a_complete_file_is_a_warning_not_a_lost_run(tmp
         _judge({**codes, 'adaptive_controller': 1}, _Group({}), str(complete))
     # and a clean stop is no warning at all
     assert _judge({**codes, 'mcap_recorder': 0}, _Group({}), str(complete)) == []
+
+
+def test_a_fault_offline_and_on_the_nodes_alike(tmp_path):
+    """The same faulty input (|x| past fault_error_bound during the start-up transient of
+    one_link) through the offline runner and through the nodes in lock-step: the same
+    sample latches the fault, both command zero from it on, and the runs are equal."""
+    from adaptive_ros.config import load_experiment
+    from adaptive_ros.loop import run_closed_loop
+    from adaptive_ros.recording.run_file import read_trajectory
+    from adaptive_ros.tools.experiment import run_experiment
+
+    bound = {'adaptive_controller': {'fault_error_bound': 0.05}}
+    exp = load_experiment(f'{CONFIG}/one_link.yaml', overrides=bound)
+    plant, reference, controller = exp.build()
+    offline = run_closed_loop(plant, reference, controller, exp.sample_period_ns, 3000,
+                              exp.supervisor(controller))
+    k = int(np.argmax(offline.fault))
+    assert 0 < k < 3000 and offline.fault[k:].all() and np.all(offline.u[k:] == 0.0)
+    summary = run_experiment(f'{CONFIG}/one_link.yaml', str(tmp_path), duration=0.3,
+                             domain_id=new_domain_id(), plot=False, extra_args=bound)
+    nodes = read_trajectory(summary['mcap'])
+    assert summary['fault_at_s'] == offline.summary()['fault_at_s']
+    for name in ('t_ns', 'positions', 'velocities', 'u', 'x', 'adaptive', 'fault'):
+        np.testing.assert_array_equal(getattr(nodes, name), getattr(offline, name), err_msg=name)

@@ -140,3 +140,68 @@ def test_the_watchdog_timeout_set_live_is_the_one_that_acts(running):
     assert running.set('watchdog_timeout', 0.2) == (True, '')
     took = watchdog_zero_after(running, 31, 30.0)
     assert took is not None and took >= 0.2
+
+
+@pytest.mark.parametrize('name, value, expected', [
+    ('effort_limit', [-1.0], 'expected 1 positive numbers, received [-1.0]'),
+    ('effort_limit', [1.0, 2.0], 'expected 1 positive numbers, received [1.0, 2.0]'),
+    ('Y', [1.0, 2.0, 2.0, 1.0], 'expected a positive definite matrix'),
+    ('Y', [1.0, 2.0, 3.0], 'expected 1, 2 or 4 numbers for a 2x2 matrix'),
+    ('Z', [-1.0], 'expected a positive definite matrix'),
+    ('P1', [1.0, 0.0], 'expected 1, 5 or 25 numbers for a 5x5 matrix'),
+])
+def test_a_bad_gain_or_limit_is_refused_with_the_reason(running, name, value, expected):
+    ok, reason = running.set(name, value)
+    assert not ok and f"'adaptive_controller.{name}': {expected}" in reason
+
+
+def reset(running):
+    from std_srvs.srv import Trigger
+    client = running.create_client(Trigger, '/adaptive_controller/reset')
+    assert client.wait_for_service(timeout_sec=10)
+    assert call_service(client, Trigger.Request()).success
+
+
+def test_effort_limit_set_live_clips_from_the_next_sample(running):
+    reset(running)
+    efforts = [running.sample(40 + k, -0.5)[0] for k in range(5)]
+    assert abs(efforts[-1]) > 1.0                   # one_link.yaml: no limit at start
+    assert running.set('effort_limit', [0.25]) == (True, '')
+    assert running.sample(45, -0.5) == [math.copysign(0.25, efforts[-1])]
+    assert running.set('effort_limit', [1000.0]) == (True, '')
+    assert abs(running.sample(46, -0.5)[0]) > 1.0
+
+
+def test_adaptation_gains_set_live_change_the_laws_and_not_the_effort(running):
+    """After ~/reset the node and a twin controller in this process (the same file) answer
+    the same samples alike; Y and Z set on both at the same sample keep them equal, the
+    effort at that sample does not jump (it uses the parameters held), and the later ones
+    differ from a twin that kept the old gains."""
+    import numpy as np
+
+    from adaptive_ros.config import load_experiment
+    from adaptive_ros.core.supervisor import Supervisor
+    exp = load_experiment(f'{CONFIG}/one_link.yaml')
+    twins = [Supervisor(exp.build()[2], exp.sample_period_ns) for _ in range(2)]
+    reset(running)
+
+    def both(k, q):
+        got = running.sample(k, q)
+        t = (10**9 + k) * 100_000
+        ref, js = one_link_sample(t, q)
+        out = [tw.sample(t, np.array(js.position), np.array(js.velocity),
+                         np.array(ref.position)[[0, 1, 2]]).u.tolist() for tw in twins]
+        return got, out
+
+    for k in range(60, 65):
+        got, (same, _) = both(k, -0.5 + 0.01 * k)
+        assert got == same
+    new_Y, new_Z = [3000.0, 500.0, 500.0, 3000.0], [4000.0]   # one_link.yaml: 6000 I, 8000
+    assert running.set('Y', new_Y) == (True, '') and running.set('Z', new_Z) == (True, '')
+    twins[0].controller.law.set_gains(Y=np.array(new_Y).reshape(2, 2),
+                                      Z=np.array(new_Z).reshape(1, 1))
+    got, (changed, kept) = both(65, -0.5)
+    assert got == changed == kept                    # no jump: u(t_k) uses the held K, Phi
+    for k in range(66, 70):
+        got, (changed, kept) = both(k, -0.5 + 0.02 * k)
+        assert got == changed and got != kept

@@ -110,14 +110,16 @@ def test_a_non_finite_effort_latches_the_fault_until_reset():
             node.on_reference(serialize_message(ref))
             node.on_state(serialize_message(js))
             return list(deserialize_message(sent[-1], JointState).effort)
-        assert node.fault_error_bound == 0.0         # off: only non-finiteness can latch
+        # off: only non-finiteness can latch
+        assert node.supervisor.fault_error_bound == 0.0
         sample(0, 1e200)                              # finite, but K F overflows next
         u = sample(1, 1e200)
-        assert node.fault is not None and 'non-finite' in node.fault and u == [0.0]
+        fault = node.supervisor.fault
+        assert fault is not None and 'non-finite' in fault and u == [0.0]
         assert sample(2, 0.01) == [0.0]                # a good sample does not clear it
         node.on_reset(Trigger.Request(), Trigger.Response())
         u = sample(3, 0.01)
-        assert node.fault is None and math.isfinite(u[0])
+        assert node.supervisor.fault is None and math.isfinite(u[0])
     finally:
         node.destroy_node()
         rclpy.try_shutdown(context=context)

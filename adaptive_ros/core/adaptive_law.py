@@ -226,6 +226,33 @@ class AdaptiveLaw:
             new._make_scratch()
         return new
 
+    def set_gains(self, Y=None, Z=None, P1=None, P2=None) -> None:
+        """New adaptation gains of (6)-(9), each checked as at construction (shape, SPD).
+
+        Only the laws' rates change: the effort (5) depends on the parameters held, so
+        it does not jump. Y (s, s), Z (d, d), P1 (p, p), P2 (d, d); None keeps a gain.
+        """
+        new = {}
+        for name, value, size in (('Y', Y, self.s), ('Z', Z, self.d), ('P1', P1, self.p),
+                                  ('P2', P2, self.d)):
+            if value is not None:
+                mat = np.asarray(value, dtype=float)
+                check_shape(name, mat, (size, size))
+                check_spd(name, mat)
+                new[name] = mat
+        if 'P2' in new and not self.use_theta2:
+            raise ConfigurationError('P2', 'no change: theta2_hat is switched off', 'a P2')
+        for name, mat in new.items():
+            setattr(self, name, mat)
+        self.P1_inv = np.linalg.inv(self.P1)
+        self.P2_inv = np.linalg.inv(self.P2)
+        self._P2inv_D0tP = self.P2_inv @ self._D0tP
+        if self.m == 1:
+            from scipy.linalg import block_diag
+            self._G = block_diag(self.Y, self.Z, self.P1_inv,
+                                 self.P2_inv if self.use_theta2 else np.zeros((self.d,) * 2))
+            self._G_dt, self._dt = self._G, None
+
     # ------------------------------------------------------------------ state
     def reset(self) -> None:
         """Adaptive parameters back to their initial values."""

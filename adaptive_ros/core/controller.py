@@ -54,8 +54,12 @@ class AdaptiveController:
         self.structure = structure
         self.law = law
         self.adapting = True
-        self.effort_limit = None if effort_limit is None else np.asarray(effort_limit, float)
+        self.set_effort_limit(effort_limit)
         self.anti_windup = anti_windup
+
+    def set_effort_limit(self, effort_limit) -> None:
+        """A new limit (m,) of |u|, from the next step on; None: no limit."""
+        self.effort_limit = None if effort_limit is None else np.asarray(effort_limit, float)
         self._limit0 = None if effort_limit is None else float(self.effort_limit.ravel()[0])
 
     def step(self, t: float, positions, velocities, reference, dt: float) -> ControlSample:

@@ -17,7 +17,18 @@ answered with the latest reference; an input older than ``max_input_age`` gives
 ``stale_policy``; the last stamp seen again (a driver's retry) gets the same
 command.
 
-Safety layer (apart from the adaptive law): ``effort_limit`` clips each
+A managed (lifecycle) node: ``configure`` builds the controller from the
+parameters (a bad configuration is refused and the node stays unconfigured),
+``activate`` starts answering states with the adaptive parameters held (the
+initial ones after configure), ``deactivate`` commands zero effort once and then
+answers nothing (no effort, no adaptation), ``cleanup`` releases everything.
+With ``autostart`` (the default) it configures and activates itself.
+
+Live parameters (``ros2 param set``, checked as at start, applied at the next
+sample): stale_policy, max_input_age, watchdog_timeout, fault_error_bound,
+effort_limit, Y, Z, P1, P2. The others are read-only.
+
+Safety layer (core.supervisor, apart from the adaptive law): ``effort_limit`` clips each
 command (``saturated`` in ~/state, logged; ``anti_windup`` holds the laws
 meanwhile); a state with a missing joint or a non-finite value is rejected and
 answered with the safe output (``stale_policy``); no state for
@@ -30,35 +41,31 @@ from __future__ import annotations
 
 import sys
 import time
-from collections import OrderedDict
-from math import isfinite
 
-import numpy as np
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
-from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import SetBool, Trigger
 
-from adaptive_ros.config import (LIVE_CONTROLLER_PARAMETERS, ConfigurationError,
-                                 build_controller, check_live)
-from adaptive_ros.core.controller import sample_period
-from adaptive_ros.loop import adaptive_state_names
+from adaptive_ros.config import (LIVE_CONTROLLER_PARAMETERS, LIVE_GAINS, ConfigurationError,
+                                 build_controller, build_supervisor, check_live,
+                                 check_live_gain)
+from adaptive_ros.core.supervisor import (RejectedInput, Supervisor, adaptive_state_names,
+                                          state_labels)
 from adaptive_ros.nodes.cdr import (Float64ArrayWriter, JointStateReader, JointStateView,
                                     JointStateWriter, MalformedMessage)
-from adaptive_ros.nodes.common import (QOS, CountingPublisher, NameIndex, StampClock,
-                                       ros_parameters, run)
-from adaptive_ros.recording.run_file import state_labels, state_vector
-
-_CACHE = 64   # stamps remembered for pending states, references and answers
+from adaptive_ros.nodes.common import (QOS, CountingPublisher, ManagedNode, NameIndex,
+                                       StampClock, ros_parameters, run)
 
 
-class AdaptiveControllerNode(Node):
+class AdaptiveControllerNode(ManagedNode):
+    """The controller as a managed node: configure builds it, activate starts answering."""
+
     NODE_NAME = 'adaptive_controller'
 
-    def __init__(self, **kwargs):
-        super().__init__(self.NODE_NAME, **kwargs)
+    def configure(self) -> None:
+        """Build the controller and its supervisor from the parameters; the ROS entities."""
         p = ros_parameters(self, self.NODE_NAME)
         self.controller = build_controller(p)
         st, law = self.controller.structure, self.controller.law
@@ -67,30 +74,14 @@ class AdaptiveControllerNode(Node):
         # (published right after /clock), not from a /clock subscription of its own
         self.sim_clock = StampClock(self) if self.lock_step else None
         self.thread_priority = p['thread_priority']
-        self.dt_ns = p['sample_period_ns']
-        self.stale_policy = p['stale_policy']
-        self.max_input_age_ns = int(p['max_input_age'] * 1e9)
-        self.watchdog_timeout = p['watchdog_timeout']
-        self.fault_error_bound = p['fault_error_bound']
-        self.fault = None                     # reason, while a fault is latched
-        self.last_state_wall = None
-        self.watchdog_tripped = False
+        # the safety logic (core.supervisor); this node is its ROS side
+        self._logged: dict[str, float] = {}
+        self.supervisor = build_supervisor(p, self.controller, log=self.log_event)
         self.joints = tuple(st.joint_names)
         self.command_joints = tuple(st.command_joints)
         self.signals = tuple(st.reference_signals)
         self.joint_index = NameIndex(self.joints, 'joints')
         self.signal_index = NameIndex(self.signals, 'signals')
-
-        self.references: OrderedDict[int, np.ndarray] = OrderedDict()
-        self.pending: OrderedDict[int, tuple] = OrderedDict()
-        self.answers: OrderedDict[int, tuple] = OrderedDict()
-        self.latest_reference = None          # (stamp_ns, values)
-        self.last_stamp_ns = None
-        self.first_stamp_ns = None
-        # states end without a fault once the experiment's duration is covered (0: never)
-        self.duration_ns = int(round(p['duration'] * 1e9))
-        self.last_u = np.zeros(len(self.command_joints))
-        self.counts = {'answered': 0, 'rejected': 0, 'stale': 0, 'saturated': 0, 'watchdog': 0}
 
         self.pub_command = CountingPublisher(self, JointState, 'effort_command')
         self.pub_forward = CountingPublisher(self, Float64MultiArray, 'effort_controller/commands')
@@ -110,263 +101,173 @@ class AdaptiveControllerNode(Node):
         self.msg_forward = Float64ArrayWriter(m)
         self.msg_state = JointStateWriter(self.state_names, (len(self.state_names), 0, 0))
         self.watchdog = None
-        self.arm_watchdog()
         # live parameters: checked as at start, applied from the next sample on
-        self.add_on_set_parameters_callback(self.on_set_parameters)
+        self._on_set = self.add_on_set_parameters_callback(self.on_set_parameters)
         self.get_logger().info(
             f'{type(st).__name__}: n={law.n} m={law.m} s={law.s} d={law.d} p={law.p}, joints '
             f'{list(self.joints)} -> {list(self.command_joints)}, reference '
             f'{list(self.signals)}, {p["mode"]}')
 
+    def activate(self) -> None:
+        """Answer states from now on, with the adaptive parameters held (the initial ones
+        after configure; ~/reset restores them)."""
+        self.arm_watchdog()
+
+    def deactivate(self) -> None:
+        """Command the safe effort (zero) once, then answer nothing: no effort, no adapting."""
+        self.disarm_watchdog()
+        self.publish([self.supervisor.deactivate()])
+
+    def release(self) -> None:
+        if getattr(self, '_on_set', None) is not None:
+            self.remove_on_set_parameters_callback(self._on_set)
+            self._on_set = None
+        self.disarm_watchdog()
+        super().release()
+
+    @property
+    def counts(self) -> dict:
+        return self.supervisor.counts
+
+    def log_event(self, level: str, text: str, key: str) -> None:
+        """The supervisor's messages; a repeated kind at most once a second (a fault and the
+        watchdog come once per event anyway)."""
+        now = time.monotonic()
+        if key not in ('fault', 'watchdog'):
+            if now - self._logged.get(key, -1e9) < 1.0:
+                return
+            self._logged[key] = now
+        logger = self.get_logger()
+        # one call per severity: rclpy refuses two severities from one call site
+        if level == 'error':
+            logger.error(text)
+        elif level == 'warning':
+            logger.warning(text)
+        elif level == 'info':
+            logger.info(text)
+        else:
+            logger.debug(text)
+
     # ------------------------------------------------------------------ inputs
-    def _reject(self, what: str, t_ns: int | None = None) -> None:
-        """Log a rejected input; a rejected state is answered with the safe output."""
-        self.counts['rejected'] += 1
-        self.get_logger().error(what, throttle_duration_sec=1.0)
-        if t_ns is not None:
-            self.publish(t_ns, self.safe_effort(), self.state_now(), remember=False)
-
-    def safe_effort(self) -> np.ndarray:
-        """What is commanded without a valid sample: the last effort ('hold') or zero."""
-        if self.fault is None and self.stale_policy == 'hold':
-            return self.last_u
-        return np.zeros_like(self.last_u)
-
-    def state_now(self, x=None, V_s=np.nan, saturated=False) -> np.ndarray:
-        law = self.controller.law
-        return state_vector(law.state.as_vector(), V_s,
-                            np.full(law.n, np.nan) if x is None else x, saturated,
-                            self.fault is not None)
-
-    def parse_state(self, msg: JointStateView):
-        """(positions, velocities) in the structure's joint order, or None (logged)."""
-        t_ns = msg.stamp_ns
-        try:
-            index = self.joint_index(msg.name)
-        except KeyError as exc:
-            self._reject(f'joint_states without the joints read, {exc.args[0]}: sample '
-                         f'rejected, {self.stale_policy} effort', t_ns)
-            return None
-        try:
-            position, velocity = msg.position, msg.velocity
-            pos = [position[i] for i in index]
-            vel = [velocity[i] for i in index]
-        except IndexError:
-            self._reject(f'joint_states arrays shorter than its names ({len(msg.name)} names, '
-                         f'{len(msg.position)} positions, {len(msg.velocity)} velocities): '
-                         f'sample rejected, {self.stale_policy} effort', t_ns)
-            return None
-        if not (all(map(isfinite, pos)) and all(map(isfinite, vel))):
-            self._reject(f'joint_states with a non-finite value: sample rejected, '
-                         f'{self.stale_policy} effort', t_ns)
-            return None
-        return np.array(pos), np.array(vel)
-
-    def parse_reference(self, msg: JointStateView):
-        try:
-            position = msg.position
-            values = [position[i] for i in self.signal_index(msg.name)]
-        except (KeyError, IndexError):
-            self._reject(f'reference without signals {list(self.signals)} '
-                         f'(has {list(msg.name)}): ignored')
-            return None
-        if not all(map(isfinite, values)):
-            self._reject('reference with a non-finite value: ignored')
-            return None
-        return np.array(values)
-
     def read(self, data: bytes, topic: str) -> JointStateView | None:
         """A serialised JointState (raw subscription); None if unreadable (logged)."""
         try:
             return self.readers[topic](data)
         except MalformedMessage as exc:
-            self._reject(f'{topic} unreadable: {exc}; ignored')
+            self.supervisor.reject(None, f'{topic} unreadable: {exc}')
             return None
 
+    def parse_state(self, msg: JointStateView):
+        """(positions, velocities) in the structure's joint order; RejectedInput if not there."""
+        try:
+            index = self.joint_index(msg.name)
+        except KeyError as exc:
+            raise RejectedInput(f'joint_states without the joints read, {exc.args[0]}') from None
+        position, velocity = msg.position, msg.velocity
+        try:
+            return [position[i] for i in index], [velocity[i] for i in index]
+        except IndexError:
+            raise RejectedInput(
+                f'joint_states arrays shorter than its names ({len(msg.name)} names, '
+                f'{len(position)} positions, {len(velocity)} velocities)') from None
+
     def on_reference(self, data: bytes) -> None:
+        if not self.active:
+            return
         msg = self.read(data, 'reference')
-        values = None if msg is None else self.parse_reference(msg)
-        if values is None:
+        if msg is None:
             return
-        t_ns = msg.stamp_ns
-        self.latest_reference = (t_ns, values)
-        if not self.lock_step:
+        try:
+            position = msg.position
+            values = [position[i] for i in self.signal_index(msg.name)]
+        except (KeyError, IndexError):
+            self.supervisor.reject(None, f'reference without signals {list(self.signals)} '
+                                         f'(has {list(msg.name)})')
             return
-        self._remember(self.references, t_ns, values)
-        if t_ns in self.pending:
-            pos, vel = self.pending.pop(t_ns)
-            self.answer(t_ns, pos, vel, values)
+        self.publish(self.supervisor.reference(msg.stamp_ns, values))
 
     def on_state(self, data: bytes) -> None:
+        if not self.active:
+            return
         msg = self.read(data, 'joint_states')
         if msg is None:
             return
         t_ns = msg.stamp_ns
         if self.sim_clock is not None:
             self.sim_clock.set(t_ns)
-        self.last_state_wall = time.monotonic()
-        self.watchdog_tripped = False
-        if self.first_stamp_ns is None:
-            self.first_stamp_ns = t_ns
-        if self.fault is not None:
-            self.publish(t_ns, np.zeros_like(self.last_u), self.state_now(), remember=False)
-            return
-        if t_ns in self.answers and (self.lock_step or t_ns == self.last_stamp_ns):
-            self.publish(t_ns, *self.answers[t_ns])      # a repeated sample: same answer
-            return
-        parsed = self.parse_state(msg)
-        if parsed is None:
-            return
-        pos, vel = parsed
-        if not self.signals:
-            self.answer(t_ns, pos, vel, np.zeros(0))
-        elif self.lock_step:
-            if t_ns in self.references:
-                self.answer(t_ns, pos, vel, self.references[t_ns])
-            else:
-                self._remember(self.pending, t_ns, (pos, vel))
-        else:
-            ref = self.latest_reference
-            if ref is None or abs(t_ns - ref[0]) > self.max_input_age_ns:
-                self.counts['stale'] += 1
-                self.get_logger().warning(
-                    f'reference missing or older than {self.max_input_age_ns * 1e-9} s: '
-                    f'{self.stale_policy} effort', throttle_duration_sec=1.0)
-                self.publish(t_ns, self.safe_effort(), self.state_now(), remember=False)
-                return
-            self.answer(t_ns, pos, vel, ref[1])
+        self.publish(self.supervisor.state(t_ns, lambda: self.parse_state(msg),
+                                           time.monotonic()))
 
-    @staticmethod
-    def _remember(cache: OrderedDict, key, value) -> None:
-        cache[key] = value
-        while len(cache) > _CACHE:
-            cache.popitem(last=False)
-
-    # ------------------------------------------------------------------ control
-    def sample_dt(self, t_ns: int) -> float:
-        """Seconds to advance the laws (core.controller.sample_period), a jump logged."""
-        last, self.last_stamp_ns = self.last_stamp_ns, t_ns
-        dt, jumped = sample_period(last, t_ns, self.dt_ns, self.lock_step)
-        if jumped:
-            self.get_logger().warning(f'state stamps jumped by {(t_ns - last) * 1e-9:.6f} s: '
-                                      'sample timing reset to the nominal period',
-                                      throttle_duration_sec=1.0)
-        return dt
-
-    def answer(self, t_ns: int, pos, vel, ref) -> None:
-        out = self.controller.step(t_ns * 1e-9, pos, vel, ref, self.sample_dt(t_ns))
-        u = out.u
-        if not (all(map(isfinite, u.tolist()))
-                and all(map(isfinite, self.controller.law.state.vector.tolist()))):
-            self.latch_fault(f'non-finite effort or adaptive parameters at t = {t_ns * 1e-9} s')
-        elif self.fault_error_bound > 0.0 and np.linalg.norm(out.x) > self.fault_error_bound:
-            self.latch_fault(f'|x| = {np.linalg.norm(out.x):.4g} above fault_error_bound '
-                             f'{self.fault_error_bound}')
-        if self.fault is not None:
-            self.publish(t_ns, np.zeros_like(self.last_u), self.state_now(), remember=False)
-            return
-        self.publish_command(t_ns, u)        # first: the simulator waits for it
-        state = state_vector(out.params, out.V_s, out.x, out.saturated, False)
-        self._remember(self.answers, t_ns, (u, state))
-        self.publish_state(t_ns, u, state)
-        self.last_u = u
-        self.counts['answered'] += 1
-        if out.saturated:
-            self.counts['saturated'] += 1
-            self.get_logger().warning(f'effort {u.tolist()} clipped to effort_limit',
-                                      throttle_duration_sec=1.0)
-
-    def latch_fault(self, reason: str) -> None:
-        if self.fault is None:
-            self.fault = reason
-            self.get_logger().error(f'FAULT latched: {reason}; zero effort until ~/reset')
-
-    def publish(self, t_ns: int, u, state, remember: bool = True) -> None:
-        """Command u for stamp t_ns, then the forward command and ~/state."""
-        if remember:
-            self._remember(self.answers, t_ns, (u, state))
-        self.publish_command(t_ns, u)
-        self.publish_state(t_ns, u, state)
-
-    def publish_command(self, t_ns: int, u: np.ndarray) -> None:
-        """effort_command for stamp t_ns."""
-        self.pub_command.publish(self.msg_command.pack(t_ns, effort=u))
-
-    def publish_state(self, t_ns: int, u: np.ndarray, state: np.ndarray) -> None:
-        """effort_controller/commands and ~/state for stamp t_ns."""
-        self.pub_forward.publish(self.msg_forward.pack(u))
-        self.pub_state.publish(self.msg_state.pack(t_ns, position=state))
+    # ------------------------------------------------------------------ outputs
+    def publish(self, commands) -> None:
+        """Each command: effort_command first (the simulator waits for it), then the
+        forward command and ~/state."""
+        for cmd in commands:
+            self.pub_command.publish(self.msg_command.pack(cmd.t_ns, effort=cmd.u))
+            self.pub_forward.publish(self.msg_forward.pack(cmd.u))
+            self.pub_state.publish(self.msg_state.pack(cmd.t_ns, position=cmd.state()))
 
     def on_watchdog(self) -> None:
         """No state for watchdog_timeout (a dead driver or simulator): command zero effort."""
-        if self.last_state_wall is None or \
-                time.monotonic() - self.last_state_wall <= self.watchdog_timeout:
-            return
-        if not self.watchdog_tripped:
-            self.watchdog_tripped = True
-            if self.run_complete():
-                self.get_logger().info(f'joint_states ended after the run\'s duration '
-                                       f'({self.duration_ns * 1e-9} s): commanding zero effort')
-            else:
-                self.counts['watchdog'] += 1
-                self.get_logger().error(f'no joint_states for {self.watchdog_timeout} s: '
-                                        'commanding zero effort')
-        self.last_u = np.zeros_like(self.last_u)
-        self.publish(self.last_stamp_ns or 0, self.last_u, self.state_now(), remember=False)
-
-    def run_complete(self) -> bool:
-        """The states seen so far cover the experiment's whole duration (a clean end)."""
-        return (self.duration_ns > 0 and self.last_stamp_ns is not None and
-                self.last_stamp_ns - self.first_stamp_ns >= self.duration_ns)
+        cmd = self.supervisor.watchdog(time.monotonic())
+        if cmd is not None:
+            self.publish([cmd])
 
     def arm_watchdog(self) -> None:
         """The watchdog's timer, at a quarter of its timeout (at most 0.05 s); none if off."""
-        if self.watchdog is not None:
+        self.disarm_watchdog()
+        timeout = self.supervisor.watchdog_timeout
+        if timeout > 0.0:
+            self.watchdog = self.create_timer(min(0.05, timeout / 4), self.on_watchdog,
+                                              clock=Clock(clock_type=ClockType.STEADY_TIME))
+
+    def disarm_watchdog(self) -> None:
+        if getattr(self, 'watchdog', None) is not None:
             self.destroy_timer(self.watchdog)
             self.watchdog = None
-        if self.watchdog_timeout > 0.0:
-            self.watchdog = self.create_timer(
-                min(0.05, self.watchdog_timeout / 4), self.on_watchdog,
-                clock=Clock(clock_type=ClockType.STEADY_TIME))
 
     def on_set_parameters(self, parameters) -> SetParametersResult:
         """``ros2 param set`` of a live parameter: refused with the reason, or applied.
 
         Read-only parameters never get here (rclpy refuses them); a live one is checked
-        with the rules of the start (config.check_live) and used from the next sample on.
+        with the rules of the start (config.check_live, check_live_gain) and used from the
+        next sample on: the supervisor's settings, the effort limit, the adaptation gains.
         """
-        updates = {}
-        for parameter in parameters:
-            if parameter.name in LIVE_CONTROLLER_PARAMETERS:
-                try:
+        updates, gains = {}, {}
+        try:
+            for parameter in parameters:
+                if parameter.name in LIVE_CONTROLLER_PARAMETERS:
                     updates[parameter.name] = check_live(parameter.name, parameter.value)
-                except ConfigurationError as exc:
-                    return SetParametersResult(successful=False, reason=str(exc))
+                elif parameter.name in LIVE_GAINS:
+                    value = parameter.value
+                    gains[parameter.name] = check_live_gain(
+                        parameter.name, None if value is None else list(value), self.controller)
+        except ConfigurationError as exc:
+            return SetParametersResult(successful=False, reason=str(exc))
         for key, value in updates.items():
-            if key == 'max_input_age':
-                self.max_input_age_ns = int(value * 1e9)
-            else:
-                setattr(self, key, value)
-            self.get_logger().info(f'{key} set to {value!r}, from the next sample on')
-        if 'watchdog_timeout' in updates:
+            setattr(self.supervisor, key, value)
+        if 'effort_limit' in gains:
+            self.controller.set_effort_limit(gains.pop('effort_limit'))
+        if gains:
+            self.controller.law.set_gains(**gains)
+        for parameter in parameters:
+            if parameter.name in updates or parameter.name in LIVE_GAINS:
+                self.get_logger().info(f'{parameter.name} set to {parameter.value!r}, from the '
+                                       'next sample on')
+        if 'watchdog_timeout' in updates and self.active:
             self.arm_watchdog()
         return SetParametersResult(successful=True)
 
     # ------------------------------------------------------------------ services
     def on_reset(self, request, response):
-        self.controller.law.reset()
-        self.answers.clear()
-        cleared, self.fault = self.fault, None
         response.success = True
-        response.message = 'adaptive parameters reset to their initial values' + (
-            f'; fault cleared ({cleared})' if cleared else '')
+        response.message = self.supervisor.reset()
         self.get_logger().info(response.message)
         return response
 
     def on_freeze(self, request, response):
-        self.controller.adapting = not request.data
         response.success = True
-        response.message = 'adaptation frozen' if request.data else 'adaptation running'
+        response.message = self.supervisor.freeze(request.data)
         self.get_logger().info(response.message)
         return response
 

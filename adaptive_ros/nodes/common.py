@@ -15,6 +15,7 @@ from builtin_interfaces.msg import Time
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType
 from rclpy._rclpy_pybind11 import RCLError
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.signals import SignalHandlerOptions
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -45,19 +46,21 @@ _ARGV: list = []
 
 
 def declare_spec(node: Node, name: str, spec) -> object:
-    if name == 'use_sim_time':           # declared by rclpy itself
-        return node.get_parameter(name).value
-    ptype, rtype = _TYPES[spec.type]
-    descriptor = ParameterDescriptor(description=spec.description, read_only=spec.read_only,
-                                     type=ptype)
-    try:
-        node.declare_parameter(name, rtype if spec.default is None else spec.default,
-                               descriptor)
-    except rclpy.exceptions.InvalidParameterTypeException as exc:
-        raise ConfigurationError(f'{node.get_name()}.{name}', f'a {spec.type.replace("_", " ")}'
-                                 + (' (write 2.0, not 2)' if 'double' in spec.type else ''),
-                                 exc.parameter.value if hasattr(exc, 'parameter') else str(exc)
-                                 ) from None
+    """Declare parameter ``name`` by its config.Spec (once: a managed node configured again
+    reads it) and return its value, None if optional and not set."""
+    # use_sim_time is rclpy's own
+    if name != 'use_sim_time' and not node.has_parameter(name):
+        ptype, rtype = _TYPES[spec.type]
+        descriptor = ParameterDescriptor(description=spec.description,
+                                         read_only=spec.read_only, type=ptype)
+        try:
+            node.declare_parameter(name, rtype if spec.default is None else spec.default,
+                                   descriptor)
+        except rclpy.exceptions.InvalidParameterTypeException as exc:
+            raise ConfigurationError(
+                f'{node.get_name()}.{name}', f'a {spec.type.replace("_", " ")}'
+                + (' (write 2.0, not 2)' if 'double' in spec.type else ''),
+                exc.parameter.value if hasattr(exc, 'parameter') else str(exc)) from None
     try:
         value = node.get_parameter(name).value
     except rclpy.exceptions.ParameterUninitializedException:
@@ -146,6 +149,106 @@ def sections_seen(node: Node) -> str:
     return (f'nothing: no section of {files} matches {node.get_fully_qualified_name()} '
             f"(the file's sections: {found}; '/**/{node.get_name()}' matches it in any "
             'namespace)')
+
+
+SUCCESS, FAILURE = TransitionCallbackReturn.SUCCESS, TransitionCallbackReturn.FAILURE
+
+
+class ManagedNode(LifecycleNode):
+    """A lifecycle (managed) node that brings itself up when ``autostart`` is true.
+
+    Subclasses give ``configure()`` (build from the parameters, create the node's
+    publishers, subscriptions, services; raise ConfigurationError on a bad one),
+    ``activate()`` and ``deactivate()``. What ``configure()`` created is destroyed on
+    cleanup and shutdown, so a node can be configured again. With ``autostart`` (the
+    default, so that ``ros2 run`` works alone) the node configures and activates itself
+    as it is created, and a bad configuration is raised (run() logs one line, exit 2);
+    otherwise it waits for ``~/change_state`` and a refused configuration leaves it
+    unconfigured, with the reason logged.
+    """
+
+    NODE_NAME = ''
+
+    def __init__(self, **kwargs):
+        super().__init__(self.NODE_NAME, **kwargs)
+        self.active = False
+        self.configure_error: Exception | None = None
+        self._owned: list = []
+        self.autostart = declare_spec(self, 'autostart', NODE_PARAMETERS[self.NODE_NAME][
+            'autostart'])
+        if self.autostart:
+            if self.trigger_configure() != SUCCESS:
+                raise self.configure_error
+            self.trigger_activate()
+
+    def configure(self) -> None:
+        raise NotImplementedError
+
+    def activate(self) -> None:
+        """Start the node's work (on ``activate``)."""
+
+    def deactivate(self) -> None:
+        """Stop it (on ``deactivate``, and on ``shutdown`` while active)."""
+
+    def _entities(self) -> list:
+        return [*self.publishers, *self.subscriptions, *self.services, *self.clients,
+                *self.timers]
+
+    def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
+        before = {id(e) for e in self._entities()}
+        try:
+            self.configure()
+        except Exception as exc:               # noqa: BLE001 - rclpy would swallow it
+            self.configure_error = exc
+            self._owned = [e for e in self._entities() if id(e) not in before]
+            self.release()
+            if not self.autostart:
+                if isinstance(exc, (ConfigurationError, BadInput)):
+                    self.get_logger().error(f'bad configuration: {exc}; still unconfigured')
+                else:
+                    self.get_logger().error(f'configure failed: {exc!r}; still unconfigured')
+            return FAILURE
+        self.configure_error = None
+        self._owned = [e for e in self._entities() if id(e) not in before]
+        self.get_logger().info('configured')
+        return SUCCESS
+
+    def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self.active = True
+        self.activate()
+        self.get_logger().info('active')
+        return SUCCESS
+
+    def on_deactivate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self.active = False
+        self.deactivate()
+        self.get_logger().info('inactive')
+        return SUCCESS
+
+    def on_cleanup(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self.release()
+        self.get_logger().info('cleaned up: unconfigured')
+        return SUCCESS
+
+    def on_shutdown(self, state: LifecycleState) -> TransitionCallbackReturn:
+        if self.active:
+            self.active = False
+            self.deactivate()
+        self.release()
+        return SUCCESS
+
+    def release(self) -> None:
+        """Destroy what configure() created."""
+        kinds = ((list(self.publishers), self.destroy_publisher),
+                 (list(self.subscriptions), self.destroy_subscription),
+                 (list(self.services), self.destroy_service),
+                 (list(self.clients), self.destroy_client),
+                 (list(self.timers), self.destroy_timer))
+        for entity in self._owned:
+            for existing, destroy in kinds:
+                if any(e is entity for e in existing):
+                    destroy(entity)
+        self._owned = []
 
 
 class CountingPublisher:

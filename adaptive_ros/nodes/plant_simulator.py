@@ -12,6 +12,10 @@ an answer it gives up with exit code 1. It ends by itself after ``duration``.
 
 real_time: once sample 0 is answered (the loop is closed both ways), steps on a
 wall-clock timer, holding the latest command over each period.
+
+A managed (lifecycle) node, as a robot's driver is: ``configure`` builds the
+plant, ``activate`` starts (or resumes) the loop, ``deactivate`` pauses it with
+the plant held; with ``autostart`` (the default) it brings itself up.
 """
 
 from __future__ import annotations
@@ -23,7 +27,6 @@ from math import isfinite
 
 import numpy as np
 from rclpy.clock import Clock, ClockType
-from rclpy.node import Node
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
@@ -32,15 +35,22 @@ from adaptive_ros.config import build_plant
 from adaptive_ros.loop import step_plant
 from adaptive_ros.nodes.cdr import (ClockWriter, JointStateReader, JointStateView,
                                     JointStateWriter, MalformedMessage)
-from adaptive_ros.nodes.common import (QOS, CountingPublisher, NameIndex, published_counts,
-                                       ros_parameters, run)
+from adaptive_ros.nodes.common import (QOS, CountingPublisher, ManagedNode, NameIndex,
+                                       published_counts, ros_parameters, run)
 
 
-class PlantSimulator(Node):
+class PlantSimulator(ManagedNode):
+    """The simulated robot as a managed node: configure builds the plant, activate runs it."""
+
     NODE_NAME = 'plant_simulator'
 
     def __init__(self, **kwargs):
-        super().__init__(self.NODE_NAME, **kwargs)
+        self.done = Future()
+        self.timer = None
+        super().__init__(**kwargs)
+
+    def configure(self) -> None:
+        """Build the plant from the parameters; its publishers and subscription."""
         p = ros_parameters(self, self.NODE_NAME)
         self.plant = build_plant(p)
         self.dt_ns = p['sample_period_ns']
@@ -51,7 +61,6 @@ class PlantSimulator(Node):
         self.retry_period = p['retry_period']
         self.min_subscribers = p['min_subscribers']
         self.min_clock_subscribers = p['min_clock_subscribers']
-        self.done = Future()
 
         names = self.plant.joint_names
         # serialised once, stamp and values rewritten per sample (nodes.cdr)
@@ -75,21 +84,36 @@ class PlantSimulator(Node):
         self.pub_states = CountingPublisher(self, JointState, 'joint_states')
         self.sub_command = self.create_subscription(JointState, 'effort_command',
                                                     self.on_command, QOS, raw=True)
-        steady = Clock(clock_type=ClockType.STEADY_TIME)
         if self.lock_step:
             self.pub_clock = CountingPublisher(self, ClockMsg, '/clock')
             self.started = False
             self.sent_at = self.first_sent_at = 0.0
-            self.timer = self.create_timer(0.01, self.on_lock_step_timer, clock=steady)
         else:
             # the wall clock starts once the loop is closed (on_real_time_start)
             self.warmup_stamp = None
             self.running = False
             self.sent_at = 0.0
-            self.timer = self.create_timer(0.01, self.on_real_time_start, clock=steady)
         self.get_logger().info(
             f'{type(self.plant).__name__}, joints {list(names)}, dt {self.dt_ns} ns, '
             f"{p['mode']}, {self.steps if self.steps is not None else 'endless'} steps")
+
+    def activate(self) -> None:
+        """Start (or resume) the loop: wait for the subscribers, then step."""
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        if self.lock_step:
+            self.started = False       # a resumed loop publishes its sample again
+            self.timer = self.create_timer(0.01, self.on_lock_step_timer, clock=steady)
+        elif self.running:
+            self.timer = self.create_timer(self.dt_ns * 1e-9, self.on_real_time_timer,
+                                           clock=steady)
+        else:
+            self.timer = self.create_timer(0.01, self.on_real_time_start, clock=steady)
+
+    def deactivate(self) -> None:
+        """Pause: no more samples, the plant held where it is."""
+        if self.timer is not None:
+            self.destroy_timer(self.timer)
+            self.timer = None
 
     # ------------------------------------------------------------------ publishing
     def t_ns(self) -> int:
@@ -154,6 +178,8 @@ class PlantSimulator(Node):
 
     def on_command(self, data: bytes) -> None:
         """An effort_command, serialised (a raw subscription: see nodes.cdr)."""
+        if not self.active:
+            return
         try:
             msg = self.read_command(data)
         except MalformedMessage as exc:
@@ -236,7 +262,7 @@ class PlantSimulator(Node):
 
     def start_wall_clock(self) -> None:
         self.running = True
-        self.timer.cancel()
+        self.destroy_timer(self.timer)
         self.get_logger().info('loop closed: starting the wall clock')
         self.t0_ns = self.get_clock().now().nanoseconds
         self.loop_started = time.monotonic()

@@ -11,24 +11,11 @@ from collections import defaultdict
 
 import numpy as np
 
+from adaptive_ros.core.supervisor import state_labels, state_vector
 from adaptive_ros.loop import Trajectory
 from adaptive_ros.recording import topics as T
 from adaptive_ros.recording.mcap_io import (CONFIG_METADATA, Ros2McapWriter, read_messages, stamp,
                                             stamp_ns)
-
-
-#: Flags at the end of ~/state: 1.0 when the effort was clipped / a fault is latched.
-STATE_FLAGS = ('saturated', 'fault')
-
-
-def state_labels(adaptive_names, n: int) -> list[str]:
-    """Names of the ~/state vector: adaptive parameters, V_s, x_0..x_{n-1}, then the flags."""
-    return [*adaptive_names, 'V_s', *(f'x_{i}' for i in range(n)), *STATE_FLAGS]
-
-
-def state_vector(adaptive, V_s: float, x, saturated: bool, fault: bool) -> np.ndarray:
-    """The ~/state values in the order of :func:`state_labels`."""
-    return np.concatenate([adaptive, [V_s], x, [float(saturated), float(fault)]])
 
 
 def config_metadata(config_path: str) -> dict:
@@ -66,7 +53,7 @@ def write_trajectory(path: str, tr: Trajectory, config_path: str | None = None) 
             w.write(T.FORWARD_COMMANDS, float64_array(tr.u[k]), t_ns)
             w.write(T.CONTROLLER_STATE, joint_state(
                 t_ns, labels, state_vector(tr.adaptive[k], tr.V_s[k], tr.x[k], tr.saturated[k],
-                                           False)), t_ns)
+                                           tr.fault[k])), t_ns)
         return dict(w.counts)
 
 
@@ -91,6 +78,7 @@ def read_trajectory(path: str, namespace: str = '') -> Trajectory:
     iv = labels.index('V_s')
     x_cols = [i for i, name in enumerate(labels) if name.startswith('x_')]
     sat = labels.index('saturated') if 'saturated' in labels else None
+    flt = labels.index('fault') if 'fault' in labels else None
     ref = by_topic.get(T.REFERENCE, {})
     ref_names = tuple(next(iter(ref.values())).name) if ref else ()
     cmd = by_topic.get(T.EFFORT_COMMAND, {})
@@ -115,4 +103,5 @@ def read_trajectory(path: str, namespace: str = '') -> Trajectory:
                len(cmd_names)),
         x=cvals[:, x_cols], V_s=cvals[:, iv], state_names=tuple(labels[:iv]),
         adaptive=cvals[:, :iv],
-        saturated=cvals[:, sat] > 0.5 if sat is not None else np.zeros(len(stamps), bool))
+        saturated=cvals[:, sat] > 0.5 if sat is not None else np.zeros(len(stamps), bool),
+        fault=cvals[:, flt] > 0.5 if flt is not None else np.zeros(len(stamps), bool))

@@ -140,12 +140,13 @@ def run_experiment(config: str, output: str, duration: float | None = None,
     # '/**' section (rcl applies them in that order), a second file's section does not.
     values = {'/**': {'duration': float(duration)},
               'plant_simulator': {'min_subscribers': 2 if record else 1,
-                                  'min_clock_subscribers': 2 if record else 1},
+                                  'min_clock_subscribers': 2 if record else 1,
+                                  'autostart': False},
               'mcap_recorder': {'output': mcap_path, 'topics': list(RECORDED),
                                 'ready_topics': list(READY), 'gate_topics': [RECORDED[0]],
                                 'config_file': os.path.abspath(config),
                                 'use_sim_time': True},
-              'adaptive_controller': {}, 'reference_generator': {}}
+              'adaptive_controller': {'autostart': False}, 'reference_generator': {}}
     for node, extra in (extra_args or {}).items():
         values[node].update(extra)
     if thread_priority:
@@ -170,6 +171,9 @@ def run_experiment(config: str, output: str, duration: float | None = None,
             'adaptive_controller', 'reference_generator', 'plant_simulator']
         for node in nodes:
             group.start(node, node_command(node, *args))
+        # a managed bring-up: the controller configured and active before the simulator,
+        # through their ~/change_state services
+        _bring_up(group, domain_id, [f'{ns}/adaptive_controller', f'{ns}/plant_simulator'])
         limit = timeout if timeout is not None else 60.0 + steps / 100.0
         _wait(lambda: group.procs['plant_simulator'].poll() is not None, group, limit,
               'the simulator to finish')
@@ -198,6 +202,18 @@ def run_experiment(config: str, output: str, duration: float | None = None,
     with open(os.path.join(output, 'summary.json'), 'w', encoding='utf-8') as fh:
         json.dump(summary, fh, indent=2)
     return summary
+
+
+def _bring_up(group: ProcessGroup, domain_id: int | None, nodes: list) -> None:
+    from adaptive_ros.tools.lifecycle import LifecycleClient, LifecycleError
+    client = LifecycleClient(domain_id, 'experiment_lifecycle')
+    try:
+        client.bring_up(nodes)
+    except LifecycleError as exc:
+        raise ExperimentFailed(f'bring-up: {exc}\n' + '\n'.join(
+            f'--- {n} ---\n{group.tail(n)}' for n in group.procs), group.pids) from None
+    finally:
+        client.close()
 
 
 def _judge(codes: dict, group: ProcessGroup, mcap_path: str | None) -> list:

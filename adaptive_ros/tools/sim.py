@@ -25,7 +25,8 @@ def simulate(config: str, duration: float | None = None, output: str | None = No
     exp = load_experiment(config)
     plant, reference, controller = exp.build()
     steps = steps_of(exp.duration if duration is None else duration, exp.sample_period_ns)
-    tr = run_closed_loop(plant, reference, controller, exp.sample_period_ns, steps)
+    tr = run_closed_loop(plant, reference, controller, exp.sample_period_ns, steps,
+                         exp.supervisor(controller))
     summary = {'config': os.path.abspath(config), **tr.summary()}
     if output:
         os.makedirs(output, exist_ok=True)

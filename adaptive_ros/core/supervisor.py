@@ -1,0 +1,314 @@
+"""The safety logic around the controller, apart from ROS: one object for every way of running.
+
+A :class:`Supervisor` answers joint states with efforts. It pairs a state with
+the reference of its stamp (lock-step) or with the latest one (real time,
+``max_input_age``), answers a repeated stamp with the same command, gives the
+safe effort (``stale_policy``: ``hold`` the last or ``zero``) for a rejected or
+stale input, latches a fault (a non-finite effort or adaptive parameter, or
+|x| above ``fault_error_bound``: zero effort until :meth:`reset`), and commands
+zero effort when no state came for ``watchdog_timeout`` (:meth:`watchdog`).
+The effort limit and anti-windup are the controller's (core.controller).
+
+The adaptive_controller node feeds it from its subscriptions and publishes
+what it answers; the offline loop (loop.py) calls :meth:`sample` with each
+paired sample. Times are integer nanoseconds (stamps) and seconds of a
+monotonic clock (``now``, for the watchdog), both given by the caller.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections import OrderedDict
+from dataclasses import dataclass
+from math import isfinite
+from typing import Callable
+
+import numpy as np
+
+from adaptive_ros.core.controller import AdaptiveController, sample_period
+
+STALE_POLICIES = ('hold', 'zero')
+#: the flags at the end of the ~/state vector
+STATE_FLAGS = ('saturated', 'fault')
+_CACHE = 64   # stamps remembered for pending states, references and answers
+
+
+def adaptive_state_names(law) -> tuple:
+    """Labels of AdaptiveState.as_vector() entries: K_i_j, Phi_i_j, theta1_hat_i, theta2_hat_i."""
+    names = [f'K_{i}_{j}' for i in range(law.m) for j in range(law.s)]
+    names += [f'Phi_{i}_{j}' for i in range(law.m) for j in range(law.d)]
+    names += [f'theta1_hat_{i}' for i in range(law.p)]
+    names += [f'theta2_hat_{i}' for i in range(law.d)]
+    return tuple(names)
+
+
+def state_labels(adaptive_names, n: int) -> list[str]:
+    """Names of the ~/state vector: adaptive parameters, V_s, x_0..x_{n-1}, then the flags."""
+    return [*adaptive_names, 'V_s', *(f'x_{i}' for i in range(n)), *STATE_FLAGS]
+
+
+def state_vector(adaptive, V_s: float, x, saturated: bool, fault: bool) -> np.ndarray:
+    """The ~/state values in the order of :func:`state_labels`."""
+    return np.concatenate([adaptive, [V_s], x, [float(saturated), float(fault)]])
+
+
+class RejectedInput(Exception):
+    """An input that cannot be used (a missing joint, short arrays): its reason."""
+
+
+@dataclass
+class Command:
+    """The answer to one state: effort u (m,) and what ~/state reports with it.
+
+    kind: ``control`` (the law stepped), ``repeat`` (a stamp answered before),
+    ``rejected``, ``stale``, ``fault`` or ``watchdog`` (the safe effort). x (n,)
+    and V_s are NaN where the law did not step; params (P,) are the adaptive
+    parameters that gave u (held ones otherwise).
+    """
+
+    t_ns: int
+    u: np.ndarray
+    x: np.ndarray
+    V_s: float
+    params: np.ndarray
+    saturated: bool
+    fault: bool
+    kind: str
+
+    def state(self) -> np.ndarray:
+        """The ~/state vector (:func:`state_vector`)."""
+        return state_vector(self.params, self.V_s, self.x, self.saturated, self.fault)
+
+
+def _log_to_python(level: str, message: str, key: str) -> None:
+    logging.getLogger('adaptive_ros.supervisor').log(
+        {'debug': 10, 'info': 20, 'warning': 30, 'error': 40}[level], message)
+
+
+class Supervisor:
+    """Stamp pairing, stale inputs, the fault latch and the watchdog around a controller.
+
+    Parameters
+    ----------
+    controller : the AdaptiveController (its effort limit and anti-windup apply).
+    sample_period_ns : nominal sample period.
+    lock_step : pair each state with the reference of its stamp; otherwise the
+        latest reference, if not older than ``max_input_age``.
+    stale_policy, max_input_age, watchdog_timeout, fault_error_bound : as the
+        node's parameters of these names (seconds; 0 switches the last two off).
+    duration_ns : the run's length; states that stop after it are a clean end.
+    log : ``log(level, message, key)`` with level debug/info/warning/error and key the
+        event (rejected, stale, saturated, jump, fault, watchdog); Python's logging if
+        not given. Repeated messages are the caller's to throttle, by key.
+    """
+
+    def __init__(self, controller: AdaptiveController, sample_period_ns: int,
+                 lock_step: bool = True, stale_policy: str = 'hold',
+                 max_input_age: float = 0.1, watchdog_timeout: float = 0.0,
+                 fault_error_bound: float = 0.0, duration_ns: int = 0,
+                 log: Callable[[str, str, str], None] | None = None):
+        self.controller = controller
+        self.dt_ns = int(sample_period_ns)
+        self.lock_step = lock_step
+        self.stale_policy = stale_policy
+        self.max_input_age = max_input_age
+        self.watchdog_timeout = watchdog_timeout
+        self.fault_error_bound = fault_error_bound
+        self.duration_ns = int(duration_ns)
+        self.log = log or _log_to_python
+        self.m = controller.law.m
+        self.fault: str | None = None           # reason, while a fault is latched
+        self.last_u = np.zeros(self.m)
+        self.last_stamp_ns: int | None = None  # of the last sample the law stepped at
+        self.first_stamp_ns: int | None = None
+        self.last_state_time: float | None = None
+        self.watchdog_tripped = False
+        self.references: OrderedDict[int, np.ndarray] = OrderedDict()
+        self.pending: OrderedDict[int, tuple] = OrderedDict()
+        self.answers: OrderedDict[int, Command] = OrderedDict()
+        self.latest_reference: tuple[int, np.ndarray] | None = None
+        self.counts = {'answered': 0, 'rejected': 0, 'stale': 0, 'saturated': 0,
+                       'watchdog': 0, 'fault': 0}
+
+    @property
+    def max_input_age(self) -> float:
+        return self._max_input_age_ns * 1e-9
+
+    @max_input_age.setter
+    def max_input_age(self, seconds: float) -> None:
+        self._max_input_age_ns = int(seconds * 1e9)
+
+    # ------------------------------------------------------------------ answers
+    def _held(self, t_ns: int, u: np.ndarray, kind: str) -> Command:
+        """A command without a law step: x and V_s NaN, the parameters held."""
+        law = self.controller.law
+        return Command(t_ns, u, np.full(law.n, np.nan), np.nan, law.state.as_vector(), False,
+                       self.fault is not None, kind)
+
+    def safe_effort(self) -> np.ndarray:
+        """What is commanded without a valid sample: the last effort ('hold') or zero."""
+        if self.fault is None and self.stale_policy == 'hold':
+            return self.last_u.copy()
+        return np.zeros(self.m)
+
+    def reject(self, t_ns: int | None, reason: str) -> Command | None:
+        """A rejected input, logged; a rejected state (``t_ns``) gets the safe effort."""
+        self.counts['rejected'] += 1
+        if t_ns is None:
+            self.log('error', f'{reason}: ignored', 'rejected')
+            return None
+        self.log('error', f'{reason}: sample rejected, {self.stale_policy} effort', 'rejected')
+        return self._held(t_ns, self.safe_effort(), 'rejected')
+
+    def _latch(self, reason: str) -> None:
+        if self.fault is None:
+            self.fault = reason
+            self.counts['fault'] += 1
+            self.log('error', f'FAULT latched: {reason}; zero effort until ~/reset', 'fault')
+
+    def sample(self, t_ns: int, positions, velocities, reference) -> Command:
+        """One paired sample: the controller's step, then the fault checks.
+
+        positions, velocities (joints,) in the structure's order; reference
+        (signals,). A fault latched here or before gives zero effort.
+        """
+        if self.fault is not None:
+            return self._held(t_ns, np.zeros(self.m), 'fault')
+        last, self.last_stamp_ns = self.last_stamp_ns, t_ns
+        dt, jumped = sample_period(last, t_ns, self.dt_ns, self.lock_step)
+        if jumped:
+            self.log('warning', f'state stamps jumped by {(t_ns - last) * 1e-9:.6f} s: sample '
+                     'timing reset to the nominal period', 'jump')
+        out = self.controller.step(t_ns * 1e-9, positions, velocities, reference, dt)
+        # one sum tells whether all are finite (an overflowing sum is a divergence too)
+        if not (isfinite(float(out.u.sum()))
+                and isfinite(float(self.controller.law.state.vector.sum()))):
+            self._latch(f'non-finite effort or adaptive parameters at t = {t_ns * 1e-9} s')
+        elif self.fault_error_bound > 0.0:
+            norm = float(np.linalg.norm(out.x))
+            if norm > self.fault_error_bound:
+                self._latch(f'|x| = {norm:.4g} above fault_error_bound '
+                            f'{self.fault_error_bound} at t = {t_ns * 1e-9} s')
+        if self.fault is not None:
+            return self._held(t_ns, np.zeros(self.m), 'fault')
+        self.last_u = out.u
+        self.counts['answered'] += 1
+        if out.saturated:
+            self.counts['saturated'] += 1
+            self.log('warning', f'effort {out.u.tolist()} clipped to effort_limit', 'saturated')
+        return Command(t_ns, out.u, out.x, out.V_s, out.params, out.saturated, False, 'control')
+
+    # ------------------------------------------------------------------ inputs
+    def state(self, t_ns: int, read: Callable[[], tuple], now: float) -> list[Command]:
+        """A joint state of stamp ``t_ns``, received at monotonic time ``now`` (s).
+
+        ``read()`` returns (positions, velocities) in the structure's order or raises
+        :class:`RejectedInput`; it is called only when the state is to be used. The
+        answer is [] while a lock-step state waits for its reference.
+        """
+        self.last_state_time = now
+        self.watchdog_tripped = False
+        if self.first_stamp_ns is None:
+            self.first_stamp_ns = t_ns
+        if self.fault is not None:
+            return [self._held(t_ns, np.zeros(self.m), 'fault')]
+        if t_ns in self.answers and (self.lock_step or t_ns == self.last_stamp_ns):
+            answer = self.answers[t_ns]
+            return [Command(t_ns, answer.u, answer.x, answer.V_s, answer.params,
+                            answer.saturated, False, 'repeat')]
+        try:
+            pos, vel = read()
+        except RejectedInput as exc:
+            return [self.reject(t_ns, str(exc))]
+        if not (all(map(isfinite, pos)) and all(map(isfinite, vel))):
+            return [self.reject(t_ns, 'joint_states with a non-finite value')]
+        signals = self.controller.structure.reference_signals
+        if not signals:
+            return [self._answer(t_ns, pos, vel, np.zeros(0))]
+        if self.lock_step:
+            if t_ns in self.references:
+                return [self._answer(t_ns, pos, vel, self.references[t_ns])]
+            _remember(self.pending, t_ns, (pos, vel))
+            return []
+        ref = self.latest_reference
+        if ref is None or abs(t_ns - ref[0]) > self._max_input_age_ns:
+            self.counts['stale'] += 1
+            self.log('warning', f'reference missing or older than {self.max_input_age} s: '
+                     f'{self.stale_policy} effort', 'stale')
+            return [self._held(t_ns, self.safe_effort(), 'stale')]
+        return [self._answer(t_ns, pos, vel, ref[1])]
+
+    def reference(self, t_ns: int, values) -> list[Command]:
+        """A reference sample; in lock-step it answers the state waiting for its stamp."""
+        values = np.asarray(values, dtype=float)
+        if not all(map(isfinite, values.tolist())):
+            self.reject(None, 'reference with a non-finite value')
+            return []
+        self.latest_reference = (t_ns, values)
+        if not self.lock_step:
+            return []
+        _remember(self.references, t_ns, values)
+        if t_ns in self.pending:
+            pos, vel = self.pending.pop(t_ns)
+            return [self._answer(t_ns, pos, vel, values)]
+        return []
+
+    def _answer(self, t_ns: int, pos, vel, ref) -> Command:
+        cmd = self.sample(t_ns, np.asarray(pos, dtype=float), np.asarray(vel, dtype=float), ref)
+        if cmd.kind == 'control':
+            _remember(self.answers, t_ns, cmd)
+        return cmd
+
+    # ------------------------------------------------------------------ time
+    def watchdog(self, now: float) -> Command | None:
+        """Zero effort once no state came for ``watchdog_timeout`` s (None while they come).
+
+        Logged once per silence: at INFO when the states covered the run's duration
+        (a clean end), as an ERROR otherwise.
+        """
+        if self.watchdog_timeout <= 0.0 or self.last_state_time is None or \
+                now - self.last_state_time <= self.watchdog_timeout:
+            return None
+        if not self.watchdog_tripped:
+            self.watchdog_tripped = True
+            if self.run_complete():
+                self.log('info', f"joint_states ended after the run's duration "
+                         f'({self.duration_ns * 1e-9} s): commanding zero effort', 'watchdog')
+            else:
+                self.counts['watchdog'] += 1
+                self.log('error', f'no joint_states for {self.watchdog_timeout} s: '
+                         'commanding zero effort', 'watchdog')
+        self.last_u = np.zeros(self.m)
+        return self._held(self.last_stamp_ns or 0, self.last_u.copy(), 'watchdog')
+
+    def run_complete(self) -> bool:
+        """The states seen so far cover the experiment's whole duration (a clean end)."""
+        return (self.duration_ns > 0 and self.last_stamp_ns is not None and
+                self.last_stamp_ns - self.first_stamp_ns >= self.duration_ns)
+
+    # ------------------------------------------------------------------ commands
+    def reset(self) -> str:
+        """Adaptive parameters back to their initial values; a latched fault cleared."""
+        self.controller.law.reset()
+        self.answers.clear()
+        cleared, self.fault = self.fault, None
+        return 'adaptive parameters reset to their initial values' + (
+            f'; fault cleared ({cleared})' if cleared else '')
+
+    def freeze(self, frozen: bool) -> str:
+        """Hold the adaptive parameters (True) or let them adapt again."""
+        self.controller.adapting = not frozen
+        return 'adaptation frozen' if frozen else 'adaptation running'
+
+    def deactivate(self, t_ns: int | None = None) -> Command:
+        """The safe effort on leaving control (a managed node's deactivation): zero."""
+        self.last_u = np.zeros(self.m)
+        self.pending.clear()
+        return self._held(self.last_stamp_ns or 0 if t_ns is None else t_ns,
+                          self.last_u.copy(), 'watchdog')
+
+
+def _remember(cache: OrderedDict, key, value) -> None:
+    cache[key] = value
+    while len(cache) > _CACHE:
+        cache.popitem(last=False)

@@ -1,0 +1,77 @@
+"""Drive managed nodes through their standard ``~/change_state`` service (what
+``ros2 lifecycle set`` and a lifecycle manager do)."""
+
+from __future__ import annotations
+
+import os
+import time
+
+import rclpy
+from lifecycle_msgs.msg import Transition
+from lifecycle_msgs.srv import ChangeState, GetState
+from rclpy.executors import SingleThreadedExecutor
+
+TRANSITIONS = {'configure': Transition.TRANSITION_CONFIGURE,
+               'activate': Transition.TRANSITION_ACTIVATE,
+               'deactivate': Transition.TRANSITION_DEACTIVATE,
+               'cleanup': Transition.TRANSITION_CLEANUP,
+               'shutdown': Transition.TRANSITION_INACTIVE_SHUTDOWN}
+
+
+class LifecycleError(RuntimeError):
+    """A transition refused or not answered: which node, which transition."""
+
+
+class LifecycleClient:
+    """Change-state and get-state clients for managed nodes, in a context of its own."""
+
+    def __init__(self, domain_id: int | None = None, name: str = 'lifecycle_client'):
+        os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')   # as the nodes'
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context, domain_id=domain_id)
+        self.node = rclpy.create_node(name, context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self._clients: dict = {}
+
+    def _client(self, srv_type, name: str):
+        if name not in self._clients:
+            self._clients[name] = self.node.create_client(srv_type, name)
+        return self._clients[name]
+
+    def _call(self, srv_type, name: str, request, timeout: float):
+        client = self._client(srv_type, name)
+        deadline = time.monotonic() + timeout
+        while not client.service_is_ready():
+            if time.monotonic() > deadline:
+                raise LifecycleError(f'{name}: no service after {timeout:.0f} s')
+            self.executor.spin_once(timeout_sec=0.05)
+        future = client.call_async(request)
+        self.executor.spin_until_future_complete(future, max(0.0, deadline - time.monotonic()))
+        if not future.done():
+            raise LifecycleError(f'{name}: no answer within {timeout:.0f} s')
+        return future.result()
+
+    def state(self, node: str, timeout: float = 10.0) -> str:
+        """The label of ``node``'s state (``unconfigured``, ``inactive``, ``active``, ...)."""
+        return self._call(GetState, f'{node}/get_state', GetState.Request(),
+                          timeout).current_state.label
+
+    def change(self, node: str, transition: str, timeout: float = 10.0) -> bool:
+        """Request ``transition`` of ``node`` (its fully qualified name); True if it succeeded."""
+        request = ChangeState.Request()
+        request.transition.id = TRANSITIONS[transition]
+        return self._call(ChangeState, f'{node}/change_state', request, timeout).success
+
+    def bring_up(self, nodes, timeout: float = 30.0) -> None:
+        """Configure every node, then activate them, in the order given; LifecycleError at
+        the first refusal."""
+        for transition in ('configure', 'activate'):
+            for node in nodes:
+                if not self.change(node, transition, timeout):
+                    raise LifecycleError(f'{node}: {transition} refused (its log says why)')
+
+    def close(self) -> None:
+        self.executor.shutdown(timeout_sec=1.0)
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)

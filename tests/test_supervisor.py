@@ -1,0 +1,124 @@
+"""The supervisor (core.supervisor) without ROS: pairing, repeats, stale inputs, the fault
+latch and the watchdog, each against what the controller alone computes."""
+
+import copy
+
+import numpy as np
+import pytest
+
+from adaptive_ros.config import load_experiment
+from adaptive_ros.core.supervisor import RejectedInput, Supervisor
+from conftest import CONFIG
+
+DT = 100_000                                   # one_link.yaml: 10 kHz
+
+
+def one_link(**settings):
+    exp = load_experiment(f'{CONFIG}/one_link.yaml')
+    controller = exp.build()[2]
+    log = []
+    sup = Supervisor(controller, DT, log=lambda level, text, key: log.append((level, key)),
+                     **settings)
+    return sup, controller, log
+
+
+def read(pos, vel):
+    return lambda: ([pos], [vel])
+
+
+REF = [0.1, 0.2, 0.05]        # q_r, q_r_dot, r: the one-link structure's reference signals
+
+
+def test_lock_step_pairs_by_stamp_in_either_order():
+    sup, controller, _ = one_link()
+    twin = copy.deepcopy(controller)
+    assert sup.state(0, read(0.01, 0.0), now=0.0) == []          # waits for its reference
+    (first,) = sup.reference(0, REF)
+    assert sup.reference(DT, REF) == []                            # waits for its state
+    (second,) = sup.state(DT, read(0.02, 0.1), now=0.0)
+    for t_ns, pos, vel, cmd in ((0, 0.01, 0.0, first), (DT, 0.02, 0.1, second)):
+        out = twin.step(t_ns * 1e-9, np.array([pos]), np.array([vel]), np.array(REF), DT * 1e-9)
+        assert cmd.kind == 'control' and cmd.u.tolist() == out.u.tolist()
+        assert cmd.x.tolist() == out.x.tolist() and cmd.params.tolist() == out.params.tolist()
+
+
+def test_a_repeated_stamp_gets_the_same_answer_and_no_second_step():
+    sup, controller, _ = one_link()
+    sup.reference(0, REF)
+    (cmd,) = sup.state(0, read(0.01, 0.0), now=0.0)
+    after = controller.law.state.as_vector()
+    (again,) = sup.state(0, read(5.0, 5.0), now=0.0)
+    assert again.kind == 'repeat' and again.u.tolist() == cmd.u.tolist()
+    assert controller.law.state.as_vector().tolist() == after.tolist()
+
+
+@pytest.mark.parametrize('policy', ['hold', 'zero'])
+def test_rejected_and_non_finite_states_get_the_safe_effort(policy):
+    sup, _, log = one_link(stale_policy=policy)
+    for k in (0, 1):                                # K(0) = 0: the second effort is not 0
+        sup.reference(k * DT, REF)
+        (cmd,) = sup.state(k * DT, read(0.01, 0.0), now=0.0)
+    assert cmd.u[0] != 0.0
+    sup.reference(2 * DT, REF)
+
+    def missing():
+        raise RejectedInput('joint_states without the joints read')
+
+    (rejected,) = sup.state(2 * DT, missing, now=0.0)
+    (nan,) = sup.state(2 * DT, read(float('nan'), 0.0), now=0.0)
+    safe = cmd.u.tolist() if policy == 'hold' else [0.0]
+    for answer in (rejected, nan):
+        assert answer.kind == 'rejected' and answer.u.tolist() == safe
+        assert np.isnan(answer.x).all() and not answer.fault
+    assert sup.counts['rejected'] == 2 and log.count(('error', 'rejected')) == 2
+
+
+def test_real_time_reference_older_than_max_input_age_is_stale():
+    sup, _, log = one_link(lock_step=False, max_input_age=0.01, stale_policy='zero')
+    sup.reference(0, REF)
+    (fresh,) = sup.state(10_000_000, read(0.01, 0.0), now=0.0)     # exactly max_input_age
+    (stale,) = sup.state(10_000_001, read(0.01, 0.0), now=0.0)     # 1 ns past it
+    assert fresh.kind == 'control' and stale.kind == 'stale' and stale.u.tolist() == [0.0]
+    assert sup.counts['stale'] == 1 and ('warning', 'stale') in log
+
+
+def test_fault_latches_on_the_error_bound_until_reset():
+    sup, controller, log = one_link(fault_error_bound=0.5)
+    sup.reference(0, REF)
+    (cmd,) = sup.state(0, read(0.0, 1.0), now=0.0)        # |x| = |[-0.1, 0.8]| > 0.5
+    assert cmd.kind == 'fault' and cmd.fault and cmd.u.tolist() == [0.0]
+    assert sup.fault.startswith('|x| = 0.8062 above fault_error_bound 0.5')
+    sup.reference(DT, REF)
+    (later,) = sup.state(DT, read(0.1, 0.2), now=0.0)     # a good sample: still zero
+    assert later.kind == 'fault' and later.u.tolist() == [0.0]
+    assert log.count(('error', 'fault')) == 1
+    assert 'fault cleared' in sup.reset()
+    sup.reference(2 * DT, REF)
+    (good,) = sup.state(2 * DT, read(0.1, 0.2), now=0.0)
+    assert good.kind == 'control' and not good.fault
+
+
+def test_a_non_finite_effort_latches_a_fault():
+    sup, controller, _ = one_link()
+    controller.law.state.K[...] = np.inf
+    sup.reference(0, REF)
+    (cmd,) = sup.state(0, read(0.01, 0.0), now=0.0)
+    assert cmd.kind == 'fault' and cmd.u.tolist() == [0.0]
+    assert sup.fault.startswith('non-finite effort or adaptive parameters at t = 0.0 s')
+
+
+@pytest.mark.parametrize('complete', [False, True])
+def test_watchdog_commands_zero_after_its_timeout(complete):
+    sup, _, log = one_link(watchdog_timeout=0.3, duration_ns=DT if complete else 0)
+    for k in (0, 1):
+        sup.reference(k * DT, REF)
+        sup.state(k * DT, read(0.01, 0.0), now=0.0)
+    assert sup.watchdog(0.3) is None                       # at the timeout: not yet
+    cmd = sup.watchdog(0.31)
+    assert cmd.kind == 'watchdog' and cmd.u.tolist() == [0.0] and cmd.t_ns == DT
+    sup.watchdog(0.5)
+    # logged once per silence: an ERROR, or INFO when the run's duration was covered
+    assert log.count(('info' if complete else 'error', 'watchdog')) == 1
+    assert sup.counts['watchdog'] == (0 if complete else 1)
+    sup.state(2 * DT, read(0.01, 0.0), now=0.6)            # a state re-arms it
+    assert not sup.watchdog_tripped and sup.watchdog(0.7) is None
