@@ -104,3 +104,18 @@ def one_link_sample(t_ns: int, q: float):
     js = JointState(name=['link'], position=[q], velocity=[0.0])
     ref.header.stamp = js.header.stamp = to_stamp(t_ns)
     return ref, js
+
+
+def send_one_link_sample(pub_ref, pub_js, t_ns: int, q: float, answers: dict,
+                         limit: float = 10.0):
+    """Publish :func:`one_link_sample` at ``t_ns`` and wait until ``answers`` (filled by a
+    subscription, keyed by stamp) holds the answer; return it."""
+    import time
+    ref, js = one_link_sample(t_ns, q)
+    pub_ref.publish(ref)
+    pub_js.publish(js)
+    deadline = time.monotonic() + limit
+    while t_ns not in answers:
+        assert time.monotonic() < deadline, f'no answer to the sample at {t_ns} ns'
+        time.sleep(0.005)
+    return answers[t_ns]

@@ -17,7 +17,8 @@ from sensor_msgs.msg import JointState
 
 from adaptive_ros.nodes.common import QOS, to_ns
 from conftest import CONFIG
-from ros_helpers import InProcess, call_service, new_domain_id, node_process, one_link_sample
+from ros_helpers import (InProcess, call_service, new_domain_id, node_process, one_link_sample,
+                         send_one_link_sample)
 
 
 class Operator(Node):
@@ -51,15 +52,8 @@ class Operator(Node):
 
     def sample(self, k, q):
         """A reference and a state of stamp k; returns the command that answers it."""
-        t = (10**9 + k) * 100_000
-        ref, js = one_link_sample(t, q)
-        self.pub_ref.publish(ref)
-        self.pub_js.publish(js)
-        deadline = time.monotonic() + 10
-        while t not in self.commands:
-            assert time.monotonic() < deadline, f'no answer to sample {k}'
-            time.sleep(0.005)
-        return self.commands[t]
+        return send_one_link_sample(self.pub_ref, self.pub_js, (10**9 + k) * 100_000, q,
+                                    self.commands)
 
 
 @pytest.fixture(scope='module')

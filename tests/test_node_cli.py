@@ -16,8 +16,8 @@ from std_srvs.srv import SetBool, Trigger
 
 from adaptive_ros.nodes.common import QOS, to_ns
 from conftest import CONFIG, ROOT
-from ros_helpers import (InProcess, call_service, new_domain_id, node_process, one_link_sample,
-                         ros_env)
+from ros_helpers import (InProcess, call_service, new_domain_id, node_process, ros_env,
+                         send_one_link_sample)
 
 NODES = ['plant_simulator', 'reference_generator', 'adaptive_controller']
 
@@ -200,15 +200,7 @@ class Probe(Node):
         self.freeze = self.create_client(SetBool, 'adaptive_controller/freeze')
 
     def send(self, k, q=0.05):
-        t = k * 100_000
-        ref, js = one_link_sample(t, q)
-        self.pub_ref.publish(ref)
-        self.pub_js.publish(js)
-        deadline = time.monotonic() + 10
-        while t not in self.states:
-            assert time.monotonic() < deadline, f'no answer to sample {k}'
-            time.sleep(0.005)
-        msg = self.states[t]
+        msg = send_one_link_sample(self.pub_ref, self.pub_js, k * 100_000, q, self.states)
         return np.array([msg.position[msg.name.index('K_0_0')],
                          msg.position[msg.name.index('K_0_1')]])
 

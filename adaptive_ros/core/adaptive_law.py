@@ -166,31 +166,23 @@ class AdaptiveLaw:
         # scipy.linalg here, not at the top: the simulator, the reference generator and the
         # recorder import this module (through config) without building a law, and the
         # import is a fifth of their start-up.
-        from scipy.linalg import block_diag, solve_continuous_lyapunov
+        from scipy.linalg import solve_continuous_lyapunov
 
         # (25): A_c^T P + P A_c + R = 0.
         P = solve_continuous_lyapunov(self.A_c.T, -self.R)
         self.P = 0.5 * (P + P.T)
         check_spd('P (solution of the Lyapunov equation (25))', self.P)
-        self.P1_inv = np.linalg.inv(self.P1)
-        self.P2_inv = np.linalg.inv(self.P2)
         # Constant products of the laws, computed once: with V_s'^T = 2 P x,
         # B0^T V_s'^T = 2 B0^T P x, so the 1/2 and the 2 cancel.
         self._B0tP = self.B0.T @ self.P                      # (m, n)
         self._D0tP = self.D0.T @ self.P                      # (d, n)
-        self._P2inv_D0tP = self.P2_inv @ self._D0tP          # (d, n)
         self._BD0tP = np.vstack([self._B0tP, self._D0tP])    # (m + d, n)
+        self._gain_products()
         if m == 1:
-            # step_with_lyapunov's one-input path: all of (6)-(9) as one product
-            # theta += dt G z with G = blockdiag(Y, Z, P1^-1, P2^-1) (the P2^-1 block zero
-            # if theta2 is off) and z = [-b F; -b w_hat; w_bar^T g; g], b = B0^T P x,
-            # g = D0^T P x. Its scratch is z followed by P x and b, so that one product
+            # Its scratch is z followed by P x and b, so that one product
             # [D0^T P; P; B0^T P] x lands g, P x and b in place.
-            self._G = block_diag(self.Y, self.Z, self.P1_inv,
-                                 self.P2_inv if self.use_theta2 else np.zeros((d, d)))
             self._make_scratch()
             self._DPB = np.vstack([self._D0tP, self.P, self._B0tP])      # (d + n + 1, n)
-            self._G_dt, self._dt = self._G, None                         # dt G, for the last dt
 
         init = AdaptiveState.packed(m, s, d, p)
         for name, value, shape in (('K', K0, (m, s)), ('Phi', Phi0, (m, d)),
@@ -244,14 +236,23 @@ class AdaptiveLaw:
             raise ConfigurationError('P2', 'no change: theta2_hat is switched off', 'a P2')
         for name, mat in new.items():
             setattr(self, name, mat)
+        self._gain_products()
+
+    def _gain_products(self) -> None:
+        """What the laws use of Y, Z, P1, P2: P1^-1, P2^-1, P2^-1 D0^T P and, for one input,
+        the fused step's G (at construction and after :meth:`set_gains`)."""
         self.P1_inv = np.linalg.inv(self.P1)
         self.P2_inv = np.linalg.inv(self.P2)
-        self._P2inv_D0tP = self.P2_inv @ self._D0tP
+        self._P2inv_D0tP = self.P2_inv @ self._D0tP          # (d, n)
         if self.m == 1:
             from scipy.linalg import block_diag
+            # step_with_lyapunov's one-input path: all of (6)-(9) as one product
+            # theta += dt G z with G = blockdiag(Y, Z, P1^-1, P2^-1) (the P2^-1 block zero
+            # if theta2 is off) and z = [-b F; -b w_hat; w_bar^T g; g], b = B0^T P x,
+            # g = D0^T P x.
             self._G = block_diag(self.Y, self.Z, self.P1_inv,
                                  self.P2_inv if self.use_theta2 else np.zeros((self.d,) * 2))
-            self._G_dt, self._dt = self._G, None
+            self._G_dt, self._dt = self._G, None                         # dt G, for the last dt
 
     # ------------------------------------------------------------------ state
     def reset(self) -> None:

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import logging
 from collections import OrderedDict
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from math import isfinite
 from typing import Callable
 
@@ -61,7 +61,7 @@ class Command:
     """The answer to one state: effort u (m,) and what ~/state reports with it.
 
     kind: ``control`` (the law stepped), ``repeat`` (a stamp answered before),
-    ``rejected``, ``stale``, ``fault`` or ``watchdog`` (the safe effort). x (n,)
+    ``rejected``, ``stale``, ``fault``, ``watchdog`` or ``inactive`` (the safe effort). x (n,)
     and V_s are NaN where the law did not step; params (P,) are the adaptive
     parameters that gave u (held ones otherwise).
     """
@@ -213,9 +213,7 @@ class Supervisor:
         if self.fault is not None:
             return [self._held(t_ns, np.zeros(self.m), 'fault')]
         if t_ns in self.answers and (self.lock_step or t_ns == self.last_stamp_ns):
-            answer = self.answers[t_ns]
-            return [Command(t_ns, answer.u, answer.x, answer.V_s, answer.params,
-                            answer.saturated, False, 'repeat')]
+            return [replace(self.answers[t_ns], kind='repeat')]
         try:
             pos, vel = read()
         except RejectedInput as exc:
@@ -300,12 +298,12 @@ class Supervisor:
         self.controller.adapting = not frozen
         return 'adaptation frozen' if frozen else 'adaptation running'
 
-    def deactivate(self, t_ns: int | None = None) -> Command:
-        """The safe effort on leaving control (a managed node's deactivation): zero."""
+    def deactivate(self) -> Command:
+        """The safe effort on leaving control (a managed node's deactivation): zero, at the
+        last stamp answered."""
         self.last_u = np.zeros(self.m)
         self.pending.clear()
-        return self._held(self.last_stamp_ns or 0 if t_ns is None else t_ns,
-                          self.last_u.copy(), 'watchdog')
+        return self._held(self.last_stamp_ns or 0, self.last_u.copy(), 'inactive')
 
 
 def _remember(cache: OrderedDict, key, value) -> None:

@@ -196,22 +196,24 @@ class ManagedNode(LifecycleNode):
 
     def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
         before = {id(e) for e in self._entities()}
+        self.configure_error = None
         try:
             self.configure()
         except Exception as exc:               # noqa: BLE001 - rclpy would swallow it
             self.configure_error = exc
-            self._owned = [e for e in self._entities() if id(e) not in before]
-            self.release()
-            if not self.autostart:
-                if isinstance(exc, (ConfigurationError, BadInput)):
-                    self.get_logger().error(f'bad configuration: {exc}; still unconfigured')
-                else:
-                    self.get_logger().error(f'configure failed: {exc!r}; still unconfigured')
-            return FAILURE
-        self.configure_error = None
         self._owned = [e for e in self._entities() if id(e) not in before]
-        self.get_logger().info('configured')
-        return SUCCESS
+        exc = self.configure_error
+        if exc is None:
+            self.get_logger().info('configured')
+            return SUCCESS
+        self.release()
+        if not self.autostart:
+            if isinstance(exc, (ConfigurationError, BadInput)):
+                reason = f'bad configuration: {exc}'
+            else:
+                reason = f'configure failed: {exc!r}'
+            self.get_logger().error(f'{reason}; still unconfigured')
+        return FAILURE
 
     def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
         self.active = True
