@@ -1,7 +1,8 @@
-import os
 from glob import glob
+import os
 
-from setuptools import find_packages, setup
+from setuptools import find_packages
+from setuptools import setup
 
 package_name = 'adaptive_ros'
 

@@ -1,4 +1,5 @@
-"""adaptive_ros: the direct adaptive controller of Fu & Cheng for ROS 2.
+"""
+adaptive_ros: the direct adaptive controller of Fu & Cheng for ROS 2.
 
 Layout: ``core`` (adaptive law, checks, integration), ``models`` (plants),
 ``structures`` (the controller's regressors F, w_bar), ``references``,

@@ -1,4 +1,5 @@
-"""Experiment configuration: one YAML file, ``node_name: ros__parameters:`` layout.
+"""
+Experiment configuration: one YAML file, ``node_name: ros__parameters:`` layout.
 
 The same file configures the three nodes (``--ros-args --params-file``) and the
 offline runner. Parameters shared by every node sit under ``/**``. Nested keys
@@ -12,23 +13,34 @@ below validate them, so a file is judged the same way in one process or three.
 
 from __future__ import annotations
 
-import re
 from contextlib import contextmanager
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from dataclasses import field
+import re
 
 import numpy as np
 import yaml
 
-from adaptive_ros.core.adaptive_law import AdaptiveLaw, Robustness
+from adaptive_ros.core.adaptive_law import AdaptiveLaw
+from adaptive_ros.core.adaptive_law import Robustness
 from adaptive_ros.core.controller import AdaptiveController
-from adaptive_ros.core.matrices import (ConfigurationError, check_spd, matrix_from_flat,
-                                        square_from_flat)
+from adaptive_ros.core.matrices import check_spd
+from adaptive_ros.core.matrices import ConfigurationError
+from adaptive_ros.core.matrices import matrix_from_flat
+from adaptive_ros.core.matrices import square_from_flat
 from adaptive_ros.core.registry import resolve
-from adaptive_ros.core.supervisor import STALE_POLICIES, Supervisor
-from adaptive_ros.models import PLANTS, InputDisturbance, MeasurementNoise, ParameterEvent, Plant
+from adaptive_ros.core.supervisor import STALE_POLICIES
+from adaptive_ros.core.supervisor import Supervisor
+from adaptive_ros.models import InputDisturbance
+from adaptive_ros.models import MeasurementNoise
+from adaptive_ros.models import ParameterEvent
+from adaptive_ros.models import Plant
+from adaptive_ros.models import PLANTS
 from adaptive_ros.recording.topics import namespace_prefix  # a leaf: names only
-from adaptive_ros.references import REFERENCES, Reference
-from adaptive_ros.structures import STRUCTURES, Structure
+from adaptive_ros.references import Reference
+from adaptive_ros.references import REFERENCES
+from adaptive_ros.structures import Structure
+from adaptive_ros.structures import STRUCTURES
 
 NODES = ('plant_simulator', 'reference_generator', 'adaptive_controller')
 MODES = ('lock_step', 'real_time')
@@ -36,12 +48,13 @@ MODES = ('lock_step', 'real_time')
 
 @dataclass(frozen=True)
 class Spec:
-    """One parameter: its type (a ROS parameter type name), default, description.
+    """
+    One parameter: its type (a ROS parameter type name), default, description.
 
     ``default=None`` with an array type means "not set" (optional).
     """
 
-    type: str
+    ros_type: str
     default: object
     description: str
     read_only: bool = True
@@ -105,7 +118,7 @@ NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
                           'bring-up, wait for ~/change_state (lifecycle)'),
         'structure': Spec('string', None, f'regressor structure: one of '
                           f"{sorted(STRUCTURES)} or 'module:Class' (required)"),
-        'joints': Spec('string_array', None, "joint names read from joint_states, in the "
+        'joints': Spec('string_array', None, 'joint names read from joint_states, in the '
                        "structure's order (the structure's own if not set)"),
         'command_joints': Spec('string_array', None, 'joints that receive effort, in the order '
                                'of effort_controller/commands'),
@@ -124,7 +137,7 @@ NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
         'Phi0': Spec('double_array', None, 'Phi(0), m x d (zeros if not set)'),
         'theta1_0': Spec('double_array', None, 'theta1_hat(0), p (zeros if not set)'),
         'theta2_0': Spec('double_array', None, 'theta2_hat(0), d (zeros if not set)'),
-        'stale_policy': Spec('string', 'hold', "real time: effort when the state or reference is "
+        'stale_policy': Spec('string', 'hold', 'real time: effort when the state or reference is '
                              "older than max_input_age: 'hold' the last or 'zero'", False),
         'max_input_age': Spec('double', 0.1, 'real time: largest age of an input before '
                               'stale_policy applies, s', False),
@@ -174,22 +187,22 @@ _PYTHON_TYPES = {'integer': int, 'double': float, 'bool': bool, 'string': str}
 
 
 def _check_type(name: str, spec: Spec, value):
-    if spec.type.endswith('_array'):
-        item = float if spec.type == 'double_array' else str
+    if spec.ros_type.endswith('_array'):
+        item = float if spec.ros_type == 'double_array' else str
         if not isinstance(value, (list, tuple)) or \
                 not all(type(v) is item for v in value):
             raise ConfigurationError(name, f'a list of {item.__name__}s'
                                      + (' (write 2.0, not 2)' if item is float else ''), value)
         return list(value)
-    expected = _PYTHON_TYPES[spec.type]
+    expected = _PYTHON_TYPES[spec.ros_type]
     if type(value) is not expected:
         hint = ' (write 2.0, not 2)' if expected is float else ''
-        raise ConfigurationError(name, f'a {spec.type}{hint}', value)
+        raise ConfigurationError(name, f'a {spec.ros_type}{hint}', value)
     return value
 
 
 def class_for(node: str, params: dict) -> type:
-    """The plant, reference or structure class a node's parameters choose (required)."""
+    """Return the plant, reference or structure class a node's parameters choose (required)."""
     key = SELECTORS[node]
     table, base = {'plant': (PLANTS, Plant), 'reference': (REFERENCES, Reference),
                    'structure': (STRUCTURES, Structure)}[key]
@@ -202,8 +215,12 @@ def class_for(node: str, params: dict) -> type:
 
 @contextmanager
 def node_names(node: str):
-    """Errors of the models, structures and references ('plant.substeps') named as the
-    node's parameters ('plant_simulator.substeps', 'plant_simulator.parameters.mu')."""
+    """
+    Name errors of the models, structures and references as the node's parameters.
+
+    'plant.substeps' becomes 'plant_simulator.substeps', 'plant.mu'
+    'plant_simulator.parameters.mu'.
+    """
     try:
         yield
     except ConfigurationError as exc:
@@ -264,7 +281,7 @@ def _class_parameters(params: dict) -> dict:
 
 # --------------------------------------------------------------------------- builders
 def build_plant(params: dict):
-    """A Plant from validated ``plant_simulator`` parameters."""
+    """Return a Plant from validated ``plant_simulator`` parameters."""
     p = validate_node('plant_simulator', params)
     cls = class_for('plant_simulator', p)
     times, names, values = (p['events.time'] or [], p['events.parameter'] or [],
@@ -293,14 +310,14 @@ def build_plant(params: dict):
 
 
 def build_reference(params: dict):
-    """A Reference from validated ``reference_generator`` parameters."""
+    """Return a Reference from validated ``reference_generator`` parameters."""
     p = validate_node('reference_generator', params)
     with node_names('reference_generator'):
         return class_for('reference_generator', p)(_class_parameters(p))
 
 
 def build_controller(params: dict) -> AdaptiveController:
-    """An AdaptiveController from validated ``adaptive_controller`` parameters."""
+    """Return an AdaptiveController from validated ``adaptive_controller`` parameters."""
     p = validate_node('adaptive_controller', params)
     with node_names('adaptive_controller'):
         structure = class_for('adaptive_controller', p)(_class_parameters(p))
@@ -366,8 +383,11 @@ def check_live(key: str, value):
 
 
 def check_live_gain(key: str, value, controller: AdaptiveController):
-    """``value`` (a flat list) of the live gain ``key`` as ``controller`` takes it: the effort
-    limit (m positive numbers) or a matrix of the law checked as at start (shape, SPD)."""
+    """
+    ``value`` (a flat list) of the live gain ``key`` as ``controller`` takes it.
+
+    The effort limit (m positive numbers) or a matrix of the law checked as at start (shape, SPD).
+    """
     name = f'adaptive_controller.{key}'
     law = controller.law
     if key == 'effort_limit':
@@ -386,8 +406,11 @@ def check_live_gain(key: str, value, controller: AdaptiveController):
 
 def build_supervisor(params: dict, controller: AdaptiveController,
                      lock_step: bool | None = None, log=None) -> Supervisor:
-    """The Supervisor (core.supervisor) of ``controller`` from ``adaptive_controller``
-    parameters; ``lock_step`` from ``mode`` if not given."""
+    """
+    Return the Supervisor (core.supervisor) of ``controller``.
+
+    From ``adaptive_controller`` parameters; ``lock_step`` from ``mode`` if not given.
+    """
     p = validate_node('adaptive_controller', params)
     for key in LIVE_CONTROLLER_PARAMETERS:
         check_live(key, p[key])
@@ -440,16 +463,17 @@ class Experiment:
                 build_controller(self.nodes['adaptive_controller']))
 
     def supervisor(self, controller: AdaptiveController, log=None) -> Supervisor:
-        """The offline (lock-step) Supervisor of ``controller`` with this file's settings."""
+        """Return the offline (lock-step) Supervisor of ``controller``, this file's settings."""
         return build_supervisor(self.nodes['adaptive_controller'], controller, True, log)
 
 
 def node_name_pattern(section: str) -> re.Pattern:
-    """The fully qualified node names a parameter-file section applies to, as rcl matches.
+    r"""
+    Return the fully qualified node names a parameter-file section applies to, as rcl matches.
 
     'name' is '/name' (the root namespace); '*' stands for one token of a name and '**'
-    for any number (rclcpp and rclpy turn '/*' into '(/\\w+)' and so '/**' into
-    '(/\\w+)*'): '/**' is every node, '/**/name' a node called name in any namespace.
+    for any number (rclcpp and rclpy turn '/*' into '(/\w+)' and so '/**' into
+    '(/\w+)*'): '/**' is every node, '/**/name' a node called name in any namespace.
     """
     tokens = [t for t in section.strip('/').split('/') if t]
     parts = []
@@ -464,14 +488,20 @@ def fully_qualified(namespace: str, node: str) -> str:
 
 
 def _is_wildcard(section: str) -> bool:
-    """A section whose last token is '*' or '**' ('/**', '/ns/*'): rcl gives a node only
-    the parameters it has of it."""
+    """
+    Return a section whose last token is '*' or '**' ('/**', '/ns/*').
+
+    Rcl gives a node only the parameters it has of it.
+    """
     return section.rstrip('/').rsplit('/', 1)[-1] in ('*', '**')
 
 
 def _merge_sections(matching, known) -> dict:
-    """The parameters of the matching sections in file order, later ones winning; of a
-    wildcard section only the ``known`` ones."""
+    """
+    Return the parameters of the matching sections in file order, later ones winning.
+
+    Of a wildcard section only the ``known`` ones.
+    """
     merged = {}
     for name, values in matching:
         wildcard = _is_wildcard(name)
@@ -480,7 +510,8 @@ def _merge_sections(matching, known) -> dict:
 
 
 def file_sections(tree: dict, path: str) -> list[tuple[str, dict]]:
-    """(section name, flattened parameters) in file order.
+    """
+    (section name, flattened parameters) in file order.
 
     Both layouts rcl reads: 'name:' or '/ns/name:' holding ``ros__parameters``, and a
     namespace key holding node keys ('ns: name: ros__parameters:' is '/ns/name').
@@ -513,7 +544,8 @@ def file_sections(tree: dict, path: str) -> list[tuple[str, dict]]:
 
 def load_experiment(path: str, overrides: dict | None = None,
                     namespace: str = '/') -> Experiment:
-    """Read and validate an experiment file. Raises ConfigurationError naming the parameter.
+    """
+    Read and validate an experiment file. Raises ConfigurationError naming the parameter.
 
     Each node, named as it runs in ``namespace``, takes the sections that match its fully
     qualified name with rcl's rules (:func:`node_name_pattern`), in file order, later ones
@@ -580,7 +612,7 @@ def _merge_recorder(matching) -> dict:
 
 
 def check_compatible(plant, reference, controller) -> None:
-    """The controller's joints and reference signals exist in the plant and reference."""
+    """Return the controller's joints and reference signals exist in the plant and reference."""
     st = controller.structure
     missing = [j for j in st.joint_names if j not in plant.joint_names]
     if missing:
@@ -596,4 +628,3 @@ def check_compatible(plant, reference, controller) -> None:
         raise ConfigurationError('reference_generator.reference',
                                  f'a reference publishing {list(st.reference_signals)}',
                                  f'{list(reference.signals)} (missing {missing})')
-

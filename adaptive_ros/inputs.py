@@ -1,4 +1,5 @@
-"""Checks of what a command or node is given: paths, recordings, numbers (no ROS, no argparse).
+"""
+Checks of what a command or node is given: paths, recordings, numbers (no ROS, no argparse).
 
 Each raises :class:`BadInput` naming the argument, what was expected and what was received;
 the commands (``tools.cli``) and the nodes turn it into their one error line and exit code 2.
@@ -23,7 +24,7 @@ class BadInput(ValueError):
 
 
 def number(text: str, minimum: float | None = None, strict: bool = False) -> float:
-    """A finite float (>= minimum, or > minimum when strict)."""
+    """Return a finite float (>= minimum, or > minimum when strict)."""
     bound = '' if minimum is None else f' {">" if strict else ">="} {minimum:g}'
     try:
         value = float(text)
@@ -36,7 +37,7 @@ def number(text: str, minimum: float | None = None, strict: bool = False) -> flo
 
 
 def input_file(path: str, argument: str = 'input') -> str:
-    """An existing, readable regular file."""
+    """Return an existing, readable regular file."""
     if not os.path.exists(path):
         raise BadInput(argument, 'an existing file', path)
     if os.path.isdir(path):
@@ -47,7 +48,7 @@ def input_file(path: str, argument: str = 'input') -> str:
 
 
 def mcap_file(path: str, argument: str = 'recording', complete: bool = True) -> str:
-    """An MCAP file; with ``complete``, one that was finished (its closing magic is there)."""
+    """Return an MCAP file; with ``complete``, a finished one (its closing magic is there)."""
     input_file(path, argument)
     size = os.path.getsize(path)
     with open(path, 'rb') as fh:
@@ -65,7 +66,7 @@ def mcap_file(path: str, argument: str = 'recording', complete: bool = True) -> 
 
 
 def output_dir(path: str, argument: str = '--output') -> str:
-    """A directory that exists or can be made, and can be written."""
+    """Return a directory that exists or can be made, and can be written."""
     probe = path
     while probe and not os.path.exists(probe):
         probe = os.path.dirname(probe.rstrip('/')) or '.'
@@ -77,7 +78,7 @@ def output_dir(path: str, argument: str = '--output') -> str:
 
 
 def output_file(path: str, argument: str = 'output') -> str:
-    """A file path that can be written (its directory exists or can be made)."""
+    """Return a file path that can be written (its directory exists or can be made)."""
     if not path:
         raise BadInput(argument, 'a file path', path)
     if os.path.isdir(path):

@@ -1,4 +1,5 @@
-"""The lock-step closed loop in one process, with the step semantics of the nodes.
+"""
+The lock-step closed loop in one process, with the step semantics of the nodes.
 
 At sample k (t_k = k dt_ns, integer ns) the plant's joints are read, the
 reference is sampled at t_k, the controller computes u_k from both (and
@@ -9,17 +10,18 @@ advances its parameters to t_k+1), and the plant integrates with u_k held over
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 import math
 import time
-from dataclasses import dataclass
 
 import numpy as np
 
-from adaptive_ros.core.supervisor import Supervisor, adaptive_state_names
+from adaptive_ros.core.supervisor import adaptive_state_names
+from adaptive_ros.core.supervisor import Supervisor
 
 
 def index_map(wanted, available, what: str) -> np.ndarray:
-    """Indices of the names ``wanted`` in ``available``; KeyError naming a missing one."""
+    """Return indices of the names ``wanted`` in ``available``; KeyError naming a missing one."""
     pos = {name: i for i, name in enumerate(available)}
     missing = [w for w in wanted if w not in pos]
     if missing:
@@ -94,7 +96,8 @@ class Trajectory:
 
 def run_closed_loop(plant, reference, controller, dt_ns: int, steps: int,
                     supervisor: Supervisor | None = None) -> Trajectory:
-    """Run ``steps`` lock-step periods (steps + 1 samples) and return the record.
+    """
+    Run ``steps`` lock-step periods (steps + 1 samples) and return the record.
 
     Each paired sample goes through ``supervisor`` (core.supervisor: the fault latch and its
     zero effort, as in the node); one with its defaults (every check off but the non-finite

@@ -9,7 +9,7 @@ HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'foxglove')
 
 
 def foxglove_decode(path) -> dict:
-    """What Foxglove's parser makes of every message of ``path`` (see foxglove/check.mjs)."""
+    """Return what Foxglove's parser makes of every message of ``path`` (foxglove/check.mjs)."""
     node = shutil.which('node')
     assert node, 'node is not on PATH (make test needs Node.js for the Foxglove check)'
     assert os.path.isdir(os.path.join(HERE, 'node_modules')), \

@@ -17,7 +17,7 @@ _ids = itertools.count()
 
 
 def new_domain_id() -> int:
-    """A domain id for one test, different for each test and for concurrent runs."""
+    """Return a domain id for one test, different for each test and for concurrent runs."""
     return 1 + (os.getpid() * 7 + next(_ids)) % 100
 
 
@@ -68,7 +68,8 @@ class InProcess:
 
 
 def node_parameters(values: dict) -> list:
-    """``--params-file`` arguments for {node: {name: value}}, to follow the experiment file.
+    """
+    ``--params-file`` arguments for {node: {name: value}}, to follow the experiment file.
 
     A node's own section of the experiment file wins over a ``-p name:=value`` (rcl applies
     the file's '/**' entry, which -p joins, before the node's section); a second file's
@@ -84,7 +85,7 @@ def node_parameters(values: dict) -> list:
 
 
 def call_service(client, request, limit: float = 10.0):
-    """The response of ``client`` to ``request`` (an executor spins the client's node)."""
+    """Return the response of ``client`` to ``request`` (an executor spins the client's node)."""
     import time
     future = client.call_async(request)
     deadline = time.monotonic() + limit
@@ -95,8 +96,11 @@ def call_service(client, request, limit: float = 10.0):
 
 
 def one_link_sample(t_ns: int, q: float):
-    """The one-link controller's reference (at rest) and a state at link angle ``q``, both
-    stamped ``t_ns``: a sample it answers."""
+    """
+    Return a sample the one-link controller answers, stamped ``t_ns``.
+
+    Its reference (at rest) and a state at link angle ``q``.
+    """
     from sensor_msgs.msg import JointState
 
     from adaptive_ros.nodes.common import to_stamp
@@ -108,8 +112,11 @@ def one_link_sample(t_ns: int, q: float):
 
 def send_one_link_sample(pub_ref, pub_js, t_ns: int, q: float, answers: dict,
                          limit: float = 10.0):
-    """Publish :func:`one_link_sample` at ``t_ns`` and wait until ``answers`` (filled by a
-    subscription, keyed by stamp) holds the answer; return it."""
+    """
+    Publish :func:`one_link_sample` at ``t_ns`` and return the answer.
+
+    Waits until ``answers`` (filled by a subscription, keyed by stamp) holds it.
+    """
     import time
     ref, js = one_link_sample(t_ns, q)
     pub_ref.publish(ref)

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 from scipy.linalg import solve_continuous_lyapunov
 
-from adaptive_ros.core import AdaptiveLaw, ConfigurationError
+from adaptive_ros.core import AdaptiveLaw
+from adaptive_ros.core import ConfigurationError
 from adaptive_ros.core.matrices import square_from_flat
 
 A_c = np.array([[0.0, 1.0], [-2.0, -3.0]])
@@ -12,8 +13,8 @@ R = np.diag([1.0, 2.0])
 
 
 def small_law(**kw):
-    args = dict(A_c=A_c, R=R, B0=[[0.0], [1.0]], Y=np.diag([2.0, 4.0]), Z=[[0.5]],
-                D0=[[0.0], [1.0]], P1=[[4.0]], P2=[[2.0]])
+    args = {'A_c': A_c, 'R': R, 'B0': [[0.0], [1.0]], 'Y': np.diag([2.0, 4.0]), 'Z': [[0.5]],
+            'D0': [[0.0], [1.0]], 'P1': [[4.0]], 'P2': [[2.0]]}
     args.update(kw)
     return AdaptiveLaw(**args)
 
@@ -80,13 +81,13 @@ def test_G_hat_scales_the_effort():
 
 
 @pytest.mark.parametrize('kw, name', [
-    (dict(A_c=[[0.0, 1.0], [2.0, -3.0]]), 'A_c'),                # unstable
-    (dict(R=np.diag([1.0, -1.0])), 'R'),                          # not positive definite
-    (dict(R=[[1.0, 0.5], [0.0, 1.0]]), 'R'),                      # not symmetric
-    (dict(Z=np.eye(2)), 'Z'),                                     # d = 1 from D0
-    (dict(Z=[[0.0]]), 'Z'),
-    (dict(P1=[[-1.0]]), 'P1'),
-    (dict(P2=[[np.nan]]), 'P2'),
+    ({'A_c': [[0.0, 1.0], [2.0, -3.0]]}, 'A_c'),                # unstable
+    ({'R': np.diag([1.0, -1.0])}, 'R'),                          # not positive definite
+    ({'R': [[1.0, 0.5], [0.0, 1.0]]}, 'R'),                      # not symmetric
+    ({'Z': np.eye(2)}, 'Z'),                                     # d = 1 from D0
+    ({'Z': [[0.0]]}, 'Z'),
+    ({'P1': [[-1.0]]}, 'P1'),
+    ({'P2': [[np.nan]]}, 'P2'),
 ])
 def test_bad_matrices_name_the_parameter(kw, name):
     with pytest.raises(ConfigurationError) as err:
@@ -117,9 +118,10 @@ def test_square_from_flat_rejects_other_lengths():
 
 @pytest.mark.parametrize('name', ['van_der_pol', 'one_link', 'flexible_joint'])
 def test_a_deep_copy_is_a_law_of_its_own(name):
-    """copy.deepcopy keeps the fused step's views: the copy steps as the original would,
-    and neither moves the other (a plain deep copy of the views gave NaN efforts)."""
+    # copy.deepcopy keeps the fused step's views: the copy steps as the original would, and neither
+    # moves the other (a plain deep copy of the views gave NaN efforts).
     import copy
+
     from adaptive_ros.config import load_experiment
     from conftest import CONFIG
     law = load_experiment(f'{CONFIG}/{name}.yaml').build()[2].law
@@ -143,7 +145,7 @@ def test_a_deep_copy_is_a_law_of_its_own(name):
 
 
 def two_input_law():
-    """m = 2, n = 4, s = 3, d = 2, p = 3 with off-diagonal gains and a G_hat not I."""
+    """Return a law with m = 2, n = 4, s = 3, d = 2, p = 3, off-diagonal gains, G_hat not I."""
     A_c = np.array([[0.0, 1.0, 0.0, 0.0], [-4.0, -2.0, 0.5, 0.0],
                     [0.0, 0.0, 0.0, 1.0], [0.3, 0.0, -9.0, -3.0]])
     spd = lambda a, b, c: np.array([[a, b, 0.0], [b, c, 0.1], [0.0, 0.1, 1.0]])  # noqa: E731
@@ -156,7 +158,7 @@ def two_input_law():
 
 
 def test_two_input_effort_and_laws_by_hand():
-    """The general (m > 1) path of (5)-(9), written out here as the paper reads."""
+    # The general (m > 1) path of (5)-(9), written out here as the paper reads.
     law = two_input_law()
     x, F = np.array([0.1, -0.2, 0.3, 0.05]), np.array([1.0, -0.5, 2.0])
     w_bar = np.array([[1.0, 0.0, 0.5], [0.2, -1.0, 0.3]])

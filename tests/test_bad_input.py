@@ -1,4 +1,5 @@
-"""Every executable answers bad input with one line and exit code 2, before doing any work.
+"""
+Every executable answers bad input with one line and exit code 2, before doing any work.
 
 Each row runs one executable as a separate process on one bad input: the exit code is 2,
 stderr and stdout hold no traceback, and exactly one line names the argument, what was
@@ -12,8 +13,10 @@ import sys
 
 import pytest
 
-from conftest import CONFIG, ROOT
-from ros_helpers import new_domain_id, ros_env
+from conftest import CONFIG
+from conftest import ROOT
+from ros_helpers import new_domain_id
+from ros_helpers import ros_env
 
 BIN = os.path.dirname(sys.executable)
 NODES = {'plant_simulator', 'reference_generator', 'adaptive_controller', 'mcap_recorder',
@@ -32,7 +35,7 @@ def console_scripts() -> set:
 
 @pytest.fixture(scope='module')
 def files(tmp_path_factory):
-    """A file that is not MCAP, one that is not YAML, a truncated recording, a directory."""
+    """Return a file that is not MCAP, one that is not YAML, a truncated recording, a directory."""
     d = tmp_path_factory.mktemp('inputs')
     (d / 'notes.txt').write_text('not a recording\n')
     (d / 'binary.yaml').write_bytes(b'\x00\xff\xfe: [\n\x89')

@@ -1,5 +1,9 @@
-"""nodes.cdr against rclpy: what the writers produce is what rclpy reads and what a typed
-publisher puts on the wire, byte for byte; what rclpy writes, the readers read."""
+"""
+nodes.cdr against rclpy.
+
+What the writers produce is what rclpy reads and what a typed publisher puts on the wire, byte for
+byte; what rclpy writes, the readers read.
+"""
 
 import math
 import struct
@@ -8,16 +12,24 @@ import time
 import numpy as np
 import pytest
 import rclpy
-from rclpy.serialization import deserialize_message, serialize_message
+from rclpy.serialization import deserialize_message
+from rclpy.serialization import serialize_message
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from adaptive_ros.nodes.cdr import (ClockWriter, Float64ArrayWriter, JointStateReader,
-                                    JointStateView, JointStateWriter, MalformedMessage,
-                                    read_clock, read_joint_state)
-from adaptive_ros.nodes.common import QOS, to_stamp
-from ros_helpers import InProcess, new_domain_id
+from adaptive_ros.nodes.cdr import ClockWriter
+from adaptive_ros.nodes.cdr import Float64ArrayWriter
+from adaptive_ros.nodes.cdr import JointStateReader
+from adaptive_ros.nodes.cdr import JointStateView
+from adaptive_ros.nodes.cdr import JointStateWriter
+from adaptive_ros.nodes.cdr import MalformedMessage
+from adaptive_ros.nodes.cdr import read_clock
+from adaptive_ros.nodes.cdr import read_joint_state
+from adaptive_ros.nodes.common import QOS
+from adaptive_ros.nodes.common import to_stamp
+from ros_helpers import InProcess
+from ros_helpers import new_domain_id
 
 # (names, (len position, len velocity, len effort), frame_id): string lengths of every
 # residue mod 4, empty arrays before and after full ones, non-ASCII names
@@ -65,7 +77,7 @@ def test_reader_reads_what_rclpy_writes(names, lengths, frame_id, t_ns):
 
 
 def test_reader_reads_as_the_full_parse_whatever_came_before():
-    """One reader over every case in turn, each repeated (its fast path), and rclpy's bytes."""
+    # One reader over every case in turn, each repeated (its fast path), and rclpy's bytes.
     read = JointStateReader()
     for k in range(3):
         for names, lengths, frame_id in CASES:
@@ -172,7 +184,7 @@ def test_unreadable_clock_raises_malformed():
 
 
 def test_on_the_wire_the_writers_equal_a_typed_publisher():
-    """A raw subscription gets the same bytes from a typed rclpy publisher and a writer."""
+    # A raw subscription gets the same bytes from a typed rclpy publisher and a writer.
     ros = InProcess(new_domain_id())
     try:
         node = ros.add(rclpy.create_node('cdr_wire', context=ros.context))
@@ -192,8 +204,8 @@ def test_on_the_wire_the_writers_equal_a_typed_publisher():
         for names, lengths, frame_id in CASES:
             arrays = values(lengths, seed=2)
             sent.append(('js', as_msg(names, lengths, frame_id, 123_456_789_012, arrays),
-                         JointStateWriter(names, lengths, frame_id).pack(123_456_789_012,
-                                                                        *arrays)))
+                         JointStateWriter(names, lengths, frame_id).pack(
+                             123_456_789_012, *arrays)))
         sent.append(('fwd', Float64MultiArray(data=[1.0, -2.0]),
                      Float64ArrayWriter(2).pack([1.0, -2.0])))
         sent.append(('clock', Clock(clock=to_stamp(-5)), ClockWriter().pack(-5)))

@@ -5,7 +5,8 @@ import copy
 import pytest
 import yaml
 
-from adaptive_ros.config import ConfigurationError, load_experiment
+from adaptive_ros.config import ConfigurationError
+from adaptive_ros.config import load_experiment
 from conftest import CONFIG
 
 EXAMPLES = ['van_der_pol', 'one_link', 'flexible_joint', 'flexible_joint_paper']
@@ -52,6 +53,7 @@ C = ('/**/adaptive_controller', 'ros__parameters')
 S = ('/**/plant_simulator', 'ros__parameters')
 F = ('/**/reference_generator', 'ros__parameters')
 G = ('/**', 'ros__parameters')
+
 
 def _both(*mutations):
     def mutate(tree):
@@ -124,7 +126,7 @@ def test_malformed_yaml(tmp_path):
 
 
 def test_user_structure_without_editing_the_package(tmp_path, monkeypatch):
-    """A regressor of the user's own, named 'module:Class', is imported and used."""
+    # A regressor of the user's own, named 'module:Class', is imported and used.
     (tmp_path / 'my_structures.py').write_text(
         'import numpy as np\n'
         'from adaptive_ros.structures import OneLinkStructure\n'

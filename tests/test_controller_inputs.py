@@ -1,22 +1,31 @@
-"""Property-based: the controller node's message handling never raises, never publishes a
-non-finite effort and never exceeds its limits, whatever arrives on its topics."""
+"""
+Property-based.
+
+The controller node's message handling never raises, never publishes a non-finite effort and never
+exceeds its limits, whatever arrives on its topics.
+"""
 
 import math
 
+from hypothesis import given
+from hypothesis import HealthCheck
+from hypothesis import settings
+from hypothesis import strategies as st
 import numpy as np
 import pytest
 import rclpy
-from hypothesis import HealthCheck, given, settings
-from hypothesis import strategies as st
-from rclpy.serialization import deserialize_message, serialize_message
+from rclpy.serialization import deserialize_message
+from rclpy.serialization import serialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import Trigger
 
 from adaptive_ros.nodes.adaptive_controller import AdaptiveControllerNode
-from adaptive_ros.nodes.common import to_ns, to_stamp
+from adaptive_ros.nodes.common import to_ns
+from adaptive_ros.nodes.common import to_stamp
 from conftest import CONFIG
-from ros_helpers import new_domain_id, one_link_sample
+from ros_helpers import new_domain_id
+from ros_helpers import one_link_sample
 
 LIMIT = 5.0
 
@@ -75,8 +84,11 @@ moderate = st.floats(min_value=-10.0, max_value=10.0, allow_nan=False)
 
 @st.composite
 def valid_pair(draw):
-    """A reference and a state of the same stamp, with the names the controller reads (in an
-    order of their own, with an extra joint): a sample it must answer."""
+    """
+    Draw a sample the controller must answer: a reference and a state of the same stamp.
+
+    With the names the controller reads, in an order of their own, with an extra joint.
+    """
     t = draw(st.integers(min_value=0, max_value=2**40))
     ref = JointState(name=['r', 'q_r', 'q_r_dot'],
                      position=[draw(moderate), draw(moderate), draw(moderate)])
@@ -90,14 +102,14 @@ def valid_pair(draw):
 arbitrary = st.tuples(st.booleans(), st.one_of(joint_state().map(wire), st.binary()))
 
 
-@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow,
-                                                                  HealthCheck.function_scoped_fixture])
+@settings(max_examples=300, deadline=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 @given(valid_pair(), st.lists(st.one_of(arbitrary.map(lambda m: [m]), valid_pair()),
                               max_size=15))
 def test_arbitrary_messages(controller, first, rest):
-    """Valid samples among arbitrary states and references and arbitrary bytes: the first
-    is answered with what the core computes, and nothing published is ever non-finite or
-    above effort_limit."""
+    # Valid samples among arbitrary states and references and arbitrary bytes: the first is
+    # answered with what the core computes, and nothing published is ever non-finite or above
+    # effort_limit.
     controller.on_reset(Trigger.Request(), Trigger.Response())   # no fault left from before
     controller.supervisor.last_stamp_ns = None
     controller.supervisor.latest_reference = None
@@ -146,7 +158,7 @@ def test_valid_samples_are_answered_and_bad_ones_get_the_safe_output(controller)
 
 @pytest.mark.parametrize('policy', ['hold', 'zero'])
 def test_a_rejected_state_gets_the_stale_policy_with_a_nonzero_held_effort(controller, policy):
-    """After valid samples the held effort is far from 0, so 'hold' and 'zero' differ."""
+    # After valid samples the held effort is far from 0, so 'hold' and 'zero' differ.
     controller.on_reset(Trigger.Request(), Trigger.Response())
     controller.supervisor.stale_policy = policy
     try:

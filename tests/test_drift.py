@@ -1,4 +1,5 @@
-"""Parameter drift under measurement noise, and what sigma-modification and projection do.
+"""
+Parameter drift under measurement noise, and what sigma-modification and projection do.
 
 Van der Pol (the paper's gains, 1 kHz) with seeded Gaussian noise of std 0.2 on the measured
 position and velocity, 100 s. The plain gradient laws (6)-(9) integrate the noise: the
@@ -74,8 +75,8 @@ DRIFT = {'plain': (20.225, 25.833, 37.502, 43.554), 'sigma': (13.842, 12.336, 11
                                           ('e_modification', {'e_modification': 0.01}),
                                           ('dead_zone', {'dead_zone': 0.5})])
 def test_drift_figures(plain, name, option):
-    """e-modification holds the norm at 14.8; a dead zone of 0.5 only slows the growth
-    (19 to 24); sigma holds it at 11.7; the plain laws go from 20 to 44."""
+    # e-modification holds the norm at 14.8; a dead zone of 0.5 only slows the growth (19 to 24);
+    # sigma holds it at 11.7; the plain laws go from 20 to 44.
     _, at, _ = noisy_run(**option)
     for label, figures in (('plain', plain[1]), (name, at)):
         measured = tuple(figures[s] for s in (20, 40, 80, 100))

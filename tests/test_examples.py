@@ -1,4 +1,5 @@
-"""The paper's three examples reproduced by the offline runner (paper-notes sections 2-4).
+"""
+The paper's three examples reproduced by the offline runner (paper-notes sections 2-4).
 
 The runs are deterministic, so each is held to the figure the README states, measured to
 more digits than it prints (FIGURES), not to a bound a few times looser: a change to a
@@ -11,7 +12,6 @@ import pytest
 from adaptive_ros.config import load_experiment
 from adaptive_ros.loop import run_closed_loop
 from adaptive_ros.tools.sim import steps_of
-
 
 #: What the README's Results table states, to the digits measured (2026-12-15, this machine).
 #: The relative tolerance covers libm differences between machines, nothing more: dropping
@@ -79,10 +79,10 @@ def test_van_der_pol_learns_to_cancel_the_forcing(vdp):
 
 
 def test_van_der_pol_open_loop_is_chaotic_not_regulated(config_path):
-    """Bounded, never settling, and with a positive largest Lyapunov exponent: a neighbour
-    1e-8 away, renormalised every second (Benettin's method), separates on average over
-    300 s at a rate held to the figure measured (0.0154 /s: small, so a run from x(0) + 1e-9
-    needs some 1 400 s to part to the attractor's size; 60 s show no more than 50 times)."""
+    # Bounded, never settling, and with a positive largest Lyapunov exponent: a neighbour 1e-8
+    # away, renormalised every second (Benettin's method), separates on average over 300 s at a
+    # rate held to the figure measured (0.0154 /s: small, so a run from x(0) + 1e-9 needs some
+    # 1 400 s to part to the attractor's size; 60 s show no more than 50 times).
     exp = load_experiment(config_path('van_der_pol'))
     a, b = exp.build()[0], exp.build()[0]
     d0 = 1e-8
@@ -117,8 +117,8 @@ def period_mean_effort(tr, start):
     return tr.u[sel, 0].mean()
 
 
-def gravity_torque(m, phi=np.pi / 6, g=9.8, l=1.0):
-    return m * g * l * np.cos(phi)
+def gravity_torque(m, phi=np.pi / 6, g=9.8, length=1.0):
+    return m * g * length * np.cos(phi)
 
 
 def test_one_link_effort_settles_to_gravity_compensation(one_link):
@@ -155,13 +155,13 @@ def test_flexible_joint_paper_gains_run_to_the_end(config_path):
     held('paper gains max |u|', np.abs(tr.u).max())
 
 
-@pytest.mark.parametrize('dt_ns, fault_at', [(1_000_000, 0.027), (500_000, 0.0365),
-                                              (200_000, 0.0788)],
+@pytest.mark.parametrize('dt_ns, fault_at',
+                         [(1_000_000, 0.027), (500_000, 0.0365), (200_000, 0.0788)],
                          ids=['1 kHz', '2 kHz', '5 kHz'])
 def test_one_link_gains_need_the_fast_loop(config_path, dt_ns, fault_at):
-    """At 1, 2 and 5 kHz the paper's one-link gains blow up (at the samples measured): the
-    supervisor latches a fault on the non-finite effort, as the node does, and the runner
-    goes on with zero effort instead of crashing."""
+    # At 1, 2 and 5 kHz the paper's one-link gains blow up (at the samples measured): the
+    # supervisor latches a fault on the non-finite effort, as the node does, and the runner goes on
+    # with zero effort instead of crashing.
     exp = load_experiment(config_path('one_link'),
                           overrides={'/**': {'sample_period_ns': dt_ns}})
     plant, reference, controller = exp.build()
@@ -177,8 +177,8 @@ def test_one_link_gains_need_the_fast_loop(config_path, dt_ns, fault_at):
 
 
 def test_one_link_smaller_adaptation_gains_alone_do_not_cure_1_khz(config_path):
-    """README: Y and Z a hundred times smaller still blow up at 1 kHz (a fault at 0.068 s,
-    later than the paper's gains at 0.027 s)."""
+    # README: Y and Z a hundred times smaller still blow up at 1 kHz (a fault at 0.068 s, later
+    # than the paper's gains at 0.027 s).
     exp = load_experiment(config_path('one_link'), overrides={
         '/**': {'sample_period_ns': 1_000_000},
         'adaptive_controller': {'Y': [60.0], 'Z': [80.0]}})

@@ -1,5 +1,9 @@
-"""A structure of the user's own, outside the package, named 'module:Class' in the experiment
-file, runs in the offline runner and in the nodes; anything but a Structure is refused."""
+"""
+A structure of the user's own, named 'module:Class' in the experiment file.
+
+Outside the package, it runs in the offline runner and in the nodes; anything but a
+Structure is refused.
+"""
 
 import numpy as np
 import yaml

@@ -1,4 +1,5 @@
-"""The hot paths against the plain forms they replace, so an optimisation cannot drift.
+"""
+The hot paths against the plain forms they replace, so an optimisation cannot drift.
 
 - plants integrated on floats == the NumPy RK4 over f, bit for bit, and the generated
   RK4 of any state size == the NumPy one;
@@ -16,7 +17,8 @@ from scipy.linalg import expm
 from adaptive_ros.config import load_experiment
 from adaptive_ros.core import AdaptiveLaw
 from adaptive_ros.core.adaptive_law import Robustness
-from adaptive_ros.core.integrate import rk4_zoh, rk4_zoh_floats
+from adaptive_ros.core.integrate import rk4_zoh
+from adaptive_ros.core.integrate import rk4_zoh_floats
 from adaptive_ros.loop import run_closed_loop
 from adaptive_ros.models import InputDisturbance
 from adaptive_ros.models.plants import PLANTS

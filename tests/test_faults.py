@@ -8,13 +8,18 @@ import time
 
 import numpy as np
 from rclpy.node import Node
-from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import HistoryPolicy
+from rclpy.qos import QoSProfile
+from rclpy.qos import ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 
 from adaptive_ros.nodes.common import to_ns
 from conftest import CONFIG
-from ros_helpers import InProcess, new_domain_id, node_parameters, node_process
+from ros_helpers import InProcess
+from ros_helpers import new_domain_id
+from ros_helpers import node_parameters
+from ros_helpers import node_process
 
 PARAMS = ['--params-file', f'{CONFIG}/one_link.yaml']
 # three processes and no recorder: the simulator waits for the controller and the reference
@@ -31,7 +36,8 @@ def start_ring(domain, duration='1.0', command_timeout='4.0'):
 
 
 class Watcher(Node):
-    """Stamps of joint_states, (arrival time, effort) of effort_command.
+    """
+    Stamps of joint_states, (arrival time, effort) of effort_command.
 
     Raw and keep-all, read by rclpy only when asked: a watcher slower than the loop
     would otherwise lag behind it, or lose samples from its history.
@@ -186,7 +192,9 @@ def test_simulator_killed_watchdog_commands_zero_effort():
 
 def test_experiment_runner_stops_everything_when_a_process_fails(tmp_path):
     import pytest
-    from adaptive_ros.tools.experiment import ExperimentFailed, run_experiment
+
+    from adaptive_ros.tools.experiment import ExperimentFailed
+    from adaptive_ros.tools.experiment import run_experiment
     from adaptive_ros.tools.stress import alive
     with pytest.raises(ExperimentFailed) as err:
         run_experiment(f'{CONFIG}/one_link.yaml', str(tmp_path), duration=0.1,
@@ -264,8 +272,10 @@ class _Group:
 
 def test_a_recorder_killed_after_a_complete_file_is_a_warning_not_a_lost_run(tmp_path):
     import pytest
+
     from adaptive_ros.tools import sim
-    from adaptive_ros.tools.experiment import ExperimentFailed, _judge
+    from adaptive_ros.tools.experiment import _judge
+    from adaptive_ros.tools.experiment import ExperimentFailed
     assert sim.main([f'{CONFIG}/one_link.yaml', '--output', str(tmp_path), '--duration',
                      '0.01']) == 0
     complete = tmp_path / 'run.mcap'
@@ -288,9 +298,9 @@ def test_a_recorder_killed_after_a_complete_file_is_a_warning_not_a_lost_run(tmp
 
 
 def test_a_fault_offline_and_on_the_nodes_alike(tmp_path):
-    """The same faulty input (|x| past fault_error_bound during the start-up transient of
-    one_link) through the offline runner and through the nodes in lock-step: the same
-    sample latches the fault, both command zero from it on, and the runs are equal."""
+    # The same faulty input (|x| past fault_error_bound during the start-up transient of one_link)
+    # through the offline runner and through the nodes in lock-step: the same sample latches the
+    # fault, both command zero from it on, and the runs are equal.
     from adaptive_ros.config import load_experiment
     from adaptive_ros.loop import run_closed_loop
     from adaptive_ros.recording.run_file import read_trajectory

@@ -1,4 +1,5 @@
-"""Recordings open in Foxglove: every message decodes with Foxglove's own parser.
+"""
+Recordings open in Foxglove: every message decodes with Foxglove's own parser.
 
 The offline runner's file of every example here; the recorded runs in test_nodes.py and
 test_recording_ros.py go through the same check.
@@ -16,7 +17,8 @@ EXAMPLES = ('van_der_pol', 'one_link', 'flexible_joint', 'flexible_joint_paper')
 
 @pytest.mark.parametrize('name', EXAMPLES)
 def test_every_message_of_an_offline_run_decodes_in_foxglove(name, tmp_path):
-    assert sim.main([f'{CONFIG}/{name}.yaml', '--output', str(tmp_path), '--duration', '0.02']) == 0
+    args = [f'{CONFIG}/{name}.yaml', '--output', str(tmp_path), '--duration', '0.02']
+    assert sim.main(args) == 0
     out = assert_foxglove_decodes_everything(tmp_path / 'run.mcap', T.RUN_TOPICS)
     joint_states = out['sample'][T.JOINT_STATES]
     assert joint_states['header']['stamp'] == {'sec': 0, 'nanosec': 0}

@@ -1,4 +1,5 @@
-"""The general (m > 1) path of the adaptive law, against sums written out by hand.
+"""
+The general (m > 1) path of the adaptive law, against sums written out by hand.
 
 Every example has one input and takes the fused path; this checks the matrix path with
 m = 2: the effort (5) and the laws (6)-(9) element by element, step() as forward Euler on
@@ -9,7 +10,8 @@ derivatives() with and without each drift protection, and the composite Lyapunov
 import numpy as np
 import pytest
 
-from adaptive_ros.core import AdaptiveLaw, AdaptiveState
+from adaptive_ros.core import AdaptiveLaw
+from adaptive_ros.core import AdaptiveState
 from adaptive_ros.core.adaptive_law import Robustness
 
 A_c = np.array([[0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0],
@@ -23,8 +25,8 @@ Z = np.array([[1.2, -0.4], [-0.4, 0.9]])
 P1 = np.array([[2.0, 0.5], [0.5, 1.0]])
 P2 = np.array([[1.5, -0.3], [-0.3, 0.8]])
 G_hat = np.array([[1.3, 0.2], [-0.1, 0.7]])
-STATE = dict(K0=[[0.5, -1.0, 0.2], [0.3, 0.1, -0.4]], Phi0=[[-0.8, 0.1], [0.2, -1.1]],
-             theta1_0=[0.7, -0.3], theta2_0=[0.05, -0.2])
+STATE = {'K0': [[0.5, -1.0, 0.2], [0.3, 0.1, -0.4]], 'Phi0': [[-0.8, 0.1], [0.2, -1.1]],
+         'theta1_0': [0.7, -0.3], 'theta2_0': [0.05, -0.2]}
 x = np.array([0.3, -0.2, 0.5, 0.1])
 F = np.array([0.4, -1.1, 0.25])
 w_bar = np.array([[0.9, -0.3], [0.2, 0.6]])
@@ -35,26 +37,26 @@ def law(robustness=None):
 
 
 def by_hand(lw):
-    """u (5) and K', Phi', theta1_hat', theta2_hat' (6)-(9), as sums over indices."""
+    """Return u (5) and K', Phi', theta1_hat', theta2_hat' (6)-(9) as sums over indices."""
     K, Phi = np.array(STATE['K0']), np.array(STATE['Phi0'])
     th1, th2 = np.array(STATE['theta1_0']), np.array(STATE['theta2_0'])
     P = lw.P
     n, m, s, d, p = 4, 2, 3, 2, 2
-    w_hat = [sum(w_bar[l][q] * th1[q] for q in range(p)) + th2[l] for l in range(d)]
-    inner = [sum(K[j][k] * F[k] for k in range(s)) + sum(Phi[j][l] * w_hat[l] for l in range(d))
+    w_hat = [sum(w_bar[c][q] * th1[q] for q in range(p)) + th2[c] for c in range(d)]
+    inner = [sum(K[j][k] * F[k] for k in range(s)) + sum(Phi[j][c] * w_hat[c] for c in range(d))
              for j in range(m)]
     u = [sum(G_hat[i][j] * inner[j] for j in range(m)) for i in range(m)]
     Vd = [2.0 * sum(P[i][j] * x[j] for j in range(n)) for i in range(n)]     # V_s'^T = 2 P x
     bV = [sum(B0[i][j] * Vd[i] for i in range(n)) for j in range(m)]        # B0^T V_s'^T
-    dV = [sum(D0[i][l] * Vd[i] for i in range(n)) for l in range(d)]        # D0^T V_s'^T
-    FY = [sum(F[l] * Y[l][k] for l in range(s)) for k in range(s)]
-    wZ = [sum(w_hat[r] * Z[r][l] for r in range(d)) for l in range(d)]
+    dV = [sum(D0[i][c] * Vd[i] for i in range(n)) for c in range(d)]        # D0^T V_s'^T
+    FY = [sum(F[c] * Y[c][k] for c in range(s)) for k in range(s)]
+    wZ = [sum(w_hat[r] * Z[r][c] for r in range(d)) for c in range(d)]
     P1i, P2i = np.linalg.inv(P1), np.linalg.inv(P2)
     K_dot = [[-0.5 * bV[j] * FY[k] for k in range(s)] for j in range(m)]              # (6)
-    Phi_dot = [[-0.5 * bV[j] * wZ[l] for l in range(d)] for j in range(m)]            # (7)
-    wT_dV = [sum(w_bar[l][q] * dV[l] for l in range(d)) for q in range(p)]
+    Phi_dot = [[-0.5 * bV[j] * wZ[c] for c in range(d)] for j in range(m)]            # (7)
+    wT_dV = [sum(w_bar[c][q] * dV[c] for c in range(d)) for q in range(p)]
     th1_dot = [0.5 * sum(P1i[q][r] * wT_dV[r] for r in range(p)) for q in range(p)]  # (8)
-    th2_dot = [0.5 * sum(P2i[l][r] * dV[r] for r in range(d)) for l in range(d)]      # (9)
+    th2_dot = [0.5 * sum(P2i[c][r] * dV[r] for r in range(d)) for c in range(d)]      # (9)
     return np.array(u), AdaptiveState(np.array(K_dot), np.array(Phi_dot), np.array(th1_dot),
                                       np.array(th2_dot))
 
@@ -110,8 +112,8 @@ def test_step_is_forward_euler_on_the_derivatives(case):
 
 
 def test_composite_V_never_increases_for_two_coupled_inputs():
-    """x' = A x + B0 (u + w), w = w_bar(t) theta1 + theta2, D0 = B0 (matched), G_hat = I:
-    with K_g = [A_c21 - A21, A_c22 - A22] and Phi* = -I, V (10) falls by x^T R x."""
+    # x' = A x + B0 (u + w), w = w_bar(t) theta1 + theta2, D0 = B0 (matched), G_hat = I: with K_g =
+    # [A_c21 - A21, A_c22 - A22] and Phi* = -I, V (10) falls by x^T R x.
     A21, A22 = np.array([[1.0, 0.5], [0.5, -1.0]]), np.array([[0.2, 0.1], [0.0, -0.3]])
     A = np.block([[np.zeros((2, 2)), np.eye(2)], [A21, A22]])
     Bm = np.vstack([np.zeros((2, 2)), np.eye(2)])

@@ -1,19 +1,29 @@
-"""The managed bring-up: the controller and the simulator as lifecycle nodes, driven through
-their standard ~/change_state services from another process."""
+"""
+The managed bring-up.
+
+The controller and the simulator as lifecycle nodes, driven through their standard ~/change_state
+services from another process.
+"""
 
 import time
 
 import numpy as np
 import pytest
 from rclpy.node import Node
-from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import HistoryPolicy
+from rclpy.qos import QoSProfile
+from rclpy.qos import ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 
 from adaptive_ros.nodes.common import QOS
 from adaptive_ros.tools.lifecycle import LifecycleClient
 from conftest import CONFIG
-from ros_helpers import InProcess, new_domain_id, node_parameters, node_process, one_link_sample
+from ros_helpers import InProcess
+from ros_helpers import new_domain_id
+from ros_helpers import node_parameters
+from ros_helpers import node_process
+from ros_helpers import one_link_sample
 
 MANAGED = node_parameters({'adaptive_controller': {'autostart': False,
                                                    'watchdog_timeout': 0.0},
@@ -42,7 +52,6 @@ class Probe(Node):
 
     def received(self) -> list:
         return [list(deserialize_message(d, JointState).effort) for d in self.efforts]
-
 
 
 def settle(probe, samples: int = 5, wait: float = 0.5) -> list:
@@ -136,8 +145,8 @@ def test_a_bad_configuration_is_refused_and_the_node_stays_unconfigured():
 
 
 def test_the_simulator_runs_only_while_active():
-    """A managed simulator (one_link, lock-step, the test's controller and reference: none)
-    publishes nothing until active, and holds its samples while inactive."""
+    # A managed simulator (one_link, lock-step, the test's controller and reference: none)
+    # publishes nothing until active, and holds its samples while inactive.
     domain = new_domain_id()
     solo = node_parameters({'plant_simulator': {'min_subscribers': 1,
                                                 'min_clock_subscribers': 0,

@@ -1,4 +1,5 @@
-"""The controller's live parameters through the real parameter services, as `ros2 param set`.
+"""
+The controller's live parameters through the real parameter services, as `ros2 param set`.
 
 A running controller process; a client of its own calls ``~/set_parameters`` and
 ``~/get_parameters``: a bad value is refused with the reason the start-up check gives and
@@ -10,15 +11,22 @@ import time
 
 import pytest
 from rcl_interfaces.msg import Parameter as ParameterMsg
-from rcl_interfaces.msg import ParameterType, ParameterValue
-from rcl_interfaces.srv import GetParameters, SetParameters
+from rcl_interfaces.msg import ParameterType
+from rcl_interfaces.msg import ParameterValue
+from rcl_interfaces.srv import GetParameters
+from rcl_interfaces.srv import SetParameters
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
-from adaptive_ros.nodes.common import QOS, to_ns
+from adaptive_ros.nodes.common import QOS
+from adaptive_ros.nodes.common import to_ns
 from conftest import CONFIG
-from ros_helpers import (InProcess, call_service, new_domain_id, node_process, one_link_sample,
-                         send_one_link_sample)
+from ros_helpers import call_service
+from ros_helpers import InProcess
+from ros_helpers import new_domain_id
+from ros_helpers import node_process
+from ros_helpers import one_link_sample
+from ros_helpers import send_one_link_sample
 
 
 class Operator(Node):
@@ -34,7 +42,7 @@ class Operator(Node):
         self.create_subscription(JointState, 'effort_command', lambda m: self.commands.__setitem__(
             to_ns(m.header.stamp), list(m.effort)), QOS)
 
-    def set(self, name, value):
+    def set_parameter(self, name, value):
         if isinstance(value, list):
             v = ParameterValue(type=ParameterType.PARAMETER_DOUBLE_ARRAY, double_array_value=value)
         else:
@@ -51,7 +59,7 @@ class Operator(Node):
                 ParameterType.PARAMETER_DOUBLE: value.double_value}[value.type]
 
     def sample(self, k, q):
-        """A reference and a state of stamp k; returns the command that answers it."""
+        """Return a reference and a state of stamp k; returns the command that answers it."""
         return send_one_link_sample(self.pub_ref, self.pub_js, (10**9 + k) * 100_000, q,
                                     self.commands)
 
@@ -87,34 +95,37 @@ def running():
     ('fault_error_bound', math.inf, 'expected a finite number >= 0 (0 switches it off)'),
 ])
 def test_a_bad_value_is_refused_with_the_reason_and_changes_nothing(running, name, value,
-                                                                      expected):
+                                                                    expected):
     before = running.get(name)
-    ok, reason = running.set(name, value)
+    ok, reason = running.set_parameter(name, value)
     assert not ok and f"parameter 'adaptive_controller.{name}': {expected}" in reason
     assert running.get(name) == before
 
 
 def test_a_read_only_parameter_is_refused(running):
-    ok, reason = running.set('A_c', [-1.0, 0.0, 0.0, -1.0])
+    ok, reason = running.set_parameter('A_c', [-1.0, 0.0, 0.0, -1.0])
     assert not ok and 'read-only' in reason
 
 
 def test_stale_policy_set_live_is_applied_at_the_next_sample(running):
-    """'hold' repeats the last effort for a rejected state; after the set, 'zero' commands 0."""
+    # 'hold' repeats the last effort for a rejected state; after the set, 'zero' commands 0.
     for k in range(5):
         held = running.sample(k, -0.5)
     assert abs(held[0]) > 1.0
     assert running.sample(5, math.nan) == held                 # rejected: held
-    assert running.set('stale_policy', 'zero') == (True, '')
+    assert running.set_parameter('stale_policy', 'zero') == (True, '')
     assert running.get('stale_policy') == 'zero'
     running.sample(6, -0.5)
     assert running.sample(7, math.nan) == [0.0]                # rejected: zero now
-    assert running.set('stale_policy', 'hold') == (True, '')
+    assert running.set_parameter('stale_policy', 'hold') == (True, '')
 
 
 def watchdog_zero_after(running, k, wait):
-    """Send sample k, then watch up to ``wait`` s for the watchdog's zero command (it repeats
-    the last stamp with zero effort); the seconds it took, or None."""
+    """
+    Send sample k, then watch up to ``wait`` s for the watchdog's zero command.
+
+    It repeats the last stamp with zero effort. Returns the seconds it took, or None.
+    """
     stamp = (10**9 + k) * 100_000
     running.sample(k, -0.5)
     sent = time.monotonic()
@@ -126,12 +137,12 @@ def watchdog_zero_after(running, k, wait):
 
 
 def test_the_watchdog_timeout_set_live_is_the_one_that_acts(running):
-    """No timed upper bounds (load only delays a trip): loosened to 2 s it does not trip
-    within 1 s, where the start-up 0.5 s would have; set to 0.2 s it trips, not before."""
-    assert running.set('watchdog_timeout', 2.0) == (True, '')
+    # No timed upper bounds (load only delays a trip): loosened to 2 s it does not trip within 1 s,
+    # where the start-up 0.5 s would have; set to 0.2 s it trips, not before.
+    assert running.set_parameter('watchdog_timeout', 2.0) == (True, '')
     assert running.get('watchdog_timeout') == 2.0
     assert watchdog_zero_after(running, 30, 1.0) is None
-    assert running.set('watchdog_timeout', 0.2) == (True, '')
+    assert running.set_parameter('watchdog_timeout', 0.2) == (True, '')
     took = watchdog_zero_after(running, 31, 30.0)
     assert took is not None and took >= 0.2
 
@@ -145,7 +156,7 @@ def test_the_watchdog_timeout_set_live_is_the_one_that_acts(running):
     ('P1', [1.0, 0.0], 'expected 1, 5 or 25 numbers for a 5x5 matrix'),
 ])
 def test_a_bad_gain_or_limit_is_refused_with_the_reason(running, name, value, expected):
-    ok, reason = running.set(name, value)
+    ok, reason = running.set_parameter(name, value)
     assert not ok and f"'adaptive_controller.{name}': {expected}" in reason
 
 
@@ -160,17 +171,17 @@ def test_effort_limit_set_live_clips_from_the_next_sample(running):
     reset(running)
     efforts = [running.sample(40 + k, -0.5)[0] for k in range(5)]
     assert abs(efforts[-1]) > 1.0                   # one_link.yaml: no limit at start
-    assert running.set('effort_limit', [0.25]) == (True, '')
+    assert running.set_parameter('effort_limit', [0.25]) == (True, '')
     assert running.sample(45, -0.5) == [math.copysign(0.25, efforts[-1])]
-    assert running.set('effort_limit', [1000.0]) == (True, '')
+    assert running.set_parameter('effort_limit', [1000.0]) == (True, '')
     assert abs(running.sample(46, -0.5)[0]) > 1.0
 
 
 def test_adaptation_gains_set_live_change_the_laws_and_not_the_effort(running):
-    """After ~/reset the node and a twin controller in this process (the same file) answer
-    the same samples alike; Y and Z set on both at the same sample keep them equal, the
-    effort at that sample does not jump (it uses the parameters held), and the later ones
-    differ from a twin that kept the old gains."""
+    # After ~/reset the node and a twin controller in this process (the same file) answer the same
+    # samples alike; Y and Z set on both at the same sample keep them equal, the effort at that
+    # sample does not jump (it uses the parameters held), and the later ones differ from a twin
+    # that kept the old gains.
     import numpy as np
 
     from adaptive_ros.config import load_experiment
@@ -191,7 +202,8 @@ def test_adaptation_gains_set_live_change_the_laws_and_not_the_effort(running):
         got, (same, _) = both(k, -0.5 + 0.01 * k)
         assert got == same
     new_Y, new_Z = [3000.0, 500.0, 500.0, 3000.0], [4000.0]   # one_link.yaml: 6000 I, 8000
-    assert running.set('Y', new_Y) == (True, '') and running.set('Z', new_Z) == (True, '')
+    assert running.set_parameter('Y', new_Y) == (True, '')
+    assert running.set_parameter('Z', new_Z) == (True, '')
     twins[0].controller.law.set_gains(Y=np.array(new_Y).reshape(2, 2),
                                       Z=np.array(new_Z).reshape(1, 1))
     got, (changed, kept) = both(65, -0.5)

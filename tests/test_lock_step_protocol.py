@@ -1,16 +1,22 @@
-"""The lock-step hand-shake in one process: the reference sent one tick ahead, and the
-controller's and reference generator's clocks on simulated time without use_sim_time."""
+"""
+The lock-step hand-shake in one process.
 
+The reference sent one tick ahead, and the controller's and reference generator's clocks on
+simulated time without use_sim_time.
+"""
+
+from builtin_interfaces.msg import Time
 import pytest
 import rclpy
-from builtin_interfaces.msg import Time
+from rclpy.serialization import deserialize_message
+from rclpy.serialization import serialize_message
 from rosgraph_msgs.msg import Clock
-from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
 
 from adaptive_ros.config import load_experiment
 from adaptive_ros.nodes.adaptive_controller import AdaptiveControllerNode
-from adaptive_ros.nodes.common import to_ns, to_stamp
+from adaptive_ros.nodes.common import to_ns
+from adaptive_ros.nodes.common import to_stamp
 from adaptive_ros.nodes.plant_simulator import PlantSimulator
 from adaptive_ros.nodes.reference_generator import ReferenceGenerator
 from conftest import CONFIG
@@ -111,7 +117,7 @@ def test_without_preview_each_tick_sends_its_own_sample():
 
 
 def test_unreadable_bytes_are_logged_and_change_nothing(context, generator):
-    """Bytes that are not a message, at each node's raw subscriptions."""
+    # Bytes that are not a message, at each node's raw subscriptions.
     garbage = [b'', b'\x00\x01\x00\x00\x01', b'\x01\x02\x03']     # short; not CDR at all
     assert tick(generator, 0) == [0, DT]
     for data in garbage:

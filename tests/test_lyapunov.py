@@ -1,4 +1,5 @@
-"""The composite Lyapunov function (10) never increases where the matching condition holds.
+"""
+The composite Lyapunov function (10) never increases where the matching condition holds.
 
 Van der Pol with d = p = 1 (D0 = B0, w_bar = cos(omega t), theta1 = q): the
 plant's B = B0 and D = B0, so Psi = 1 and K_g = [-(mu + beta), mu] gives
@@ -10,7 +11,8 @@ V' = -x^T R x.
 import numpy as np
 import pytest
 
-from adaptive_ros.core import AdaptiveLaw, AdaptiveState
+from adaptive_ros.core import AdaptiveLaw
+from adaptive_ros.core import AdaptiveState
 
 MU, Q, OMEGA, BETA = 5.0, 5.0, 2.463, 0.8
 # the sampled fused step's largest rise of V in one sample, measured 1.16e-12 of V(0); with the
@@ -86,10 +88,10 @@ def composite_V(law, x, st, K_g, Psi, theta1, theta2):
 
 
 def test_composite_V_never_increases_under_the_sampled_fused_step():
-    """The law as the controller runs it (step_with_lyapunov: u, then the forward-Euler laws)
-    on the plant integrated under zero-order hold, sampled at 10 kHz: V (10) falls by what
-    R dissipates, and no sample raises it by more than the sampling's own second-order
-    error (MAX_SAMPLED_INCREASE)."""
+    # The law as the controller runs it (step_with_lyapunov: u, then the forward-Euler laws) on the
+    # plant integrated under zero-order hold, sampled at 10 kHz: V (10) falls by what R dissipates,
+    # and no sample raises it by more than the sampling's own second-order error
+    # (MAX_SAMPLED_INCREASE).
     law = make_law()
     K_g = np.array([[-(MU + BETA), MU]])
     Psi, theta1, theta2 = np.array([[1.0]]), np.array([Q]), np.array([0.0])

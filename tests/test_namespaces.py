@@ -1,10 +1,14 @@
-"""Two robots on one ROS domain: two complete experiments in two namespaces, neither seeing
-the other's topics, each recorded completely and equal to its offline run."""
+"""
+Two robots on one ROS domain.
+
+Two complete experiments in two namespaces, neither seeing the other's topics, each recorded
+completely and equal to its offline run.
+"""
 
 import threading
 
-import numpy as np
 from mcap.reader import make_reader
+import numpy as np
 
 from adaptive_ros.config import load_experiment
 from adaptive_ros.loop import run_closed_loop

@@ -9,15 +9,24 @@ import time
 
 import numpy as np
 import pytest
-import yaml
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
-from std_srvs.srv import SetBool, Trigger
+from std_srvs.srv import SetBool
+from std_srvs.srv import Trigger
+import yaml
 
-from adaptive_ros.nodes.common import QOS, to_ns
-from conftest import CONFIG, ROOT
-from ros_helpers import (InProcess, call_service, new_domain_id, node_process, ros_env,
-                         send_one_link_sample)
+from adaptive_ros.nodes.common import QOS
+from adaptive_ros.nodes.common import to_ns
+from conftest import CONFIG
+from conftest import ROOT
+from ros_helpers import call_service
+from ros_helpers import InProcess
+from ros_helpers import new_domain_id
+from ros_helpers import node_process
+from ros_helpers import ros_env
+from ros_helpers import send_one_link_sample
+from test_config import base
+from test_config import MALFORMED
 
 NODES = ['plant_simulator', 'reference_generator', 'adaptive_controller']
 
@@ -83,8 +92,6 @@ def test_bad_configuration_exits_nonzero_naming_the_parameter(tmp_path, node, ca
 # The offline loader's table, run against the node that owns each parameter. Left out: the
 # checks that need two nodes' files at once (a controller joint the plant lacks, a reference
 # that lacks a signal), which a single node cannot see; the experiment runner makes them.
-from test_config import MALFORMED, base  # noqa: E402
-
 CROSS_NODE = {'unknown joint', 'wrong reference for the structure', 'missing section',
               'unknown node'}
 OWNER = {'/**/adaptive_controller': 'adaptive_controller',
@@ -112,8 +119,8 @@ def test_malformed_table_on_the_owning_node(tmp_path, label, mutate, name):
 
 @pytest.mark.parametrize('node', NODES)
 def test_a_namespaced_node_without_its_section_says_so(node):
-    """A root-namespace section does not match /robot1/<node>: the node names itself and the
-    file's sections, and exits 2 (it used to run another experiment without a word)."""
+    # A root-namespace section does not match /robot1/<node>: the node names itself and the file's
+    # sections, and exits 2 (it used to run another experiment without a word).
     import tempfile
     with open(f'{CONFIG}/one_link.yaml', encoding='utf-8') as fh:
         tree = yaml.safe_load(fh)
@@ -238,8 +245,8 @@ def test_reset_and_freeze_on_a_running_controller():
 
 
 def test_a_command_line_value_the_file_shadows_is_named_in_a_warning():
-    """rcl applies the file's /** section (which -p joins) before the node's own section, so
-    a -p of a value that section sets does not take effect: the node says so."""
+    # rcl applies the file's /** section (which -p joins) before the node's own section, so a -p of
+    # a value that section sets does not take effect: the node says so.
     domain = new_domain_id()
     proc = node_process('reference_generator', '--params-file', f'{CONFIG}/one_link.yaml',
                         '-p', 'parameters.a0:=10.0', '-p', 'preview:=false', domain_id=domain)

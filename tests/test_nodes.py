@@ -1,4 +1,5 @@
-"""The three nodes in separate processes, lock-step, launch-free (adaptive-ros-experiment).
+"""
+The three nodes in separate processes, lock-step, launch-free (adaptive-ros-experiment).
 
 Each run has its own ROS_DOMAIN_ID and discovery stays on loopback. A collector
 node in the test process subscribes to what the nodes publish; the bounds are
@@ -10,9 +11,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 from rclpy.node import Node
-from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import HistoryPolicy
+from rclpy.qos import QoSProfile
+from rclpy.qos import ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
+from test_examples import FIGURES
 
 from adaptive_ros.config import load_experiment
 from adaptive_ros.loop import run_closed_loop
@@ -22,13 +26,14 @@ from adaptive_ros.recording.run_file import read_trajectory
 from adaptive_ros.tools.experiment import run_experiment
 from adaptive_ros.tools.sim import steps_of
 from conftest import CONFIG
-from test_examples import FIGURES
 from foxglove_check import assert_foxglove_decodes_everything
-from ros_helpers import InProcess, new_domain_id
+from ros_helpers import InProcess
+from ros_helpers import new_domain_id
 
 
 class Collector(Node):
-    """Records joint_states, reference and effort_command; :meth:`by_stamp` reads them.
+    """
+    Records joint_states, reference and effort_command; :meth:`by_stamp` reads them.
 
     Raw and keep-all, so that a loop faster than this thread's executor does not push
     samples out of the subscriptions' history; rclpy deserialises them afterwards.
@@ -91,9 +96,9 @@ def test_every_process_exits_cleanly(experiment):
 
 
 def test_bounds_on_what_a_subscriber_received(experiment):
-    """The simulator waits for this subscriber on joint_states, so it sees every state; its
-    reference and effort_command subscriptions may match the other nodes a little later, so
-    the bounds are taken where it holds all three, and on the complete recording too."""
+    # The simulator waits for this subscriber on joint_states, so it sees every state; its
+    # reference and effort_command subscriptions may match the other nodes a little later, so the
+    # bounds are taken where it holds all three, and on the complete recording too.
     name, summary, data = experiment
     js, ref, cmd = data['joint_states'], data['reference'], data['effort_command']
     samples = steps_of(CASES[name], load_experiment(f'{CONFIG}/{name}.yaml').sample_period_ns) + 1
@@ -140,9 +145,9 @@ def test_every_recorded_message_decodes_in_foxglove(experiment):
 
 
 def test_a_clean_run_logs_no_error(experiment):
-    """The simulator finishing is the end of the run, not a fault; test_recipe.py lets the
-    controller outlive the simulator past its watchdog (INFO there, no ERROR), and
-    test_faults.py holds that a simulator killed mid-run still trips it as an error."""
+    # The simulator finishing is the end of the run, not a fault; test_recipe.py lets the
+    # controller outlive the simulator past its watchdog (INFO there, no ERROR), and test_faults.py
+    # holds that a simulator killed mid-run still trips it as an error.
     _, summary, _ = experiment
     logs = Path(summary['mcap']).parent / 'logs'
     for node in summary['exit_codes']:

@@ -1,4 +1,5 @@
-"""What the README says of the controller that no other test holds.
+"""
+What the README says of the controller that no other test holds.
 
 Every parameter declared with a description and the read-only flag config.py gives it; the
 laws advanced by the stamp difference in real time and by the nominal period after a clock
@@ -14,19 +15,24 @@ import rclpy
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from adaptive_ros.config import NODE_PARAMETERS, RECORDER_PARAMETERS, load_experiment
+from adaptive_ros.config import load_experiment
+from adaptive_ros.config import NODE_PARAMETERS
+from adaptive_ros.config import RECORDER_PARAMETERS
 from adaptive_ros.core.controller import sample_period
 from adaptive_ros.loop import run_closed_loop
 from adaptive_ros.nodes.adaptive_controller import AdaptiveControllerNode
 from adaptive_ros.nodes.mcap_recorder import McapRecorder
 from adaptive_ros.nodes.plant_simulator import PlantSimulator
 from adaptive_ros.nodes.reference_generator import ReferenceGenerator
-from adaptive_ros.recording.run_file import read_trajectory, write_trajectory
-from adaptive_ros.tools import rerun, sim
+from adaptive_ros.recording.run_file import read_trajectory
+from adaptive_ros.recording.run_file import write_trajectory
+from adaptive_ros.tools import rerun
+from adaptive_ros.tools import sim
 from conftest import CONFIG
-from ros_helpers import new_domain_id, one_link_sample
+from ros_helpers import new_domain_id
+from ros_helpers import one_link_sample
 
-NODES = {"plant_simulator": PlantSimulator, "reference_generator": ReferenceGenerator,
+NODES = {'plant_simulator': PlantSimulator, 'reference_generator': ReferenceGenerator,
          'adaptive_controller': AdaptiveControllerNode, 'mcap_recorder': McapRecorder}
 
 
@@ -78,8 +84,8 @@ def one_link(**controller):
 
 
 def test_anti_windup_holds_the_laws_while_the_effort_saturates():
-    """With effort_limit below what the start needs, the parameters stay put while clipped
-    and move again once the effort is within the limit; without anti-windup they move."""
+    # With effort_limit below what the start needs, the parameters stay put while clipped and move
+    # again once the effort is within the limit; without anti-windup they move.
     for anti_windup in (True, False):
         exp, (plant, reference, controller) = one_link(effort_limit=[5.0],
                                                        anti_windup=anti_windup)
@@ -103,7 +109,8 @@ def test_a_non_finite_effort_latches_the_fault_until_reset():
     node.pub_command.publish = lambda data: sent.append(data)
     node.pub_forward.publish = lambda data: None
     node.pub_state.publish = lambda data: None
-    from rclpy.serialization import deserialize_message, serialize_message
+    from rclpy.serialization import deserialize_message
+    from rclpy.serialization import serialize_message
     try:
         def sample(k, q):
             ref, js = one_link_sample((3 * 10**9 + k) * 100_000, q)
@@ -126,7 +133,7 @@ def test_a_non_finite_effort_latches_the_fault_until_reset():
 
 
 def test_rerun_exits_1_when_the_logged_efforts_differ(tmp_path, capsys):
-    """A regression check: the stored configuration must reproduce the logged efforts."""
+    # A regression check: the stored configuration must reproduce the logged efforts.
     config = f'{CONFIG}/one_link.yaml'
     assert sim.main([config, '--output', str(tmp_path / 'same'), '--duration', '0.05']) == 0
     assert rerun.main([str(tmp_path / 'same' / 'run.mcap')]) == 0

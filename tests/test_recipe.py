@@ -1,4 +1,5 @@
-"""The README's `ros2 run` recipe: four executables, four shells, only the experiment file.
+"""
+The README's `ros2 run` recipe: four executables, four shells, only the experiment file.
 
 Whatever order they start in, the recording holds every sample from t = 0 on every topic
 and the experiment file in its metadata (the recorder and the simulator read what the file
@@ -17,9 +18,13 @@ import pytest
 import yaml
 
 from adaptive_ros.recording import topics as T
-from adaptive_ros.recording.mcap_io import CONFIG_METADATA, read_messages, read_metadata, stamp_ns
+from adaptive_ros.recording.mcap_io import CONFIG_METADATA
+from adaptive_ros.recording.mcap_io import read_messages
+from adaptive_ros.recording.mcap_io import read_metadata
+from adaptive_ros.recording.mcap_io import stamp_ns
 from conftest import CONFIG
-from ros_helpers import new_domain_id, ros_env
+from ros_helpers import new_domain_id
+from ros_helpers import ros_env
 
 BIN = os.path.dirname(sys.executable)
 DURATION = 0.2
@@ -32,7 +37,7 @@ ORDERS = [
 
 
 def recipe(node, config, output):
-    """The README's line for ``node``, with the executable this environment installed."""
+    """Return the README's line for ``node``, with the executable this environment installed."""
     args = [os.path.join(BIN, node), '--ros-args', '--params-file', config]
     return args + (['-p', f'output:={output}'] if node == 'mcap_recorder' else [])
 

@@ -3,18 +3,22 @@
 import json
 from pathlib import Path
 
+from mcap.reader import make_reader
 import numpy as np
 import pytest
-from mcap.reader import make_reader
 from rosbags.highlevel import AnyReader
-from rosbags.typesys import Stores, get_typestore
+from rosbags.typesys import get_typestore
+from rosbags.typesys import Stores
 
 from adaptive_ros.config import load_experiment
 from adaptive_ros.loop import run_closed_loop
 from adaptive_ros.recording import topics as T
-from adaptive_ros.recording.run_file import read_trajectory, write_trajectory
-from adaptive_ros.recording.schemas import ros2msg_schema, type_hash
-from adaptive_ros.tools import plot, sim
+from adaptive_ros.recording.run_file import read_trajectory
+from adaptive_ros.recording.run_file import write_trajectory
+from adaptive_ros.recording.schemas import ros2msg_schema
+from adaptive_ros.recording.schemas import type_hash
+from adaptive_ros.tools import plot
+from adaptive_ros.tools import sim
 from conftest import CONFIG
 
 
@@ -75,12 +79,13 @@ uint32 nanosec
 
 
 def test_schema_text_is_rosbag2s():
-    """rosbag2 names each dependency exactly as the field spells it (pkg/Type, no /msg/)."""
+    # rosbag2 names each dependency exactly as the field spells it (pkg/Type, no /msg/).
     assert ros2msg_schema('sensor_msgs/msg/JointState') == JOINT_STATE_SCHEMA
     assert ros2msg_schema('sensor_msgs/JointState') == JOINT_STATE_SCHEMA
 
 
-@pytest.mark.parametrize('type_name', sorted(set(T.RUN_TOPICS.values()) | {'rosgraph_msgs/msg/Clock'}))
+@pytest.mark.parametrize('type_name',
+                         sorted(set(T.RUN_TOPICS.values()) | {'rosgraph_msgs/msg/Clock'}))
 def test_every_dependency_is_named_as_its_field_spells_it(type_name):
     blocks = ros2msg_schema(type_name).split('\n' + '=' * 80 + '\n')
     field_types = set()
@@ -107,7 +112,7 @@ def get_share(pkg):
 
 
 def test_summary_json(run_dir):
-    """summary.json says what the recording holds, recomputed here from the file."""
+    # summary.json says what the recording holds, recomputed here from the file.
     out, _ = run_dir
     saved = json.loads((out / 'summary.json').read_text())
     tr = read_trajectory(str(out / 'run.mcap'))
@@ -140,7 +145,7 @@ def test_write_then_read_round_trip_is_exact(tmp_path):
 
 
 def test_figures_from_a_run(run_dir, tmp_path, monkeypatch):
-    """Each figure plots the recording's own numbers, on labelled axes with units."""
+    # Each figure plots the recording's own numbers, on labelled axes with units.
     out, _ = run_dir
     figures = {}
     save = plot._save
@@ -162,8 +167,8 @@ def test_figures_from_a_run(run_dir, tmp_path, monkeypatch):
     assert np.array_equal(lines[0][0], tr.x[:, 0]) and np.array_equal(lines[0][1], tr.x[:, 1])
     for j, (xl, yl, lines) in enumerate(figures['states.png']):
         assert xl == 'time [s]' and yl == 'position [rad]'
-        assert np.array_equal(lines[0][0], tr.t) and np.array_equal(lines[0][1],
-                                                                     tr.positions[:, j])
+        assert np.array_equal(lines[0][0], tr.t)
+        assert np.array_equal(lines[0][1], tr.positions[:, j])
     (_, _, state_lines), (xl, _, v_lines) = figures['error.png']
     assert xl == 'time [s]'
     for i, (_, y) in enumerate(state_lines):

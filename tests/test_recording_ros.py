@@ -1,35 +1,43 @@
 """Recording with mcap_recorder, replaying with mcap_replayer, re-running on a log."""
 
 import json
+from pathlib import Path
 import re
 import signal
 import struct
 import time
-from pathlib import Path
 
+from mcap.reader import make_reader
 import numpy as np
 import pytest
-from mcap.reader import make_reader
 from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import HistoryPolicy
+from rclpy.qos import QoSProfile
+from rclpy.qos import ReliabilityPolicy
 from rosbags.highlevel import AnyReader
-from rosbags.typesys import Stores, get_typestore
+from rosbags.typesys import get_typestore
+from rosbags.typesys import Stores
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from adaptive_ros.nodes.common import QOS, to_ns
+from adaptive_ros.nodes.common import QOS
+from adaptive_ros.nodes.common import to_ns
 from adaptive_ros.recording import topics as T
 from adaptive_ros.recording.mcap_io import read_metadata
 from adaptive_ros.recording.recover import recover
 from adaptive_ros.recording.schemas import ros2msg_schema
-from adaptive_ros.tools import plot, rerun, sim
+from adaptive_ros.tools import plot
+from adaptive_ros.tools import rerun
+from adaptive_ros.tools import sim
 from adaptive_ros.tools.experiment import run_experiment
 from conftest import CONFIG
 from foxglove_check import assert_foxglove_decodes_everything
-from ros_helpers import InProcess, new_domain_id, node_process
+from ros_helpers import InProcess
+from ros_helpers import new_domain_id
+from ros_helpers import node_process
 
 DURATION = 0.3
 
@@ -275,6 +283,7 @@ def test_recover_cli_on_a_truncated_file(recorded, tmp_path):
     assert recover_cli.main([str(cut), str(tmp_path / 'fixed.mcap')]) == 0
     with open(tmp_path / 'fixed.mcap', 'rb') as fh:
         summary = make_reader(fh).get_summary()
+
     # every message of the readable half, byte for byte: on each topic the first ones recorded
     def raw(path):
         with open(path, 'rb') as fh:
@@ -288,14 +297,15 @@ def test_recover_cli_on_a_truncated_file(recorded, tmp_path):
         assert got == sorted(r for r in original if r[0] == topic)[:len(got)]
         assert [r[1] for r in got] == list(range(len(got)))
     with open(recorded[0] / 'run.mcap', 'rb') as fh:
-        channels = {c.topic: dict(c.metadata) for c in make_reader(fh).get_summary().channels.values()}
+        recorded_channels = make_reader(fh).get_summary().channels.values()
+        channels = {c.topic: dict(c.metadata) for c in recorded_channels}
     assert {c.topic: dict(c.metadata) for c in summary.channels.values()} == channels
     assert read_metadata(str(tmp_path / 'fixed.mcap'))['adaptive_ros'] == \
         read_metadata(str(recorded[0] / 'run.mcap'))['adaptive_ros']
 
 
 def test_gate_topics_wait_for_the_ready_topics(tmp_path):
-    """The simulator's start rests on this: no joint_states subscriber before the rest."""
+    # The simulator's start rests on this: no joint_states subscriber before the rest.
     domain = new_domain_id()
     ros = InProcess(domain)
     node = ros.add(Node('gated_publisher', context=ros.context))

@@ -4,7 +4,9 @@ import numpy as np
 import pytest
 
 from adaptive_ros.core.integrate import rk4_zoh
-from adaptive_ros.references import FlexibleJointTrajectory, ReferenceModel, Sine
+from adaptive_ros.references import FlexibleJointTrajectory
+from adaptive_ros.references import ReferenceModel
+from adaptive_ros.references import Sine
 
 TRAJ = FlexibleJointTrajectory()
 SWITCHES = (0.333, 0.666, 0.999)
@@ -30,7 +32,8 @@ def test_jerk_jumps_where_the_paper_says():
 
 
 def derivative_by_differences(f, t, h=1e-3):
-    """Richardson's O(h^4) central difference of f at t, and a bound of its error.
+    """
+    Richardson's O(h^4) central difference of f at t, and a bound of its error.
 
     The bound is the difference between the central differences at h and h/2 (which
     exceeds the O(h^2) error of either, and so the O(h^4) error of their combination) plus
@@ -73,8 +76,8 @@ def test_reference_model_is_the_solution_of_27():
 
 @pytest.mark.parametrize('times', [(0.3, 0.7, 1.2), (0.25, 0.25, 0.9)])
 def test_other_switch_times_stay_continuous_and_end_where_they_should(times):
-    """The paper's times make sin(pi (t + T_b)/(T_c - T_b)) equal sin(pi (t - T_b)/...) at the
-    switches by chance; other times do not, so the pieces must be written as (41)-(42) say."""
+    # The paper's times make sin(pi (t + T_b)/(T_c - T_b)) equal sin(pi (t - T_b)/...) at the
+    # switches by chance; other times do not, so the pieces must be written as (41)-(42) say.
     ta, tb, tc = times
     traj = FlexibleJointTrajectory({'T_a': ta, 'T_b': tb, 'T_c': tc})
     for t_s in times:
@@ -91,7 +94,8 @@ def test_other_switch_times_stay_continuous_and_end_where_they_should(times):
 
 
 def test_constant_and_step_references():
-    from adaptive_ros.references import Constant, Step
+    from adaptive_ros.references import Constant
+    from adaptive_ros.references import Step
     c = Constant({'value': 0.7})
     assert c.signals == ('r_d', 'r_d_1', 'r_d_2', 'r_d_3', 'r_d_4')
     assert c.sample(0.0).tolist() == c.sample(12.5).tolist() == [0.7, 0.0, 0.0, 0.0, 0.0]

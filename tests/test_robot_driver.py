@@ -1,4 +1,5 @@
-"""The simulator swapped for a robot driver: the unchanged controller drives a stand-in.
+"""
+The simulator swapped for a robot driver: the unchanged controller drives a stand-in.
 
 The stand-in is written here, independent of the package's plant code: it
 publishes joint_states the way ros2_control's joint_state_broadcaster does (its
@@ -17,9 +18,13 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from adaptive_ros.nodes.common import QOS, to_ns, to_stamp
+from adaptive_ros.nodes.common import QOS
+from adaptive_ros.nodes.common import to_ns
+from adaptive_ros.nodes.common import to_stamp
 from conftest import CONFIG
-from ros_helpers import InProcess, new_domain_id, node_process
+from ros_helpers import InProcess
+from ros_helpers import new_domain_id
+from ros_helpers import node_process
 
 DT_NS = 100_000
 STEPS = 10_000          # 1 s at 10 kHz, across the mass change at 0.5 s
@@ -78,7 +83,8 @@ class OneLinkRobot(Node):
             self.qd += h / 6 * (a1 + 2 * a2 + 2 * a3 + a4)
 
     def tick(self):
-        """Publish /clock for t_k; the joint state follows once the reference of t_k is out.
+        """
+        Publish /clock for t_k; the joint state follows once the reference of t_k is out.
 
         The reference generator follows this clock, as it would a simulator's; the
         controller is not told about any of this and answers each state with the latest

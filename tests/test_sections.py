@@ -1,4 +1,5 @@
-"""Parameter-file sections: the loader matches them to nodes exactly as rcl does.
+"""
+Parameter-file sections: the loader matches them to nodes exactly as rcl does.
 
 Each case writes a file whose base section ('/**/plant_simulator') configures the plant and a
 second section (of the form under test) sets ``parameters.mu``; a node of the test's own, with
@@ -9,10 +10,11 @@ file the same way.
 
 import pytest
 import rclpy
-import yaml
 from rclpy.node import Node
+import yaml
 
-from adaptive_ros.config import ConfigurationError, load_experiment
+from adaptive_ros.config import ConfigurationError
+from adaptive_ros.config import load_experiment
 from conftest import CONFIG
 
 FORMS = ['plant_simulator', '/plant_simulator', '/**/plant_simulator', '/robot1/plant_simulator',

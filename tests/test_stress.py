@@ -1,4 +1,5 @@
-"""Start-up and shutdown ten times in a row (the release check runs fifty: README, Tests).
+"""
+Start-up and shutdown ten times in a row (the release check runs fifty: README, Tests).
 
 Each cycle is a complete four-process experiment; the stress tool fails a cycle that needed
 more than SIGINT to stop, left a child alive (by PID) or a Fast DDS shared-memory file behind.
@@ -10,7 +11,8 @@ import subprocess
 import sys
 
 from conftest import CONFIG
-from ros_helpers import new_domain_id, ros_env
+from ros_helpers import new_domain_id
+from ros_helpers import ros_env
 
 CYCLES = 10
 

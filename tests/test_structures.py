@@ -1,4 +1,5 @@
-"""Every shipped structure matches its plant: the error dynamics are what the structure claims.
+"""
+Every shipped structure matches its plant: the error dynamics are what the structure claims.
 
 With the plant's true parameters (the structures' nominal values equal them here), at random
 states, inputs and times, the error derivative ė (the structure's e differentiated along the
@@ -43,7 +44,8 @@ SAMPLES = 200
 
 
 class RichTrajectory:
-    """r_d, a sum of three sines, and its four derivatives.
+    """
+    r_d, a sum of three sines, and its four derivatives.
 
     The paper's move keeps the second and fourth derivatives proportional within each piece
     (one frequency), so no fit could tell their coefficients apart; three frequencies can.
@@ -63,7 +65,7 @@ class RichTrajectory:
 
 
 def draw(rng, name, plant):
-    """A plant state and a time."""
+    """Return a plant state and a time."""
     n = plant.state_size
     x = rng.uniform(-2.0, 2.0, n)
     if name.startswith('flexible_joint'):
@@ -80,7 +82,7 @@ def error_of(structure, plant, reference, t, x):
 
 
 def derivative(structure, plant, reference, t, x, u, h=1e-4):
-    """d e / d t along x' = f(t, x, u): fourth-order central difference (Richardson)."""
+    """Return d e / d t along x' = f(t, x, u) (fourth-order central difference, Richardson)."""
     f = plant.f(t, x, np.array([u]))
 
     def e(tau):
@@ -126,9 +128,10 @@ def fit(case):
     theta1 = c[s:s + p]
     theta2 = c[s + p:s + p + d] if law.use_theta2 else np.zeros(d)
     print(f'{config} {overrides}: residual {residual:.3g}')
-    return dict(residual=residual, scale=max(scale), B=np.array(B_seen), B0=B0, D0=D0, G_hat=G_hat, free=free,
-                theta1=theta1, theta2=theta2, structure=structure, plant=plant,
-                reference=reference, config=config, rng=rng)
+    return {'residual': residual, 'scale': max(scale), 'B': np.array(B_seen), 'B0': B0,
+            'D0': D0, 'G_hat': G_hat, 'free': free, 'theta1': theta1, 'theta2': theta2,
+            'structure': structure, 'plant': plant, 'reference': reference, 'config': config,
+            'rng': rng}
 
 
 @pytest.mark.parametrize('name', list(CASES))
@@ -159,7 +162,7 @@ def test_a_structure_that_cannot_represent_its_plant_is_caught(name):
 
 
 def test_flexible_joint_theta1_is_the_derived_one():
-    """The linear row's constant is the derivation's: [-K beta/IJ, -(K/I + K/J), -beta/J, -1]."""
+    # The linear row's constant is the derivation's: [-K beta/IJ, -(K/I + K/J), -beta/J, -1].
     out = fit(CASES['flexible_joint linear_matched'])
     p = out['plant'].params
     I, J, K, beta = p['I'], p['J'], p['K'], p['beta']

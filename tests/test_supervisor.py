@@ -1,5 +1,9 @@
-"""The supervisor (core.supervisor) without ROS: pairing, repeats, stale inputs, the fault
-latch and the watchdog, each against what the controller alone computes."""
+"""
+The supervisor (core.supervisor) without ROS.
+
+Pairing, repeats, stale inputs, the fault latch and the watchdog, each against what the controller
+alone computes.
+"""
 
 import copy
 
@@ -7,7 +11,8 @@ import numpy as np
 import pytest
 
 from adaptive_ros.config import load_experiment
-from adaptive_ros.core.supervisor import RejectedInput, Supervisor
+from adaptive_ros.core.supervisor import RejectedInput
+from adaptive_ros.core.supervisor import Supervisor
 from conftest import CONFIG
 
 DT = 100_000                                   # one_link.yaml: 10 kHz

@@ -1,6 +1,7 @@
 """Numerical core: the adaptive law, matrix checks and integration. Imports no ROS module."""
 
-from adaptive_ros.core.adaptive_law import AdaptiveLaw, AdaptiveState
+from adaptive_ros.core.adaptive_law import AdaptiveLaw
+from adaptive_ros.core.adaptive_law import AdaptiveState
 from adaptive_ros.core.integrate import rk4_zoh
 from adaptive_ros.core.matrices import ConfigurationError
 

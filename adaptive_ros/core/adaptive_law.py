@@ -1,4 +1,5 @@
-"""Direct adaptive control law of Fu & Cheng, Theorem 2.1 and Corollary 2.1.
+"""
+Direct adaptive control law of Fu & Cheng, Theorem 2.1 and Corollary 2.1.
 
 Plant (13): ``x' = f(x) + B u + D w(t, x)`` with ``w = w_bar(x, t) theta1 + theta2``.
 
@@ -28,22 +29,21 @@ with ``A_c^T P + P A_c + R = 0`` (25).
 from __future__ import annotations
 
 import copy
-
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from dataclasses import field
 
 import numpy as np
 
-from adaptive_ros.core.matrices import (
-    ConfigurationError,
-    check_hurwitz,
-    check_shape,
-    check_spd,
-)
+from adaptive_ros.core.matrices import check_hurwitz
+from adaptive_ros.core.matrices import check_shape
+from adaptive_ros.core.matrices import check_spd
+from adaptive_ros.core.matrices import ConfigurationError
 
 
 @dataclass(frozen=True)
 class Robustness:
-    """Protections against parameter drift, all off by default (the paper's laws).
+    """
+    Protections against parameter drift, all off by default (the paper's laws).
 
     sigma : sigma-modification, leakage -sigma * theta added to every law
         (Ioannou & Kokotovic, 1983).
@@ -73,7 +73,8 @@ class Robustness:
 
 @dataclass
 class AdaptiveState:
-    """The adaptive parameters; a copy can be stored and restored.
+    """
+    The adaptive parameters; a copy can be stored and restored.
 
     K (m, s), Phi (m, d), theta1_hat (p,), theta2_hat (d,). In the law's own
     state the four are views into one vector (see :meth:`packed`), so a copy of
@@ -88,7 +89,7 @@ class AdaptiveState:
 
     @classmethod
     def packed(cls, m: int, s: int, d: int, p: int, values=None) -> 'AdaptiveState':
-        """A state whose fields are views into one vector [K, Phi, theta1_hat, theta2_hat]."""
+        """Return a state whose fields view one vector [K, Phi, theta1_hat, theta2_hat]."""
         vec = np.zeros(m * s + m * d + p + d)
         if values is not None:
             vec[:] = values
@@ -115,7 +116,8 @@ class AdaptiveState:
 
 
 class AdaptiveLaw:
-    """Theorem 2.1 adaptive controller for any n, m, s, d, p.
+    """
+    Theorem 2.1 adaptive controller for any n, m, s, d, p.
 
     Parameters
     ----------
@@ -132,6 +134,7 @@ class AdaptiveLaw:
     K0, Phi0, theta1_0, theta2_0 : initial adaptive parameters (zeros if None).
     names : prefix of the parameter names in error messages.
     robustness : drift protections (:class:`Robustness`); none by default.
+
     """
 
     def __init__(self, A_c, R, B0, Y, Z, D0, P1, P2=None, G_hat=None,
@@ -196,7 +199,7 @@ class AdaptiveLaw:
         self.robustness = robustness or Robustness()
 
     def _make_scratch(self) -> None:
-        """The one-input step's scratch: z, then P x and b, as views into one buffer."""
+        """Return the one-input step's scratch: z, then P x and b, as views into one buffer."""
         n, s, d, p = self.n, self.s, self.d, self.p
         buf = np.zeros(s + d + p + d + n + 1)
         sd, sdp = s + d, s + d + p
@@ -206,8 +209,12 @@ class AdaptiveLaw:
         self._gPb, self._Px = buf[sdp:], buf[sdp + d:-1]
 
     def __deepcopy__(self, memo):
-        """A law of its own whose views are views again: a plain deep copy copies each view
-        apart, and the fused step would then read a stale scratch and a stale [K, Phi]."""
+        """
+        Return a law of its own whose views are views again.
+
+        A plain deep copy copies each view apart, and the fused step would then read a stale
+        scratch and a stale [K, Phi].
+        """
         new = object.__new__(type(self))
         memo[id(self)] = new
         for key, value in self.__dict__.items():
@@ -219,7 +226,8 @@ class AdaptiveLaw:
         return new
 
     def set_gains(self, Y=None, Z=None, P1=None, P2=None) -> None:
-        """New adaptation gains of (6)-(9), each checked as at construction (shape, SPD).
+        """
+        Set new adaptation gains of (6)-(9), each checked as at construction (shape, SPD).
 
         Only the laws' rates change: the effort (5) depends on the parameters held, so
         it does not jump. Y (s, s), Z (d, d), P1 (p, p), P2 (d, d); None keeps a gain.
@@ -239,13 +247,18 @@ class AdaptiveLaw:
         self._gain_products()
 
     def _gain_products(self) -> None:
-        """What the laws use of Y, Z, P1, P2: P1^-1, P2^-1, P2^-1 D0^T P and, for one input,
-        the fused step's G (at construction and after :meth:`set_gains`)."""
+        """
+        Return what the laws use of Y, Z, P1, P2.
+
+        P1^-1, P2^-1, P2^-1 D0^T P and, for one input, the fused step's G (at construction and
+        after :meth:`set_gains`).
+        """
         self.P1_inv = np.linalg.inv(self.P1)
         self.P2_inv = np.linalg.inv(self.P2)
         self._P2inv_D0tP = self.P2_inv @ self._D0tP          # (d, n)
         if self.m == 1:
             from scipy.linalg import block_diag
+
             # step_with_lyapunov's one-input path: all of (6)-(9) as one product
             # theta += dt G z with G = blockdiag(Y, Z, P1^-1, P2^-1) (the P2^-1 block zero
             # if theta2 is off) and z = [-b F; -b w_hat; w_bar^T g; g], b = B0^T P x,
@@ -281,7 +294,8 @@ class AdaptiveLaw:
 
     def effort(self, F: np.ndarray, w_bar: np.ndarray, state: AdaptiveState | None = None,
                w_hat: np.ndarray | None = None) -> np.ndarray:
-        """Control (5)/(15): u = G_hat (K F + Phi w_hat), (m,).
+        """
+        Control (5)/(15): u = G_hat (K F + Phi w_hat), (m,).
 
         ``w_hat``: the disturbance estimate if already computed for this state.
         """
@@ -305,7 +319,8 @@ class AdaptiveLaw:
         return AdaptiveState(K_dot, Phi_dot, theta1_dot, theta2_dot)
 
     def advance(self, x, F, w_bar, dt: float, w_hat: np.ndarray | None = None) -> None:
-        """Advance the parameters from t_k to t_k + dt: forward Euler on (6)-(9).
+        """
+        Advance the parameters from t_k to t_k + dt: forward Euler on (6)-(9).
 
         Forward Euler is the scheme the paper-notes' figures were measured with.
         The drift protections of :class:`Robustness` apply when switched on. The
@@ -341,7 +356,8 @@ class AdaptiveLaw:
                     value *= rb.projection_bound / norm
 
     def step(self, x, F, w_bar, dt: float, adapt: bool = True) -> np.ndarray:
-        """One sampled-data step: return u(t_k), then advance the parameters.
+        """
+        One sampled-data step: return u(t_k), then advance the parameters.
 
         The effort uses the parameters held at t_k. ``adapt=False`` holds them.
         """
@@ -349,7 +365,8 @@ class AdaptiveLaw:
 
     def step_with_lyapunov(self, x, F, w_bar, dt: float,
                            adapt: bool = True) -> tuple[np.ndarray, float]:
-        """:meth:`step`, also returning V_s(x): ``(u (m,), V_s)``.
+        """
+        :meth:`step`, also returning V_s(x): ``(u (m,), V_s)``.
 
         The same numbers as :meth:`effort`, :meth:`advance` and :meth:`V_s` in turn,
         to rounding. For one input and no drift protection (every example), one

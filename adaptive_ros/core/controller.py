@@ -11,7 +11,8 @@ from adaptive_ros.core.adaptive_law import AdaptiveLaw
 
 @dataclass
 class ControlSample:
-    """What one step computed: effort u (m,), state x (n,), V_s(x), parameters used for u.
+    """
+    What one step computed: effort u (m,), state x (n,), V_s(x), parameters used for u.
 
     ``saturated``: u was clipped to the effort limit; ``adapted``: the laws advanced.
     """
@@ -26,7 +27,8 @@ class ControlSample:
 
 def sample_period(last_ns: int | None, t_ns: int, nominal_ns: int, lock_step: bool,
                   max_gap_factor: float = 10.0) -> tuple[float, bool]:
-    """Seconds to advance the laws at stamp ``t_ns``, and whether the timing was reset.
+    """
+    Seconds to advance the laws at stamp ``t_ns``, and whether the timing was reset.
 
     Lock-step and the first sample use the nominal period. In real time the gap
     between stamps is used, unless the clock went backwards or jumped by more than
@@ -42,7 +44,8 @@ def sample_period(last_ns: int | None, t_ns: int, nominal_ns: int, lock_step: bo
 
 
 class AdaptiveController:
-    """Structure + AdaptiveLaw. The structure is any object with ``evaluate``.
+    """
+    Structure + AdaptiveLaw. The structure is any object with ``evaluate``.
 
     ``step(t, positions, velocities, reference, dt)``: positions/velocities
     (len(structure.joint_names),) in the structure's joint order, reference
@@ -58,13 +61,16 @@ class AdaptiveController:
         self.anti_windup = anti_windup
 
     def set_effort_limit(self, effort_limit) -> None:
-        """A new limit (m,) of |u|, from the next step on; None: no limit."""
+        """Return a new limit (m,) of |u|, from the next step on; None: no limit."""
         self.effort_limit = None if effort_limit is None else np.asarray(effort_limit, float)
         self._limit0 = None if effort_limit is None else float(self.effort_limit.ravel()[0])
 
     def step(self, t: float, positions, velocities, reference, dt: float) -> ControlSample:
-        """u(t_k) clipped to the effort limit; then the laws advance, unless frozen or
-        (anti-windup) the effort saturated."""
+        """
+        u(t_k) clipped to the effort limit.
+
+        Then the laws advance, unless frozen or (anti-windup) the effort saturated.
+        """
         x, F, w_bar = self.structure.evaluate(t, positions, velocities, reference)
         law = self.law
         used = law.state.as_vector()

@@ -10,7 +10,8 @@ import numpy as np
 
 def rk4_zoh(f: Callable[[float, np.ndarray, np.ndarray], np.ndarray],
             t: float, x: np.ndarray, u: np.ndarray, dt: float, substeps: int) -> np.ndarray:
-    """Integrate x' = f(t, x, u) over [t, t + dt) with u held, by ``substeps`` RK4 steps.
+    """
+    Integrate x' = f(t, x, u) over [t, t + dt) with u held, by ``substeps`` RK4 steps.
 
     x (n,), u (m,); returns x(t + dt) (n,).
     """
@@ -28,7 +29,8 @@ def rk4_zoh(f: Callable[[float, np.ndarray, np.ndarray], np.ndarray],
 def rk4_zoh_floats(rhs: Callable[[float, Sequence[float], Sequence[float]], Sequence[float]],
                    t: float, x: Sequence[float], u: Sequence[float], dt: float,
                    substeps: int) -> list:
-    """:func:`rk4_zoh` on floats, for small n where NumPy's per-call cost dominates.
+    """
+    :func:`rk4_zoh` on floats, for small n where NumPy's per-call cost dominates.
 
     ``rhs(t, x, u)`` takes x as a tuple of n floats and returns n floats. The same
     operations in the same order as :func:`rk4_zoh`, element by element, so the
@@ -39,7 +41,8 @@ def rk4_zoh_floats(rhs: Callable[[float, Sequence[float], Sequence[float]], Sequ
 
 @functools.lru_cache(maxsize=None)
 def _unrolled_rk4(n: int) -> Callable:
-    """:func:`rk4_zoh_floats` for n states, its element loops written out.
+    """
+    :func:`rk4_zoh_floats` for n states, its element loops written out.
 
     Generated once per n because on Python 3.11 a comprehension is a function call:
     the four stages' loops over n elements cost three times the arithmetic. The

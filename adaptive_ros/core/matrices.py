@@ -1,4 +1,5 @@
-"""Shape and definiteness checks, and the flat-array matrix notation of the YAML files.
+"""
+Shape and definiteness checks, and the flat-array matrix notation of the YAML files.
 
 ROS parameters hold flat arrays only, so a k x k gain is written as
 
@@ -63,7 +64,7 @@ def check_hurwitz(name: str, value) -> None:
 
 
 def square_from_flat(name: str, values, k: int) -> np.ndarray:
-    """A k x k matrix from 1, k or k*k numbers (see the module docstring)."""
+    """Return a k x k matrix from 1, k or k*k numbers (see the module docstring)."""
     a = np.asarray(values, dtype=float).ravel()
     check_finite(name, a)
     if a.size == 1:
@@ -77,7 +78,7 @@ def square_from_flat(name: str, values, k: int) -> np.ndarray:
 
 
 def matrix_from_flat(name: str, values, rows: int, cols: int) -> np.ndarray:
-    """A rows x cols matrix from rows*cols numbers, row-major."""
+    """Return a rows x cols matrix from rows*cols numbers, row-major."""
     a = np.asarray(values, dtype=float).ravel()
     check_finite(name, a)
     if a.size != rows * cols:

@@ -1,4 +1,5 @@
-"""Name -> class lookup for plants, structures and references.
+"""
+Name -> class lookup for plants, structures and references.
 
 A built-in is named by its short name (``van_der_pol``); a user's own class is
 named ``package.module:ClassName`` and imported, so nothing in this package
@@ -7,8 +8,8 @@ has to be edited to add one.
 
 from __future__ import annotations
 
-import importlib
 from dataclasses import dataclass
+import importlib
 
 from adaptive_ros.core.matrices import ConfigurationError
 
@@ -22,7 +23,8 @@ class Parameter:
 
 
 def resolve(kind: str, name: str, builtins: dict, base: type | None = None) -> type:
-    """Return the class called ``name``: a key of ``builtins`` or ``module:Class``.
+    """
+    Return the class called ``name``: a key of ``builtins`` or ``module:Class``.
 
     A ``module:Class`` must name a subclass of ``base`` (the plant, structure or reference
     base class); anything else importable (``builtins:print``) is refused before it is called.
@@ -36,7 +38,7 @@ def resolve(kind: str, name: str, builtins: dict, base: type | None = None) -> t
         except (ImportError, AttributeError) as exc:
             raise ConfigurationError(kind, f"an importable 'module:Class' ({exc})", name) from None
         if base is not None and not (isinstance(found, type) and issubclass(found, base)):
-            raise ConfigurationError(kind, f"a subclass of {base.__module__}.{base.__qualname__}",
+            raise ConfigurationError(kind, f'a subclass of {base.__module__}.{base.__qualname__}',
                                      f'{name} ({type(found).__name__})')
         return found
     raise ConfigurationError(kind, f"one of {sorted(builtins)} or 'module:Class'", name)

@@ -1,4 +1,5 @@
-"""The safety logic around the controller, apart from ROS: one object for every way of running.
+"""
+The safety logic around the controller, apart from ROS: one object for every way of running.
 
 A :class:`Supervisor` answers joint states with efforts. It pairs a state with
 the reference of its stamp (lock-step) or with the latest one (real time,
@@ -17,15 +18,17 @@ monotonic clock (``now``, for the watchdog), both given by the caller.
 
 from __future__ import annotations
 
-import logging
 from collections import OrderedDict
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
+from dataclasses import replace
+import logging
 from math import isfinite
 from typing import Callable
 
 import numpy as np
 
-from adaptive_ros.core.controller import AdaptiveController, sample_period
+from adaptive_ros.core.controller import AdaptiveController
+from adaptive_ros.core.controller import sample_period
 
 STALE_POLICIES = ('hold', 'zero')
 #: the flags at the end of the ~/state vector
@@ -48,7 +51,7 @@ def state_labels(adaptive_names, n: int) -> list[str]:
 
 
 def state_vector(adaptive, V_s: float, x, saturated: bool, fault: bool) -> np.ndarray:
-    """The ~/state values in the order of :func:`state_labels`."""
+    """Return the ~/state values in the order of :func:`state_labels`."""
     return np.concatenate([adaptive, [V_s], x, [float(saturated), float(fault)]])
 
 
@@ -58,7 +61,8 @@ class RejectedInput(Exception):
 
 @dataclass
 class Command:
-    """The answer to one state: effort u (m,) and what ~/state reports with it.
+    """
+    The answer to one state: effort u (m,) and what ~/state reports with it.
 
     kind: ``control`` (the law stepped), ``repeat`` (a stamp answered before),
     ``rejected``, ``stale``, ``fault``, ``watchdog`` or ``inactive`` (the safe effort). x (n,)
@@ -76,7 +80,7 @@ class Command:
     kind: str
 
     def state(self) -> np.ndarray:
-        """The ~/state vector (:func:`state_vector`)."""
+        """Return the ~/state vector (:func:`state_vector`)."""
         return state_vector(self.params, self.V_s, self.x, self.saturated, self.fault)
 
 
@@ -86,7 +90,8 @@ def _log_to_python(level: str, message: str, key: str) -> None:
 
 
 class Supervisor:
-    """Stamp pairing, stale inputs, the fault latch and the watchdog around a controller.
+    """
+    Stamp pairing, stale inputs, the fault latch and the watchdog around a controller.
 
     Parameters
     ----------
@@ -100,6 +105,7 @@ class Supervisor:
     log : ``log(level, message, key)`` with level debug/info/warning/error and key the
         event (rejected, stale, saturated, jump, fault, watchdog); Python's logging if
         not given. Repeated messages are the caller's to throttle, by key.
+
     """
 
     def __init__(self, controller: AdaptiveController, sample_period_ns: int,
@@ -140,19 +146,19 @@ class Supervisor:
 
     # ------------------------------------------------------------------ answers
     def _held(self, t_ns: int, u: np.ndarray, kind: str) -> Command:
-        """A command without a law step: x and V_s NaN, the parameters held."""
+        """Return a command without a law step: x and V_s NaN, the parameters held."""
         law = self.controller.law
         return Command(t_ns, u, np.full(law.n, np.nan), np.nan, law.state.as_vector(), False,
                        self.fault is not None, kind)
 
     def safe_effort(self) -> np.ndarray:
-        """What is commanded without a valid sample: the last effort ('hold') or zero."""
+        """Return what is commanded without a valid sample: the last effort ('hold') or zero."""
         if self.fault is None and self.stale_policy == 'hold':
             return self.last_u.copy()
         return np.zeros(self.m)
 
     def reject(self, t_ns: int | None, reason: str) -> Command | None:
-        """A rejected input, logged; a rejected state (``t_ns``) gets the safe effort."""
+        """Return a rejected input, logged; a rejected state (``t_ns``) gets the safe effort."""
         self.counts['rejected'] += 1
         if t_ns is None:
             self.log('error', f'{reason}: ignored', 'rejected')
@@ -167,7 +173,8 @@ class Supervisor:
             self.log('error', f'FAULT latched: {reason}; zero effort until ~/reset', 'fault')
 
     def sample(self, t_ns: int, positions, velocities, reference) -> Command:
-        """One paired sample: the controller's step, then the fault checks.
+        """
+        One paired sample: the controller's step, then the fault checks.
 
         positions, velocities (joints,) in the structure's order; reference
         (signals,). A fault latched here or before gives zero effort.
@@ -200,7 +207,8 @@ class Supervisor:
 
     # ------------------------------------------------------------------ inputs
     def state(self, t_ns: int, read: Callable[[], tuple], now: float) -> list[Command]:
-        """A joint state of stamp ``t_ns``, received at monotonic time ``now`` (s).
+        """
+        Return a joint state of stamp ``t_ns``, received at monotonic time ``now`` (s).
 
         ``read()`` returns (positions, velocities) in the structure's order or raises
         :class:`RejectedInput`; it is called only when the state is to be used. The
@@ -237,7 +245,7 @@ class Supervisor:
         return [self._answer(t_ns, pos, vel, ref[1])]
 
     def reference(self, t_ns: int, values) -> list[Command]:
-        """A reference sample; in lock-step it answers the state waiting for its stamp."""
+        """Return a reference sample; in lock-step it answers the state waiting for its stamp."""
         values = np.asarray(values, dtype=float)
         if not all(map(isfinite, values.tolist())):
             self.reject(None, 'reference with a non-finite value')
@@ -259,7 +267,8 @@ class Supervisor:
 
     # ------------------------------------------------------------------ time
     def watchdog(self, now: float) -> Command | None:
-        """Zero effort once no state came for ``watchdog_timeout`` s (None while they come).
+        """
+        Zero effort once no state came for ``watchdog_timeout`` s (None while they come).
 
         Logged once per silence: at INFO when the states covered the run's duration
         (a clean end), as an ERROR otherwise.
@@ -280,7 +289,7 @@ class Supervisor:
         return self._held(self.last_stamp_ns or 0, self.last_u.copy(), 'watchdog')
 
     def run_complete(self) -> bool:
-        """The states seen so far cover the experiment's whole duration (a clean end)."""
+        """Return the states seen so far cover the experiment's whole duration (a clean end)."""
         return (self.duration_ns > 0 and self.last_stamp_ns is not None and
                 self.last_stamp_ns - self.first_stamp_ns >= self.duration_ns)
 
@@ -299,8 +308,11 @@ class Supervisor:
         return 'adaptation frozen' if frozen else 'adaptation running'
 
     def deactivate(self) -> Command:
-        """The safe effort on leaving control (a managed node's deactivation): zero, at the
-        last stamp answered."""
+        """
+        Return the safe effort on leaving control (a managed node's deactivation).
+
+        Zero, at the last stamp answered.
+        """
         self.last_u = np.zeros(self.m)
         self.pending.clear()
         return self._held(self.last_stamp_ns or 0, self.last_u.copy(), 'inactive')

@@ -2,14 +2,17 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 
 import numpy as np
 
-from adaptive_ros.core.integrate import rk4_zoh, rk4_zoh_floats
-from adaptive_ros.core.matrices import ConfigurationError, check_finite
-from adaptive_ros.core.registry import Parameter, merge_parameters
+from adaptive_ros.core.integrate import rk4_zoh
+from adaptive_ros.core.integrate import rk4_zoh_floats
+from adaptive_ros.core.matrices import check_finite
+from adaptive_ros.core.matrices import ConfigurationError
+from adaptive_ros.core.registry import merge_parameters
+from adaptive_ros.core.registry import Parameter
 
 
 @dataclass(frozen=True)
@@ -36,7 +39,8 @@ class MeasurementNoise:
 
 @dataclass(frozen=True)
 class InputDisturbance:
-    """An unmodelled torque on the plant inputs, constant + amplitude sin(2 pi f t).
+    """
+    An unmodelled torque on the plant inputs, constant + amplitude sin(2 pi f t).
 
     No regressor of the controller describes it: it tests robustness, not adaptation.
     """
@@ -54,7 +58,8 @@ class InputDisturbance:
 
 
 class Plant:
-    """x' = f(t, x, u) with x (n,), u (m,), and a map from x to named joints.
+    """
+    x' = f(t, x, u) with x (n,), u (m,), and a map from x to named joints.
 
     The base of every plant, the package's and a user's own (``module:Class``; anything
     else is refused). Subclasses set ``joint_names`` (the published joints),
@@ -114,7 +119,8 @@ class Plant:
             self._next_event += 1
 
     def rhs(self, t: float, x, u) -> tuple:
-        """x' = f(t, x, u) in scalar form: x (n floats), u (m floats) -> n floats.
+        """
+        Return x' = f(t, x, u) in scalar form: x (n floats), u (m floats) -> n floats.
 
         A plant that gives ``rhs`` (and not its own :meth:`f`) is integrated on
         floats (:func:`rk4_zoh_floats`), bit-for-bit as :meth:`f` would be.
@@ -122,7 +128,7 @@ class Plant:
         raise NotImplementedError
 
     def f(self, t: float, x: np.ndarray, u: np.ndarray) -> np.ndarray:
-        """x' = f(t, x, u): x (n,), u (m,) -> (n,). Defaults to :meth:`rhs`."""
+        """Return x' for state x (n,) and input u (m,) at t, as (n,); :meth:`rhs` by default."""
         return np.array(self.rhs(t, x, u))
 
     def joints(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

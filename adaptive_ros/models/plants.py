@@ -6,11 +6,13 @@ import math
 
 import numpy as np
 
-from adaptive_ros.models.base import Parameter, Plant
+from adaptive_ros.models.base import Parameter
+from adaptive_ros.models.base import Plant
 
 
 class VanDerPol(Plant):
-    """Forced van der Pol (22) with the sign corrected (paper-notes section 2).
+    """
+    Forced van der Pol (22) with the sign corrected (paper-notes section 2).
 
     v'' - mu (1 - v^2) v' + v = u + q cos(omega t);  x = [v, v'], one joint.
     """
@@ -33,7 +35,8 @@ class VanDerPol(Plant):
 
 
 class OneLink(Plant):
-    """One-link rigid robot on a surface tilted by phi (26).
+    """
+    One-link rigid robot on a surface tilted by phi (26).
 
     q'' = -(d / m l^2) q' + u / (m l^2) - (g / l) cos(q + phi);  x = [q, q'], joint 'link'.
     """
@@ -59,7 +62,8 @@ class OneLink(Plant):
 
 
 class FlexibleJoint(Plant):
-    """Flexible-joint robot (31)-(32), physical two-inertia form.
+    """
+    Flexible-joint robot (31)-(32), physical two-inertia form.
 
     I th1'' + mgl sin th1 - K (th2 - th1) = 0,  J th2'' + beta th2' + K (th2 - th1) = u.
     x = [th1, th1', th2, th2'];  joints 'link' (th1) and 'motor' (th2).

@@ -1,4 +1,5 @@
-"""adaptive_controller: the direct adaptive controller (15)-(19) as a ROS 2 node.
+"""
+adaptive_controller: the direct adaptive controller (15)-(19) as a ROS 2 node.
 
 Subscribes ``joint_states`` (joints matched by name: order free, extra joints
 ignored) and ``reference``. Publishes ``effort_command`` (sensor_msgs/JointState,
@@ -43,20 +44,35 @@ import sys
 import time
 
 from rcl_interfaces.msg import SetParametersResult
-from rclpy.clock import Clock, ClockType
+from rclpy.clock import Clock
+from rclpy.clock import ClockType
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
-from std_srvs.srv import SetBool, Trigger
+from std_srvs.srv import SetBool
+from std_srvs.srv import Trigger
 
-from adaptive_ros.config import (LIVE_CONTROLLER_PARAMETERS, LIVE_GAINS, ConfigurationError,
-                                 build_controller, build_supervisor, check_live,
-                                 check_live_gain)
-from adaptive_ros.core.supervisor import (RejectedInput, Supervisor, adaptive_state_names,
-                                          state_labels)
-from adaptive_ros.nodes.cdr import (Float64ArrayWriter, JointStateReader, JointStateView,
-                                    JointStateWriter, MalformedMessage)
-from adaptive_ros.nodes.common import (QOS, CountingPublisher, ManagedNode, NameIndex,
-                                       StampClock, ros_parameters, run)
+from adaptive_ros.config import build_controller
+from adaptive_ros.config import build_supervisor
+from adaptive_ros.config import check_live
+from adaptive_ros.config import check_live_gain
+from adaptive_ros.config import ConfigurationError
+from adaptive_ros.config import LIVE_CONTROLLER_PARAMETERS
+from adaptive_ros.config import LIVE_GAINS
+from adaptive_ros.core.supervisor import adaptive_state_names
+from adaptive_ros.core.supervisor import RejectedInput
+from adaptive_ros.core.supervisor import state_labels
+from adaptive_ros.nodes.cdr import Float64ArrayWriter
+from adaptive_ros.nodes.cdr import JointStateReader
+from adaptive_ros.nodes.cdr import JointStateView
+from adaptive_ros.nodes.cdr import JointStateWriter
+from adaptive_ros.nodes.cdr import MalformedMessage
+from adaptive_ros.nodes.common import CountingPublisher
+from adaptive_ros.nodes.common import ManagedNode
+from adaptive_ros.nodes.common import NameIndex
+from adaptive_ros.nodes.common import QOS
+from adaptive_ros.nodes.common import ros_parameters
+from adaptive_ros.nodes.common import run
+from adaptive_ros.nodes.common import StampClock
 
 
 class AdaptiveControllerNode(ManagedNode):
@@ -109,8 +125,11 @@ class AdaptiveControllerNode(ManagedNode):
             f'{list(self.signals)}, {p["mode"]}')
 
     def activate(self) -> None:
-        """Answer states from now on, with the adaptive parameters held (the initial ones
-        after configure; ~/reset restores them)."""
+        """
+        Answer states from now on, with the adaptive parameters held.
+
+        The initial ones after configure; ~/reset restores them.
+        """
         self.arm_watchdog()
 
     def deactivate(self) -> None:
@@ -130,8 +149,12 @@ class AdaptiveControllerNode(ManagedNode):
         return self.supervisor.counts
 
     def log_event(self, level: str, text: str, key: str) -> None:
-        """The supervisor's messages; a repeated kind at most once a second (a fault and the
-        watchdog come once per event anyway)."""
+        """
+        Return the supervisor's messages.
+
+        A repeated kind at most once a second (a fault and the watchdog come once per event
+        anyway).
+        """
         now = time.monotonic()
         if key not in ('fault', 'watchdog'):
             if now - self._logged.get(key, -1e9) < 1.0:
@@ -150,7 +173,7 @@ class AdaptiveControllerNode(ManagedNode):
 
     # ------------------------------------------------------------------ inputs
     def read(self, data: bytes, topic: str) -> JointStateView | None:
-        """A serialised JointState (raw subscription); None if unreadable (logged)."""
+        """Return a serialised JointState (raw subscription); None if unreadable (logged)."""
         try:
             return self.readers[topic](data)
         except MalformedMessage as exc:
@@ -194,14 +217,17 @@ class AdaptiveControllerNode(ManagedNode):
             return
         t_ns = msg.stamp_ns
         if self.sim_clock is not None:
-            self.sim_clock.set(t_ns)
+            self.sim_clock.set_time(t_ns)
         self.publish(self.supervisor.state(t_ns, lambda: self.parse_state(msg),
                                            time.monotonic()))
 
     # ------------------------------------------------------------------ outputs
     def publish(self, commands) -> None:
-        """Each command: effort_command first (the simulator waits for it), then the
-        forward command and ~/state."""
+        """
+        Each command.
+
+        Effort_command first (the simulator waits for it), then the forward command and ~/state.
+        """
         for cmd in commands:
             self.pub_command.publish(self.msg_command.pack(cmd.t_ns, effort=cmd.u))
             self.pub_forward.publish(self.msg_forward.pack(cmd.u))
@@ -214,7 +240,7 @@ class AdaptiveControllerNode(ManagedNode):
             self.publish([cmd])
 
     def arm_watchdog(self) -> None:
-        """The watchdog's timer, at a quarter of its timeout (at most 0.05 s); none if off."""
+        """Start the watchdog's timer at a quarter of its timeout (at most 0.05 s); none if off."""
         self.disarm_watchdog()
         timeout = self.supervisor.watchdog_timeout
         if timeout > 0.0:
@@ -227,7 +253,8 @@ class AdaptiveControllerNode(ManagedNode):
             self.watchdog = None
 
     def on_set_parameters(self, parameters) -> SetParametersResult:
-        """``ros2 param set`` of a live parameter: refused with the reason, or applied.
+        """
+        ``ros2 param set`` of a live parameter: refused with the reason, or applied.
 
         Read-only parameters never get here (rclpy refuses them); a live one is checked
         with the rules of the start (config.check_live, check_live_gain) and used from the

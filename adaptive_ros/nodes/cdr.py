@@ -1,4 +1,5 @@
-"""CDR for the loop's messages: what the nodes publish and take on every sample.
+"""
+CDR for the loop's messages: what the nodes publish and take on every sample.
 
 rclpy converts a Python message to CDR and back in C, field by field: here that is
 about 4.5 of the 6 µs of a JointState publish and 10 of the 11 µs of a take. The
@@ -37,7 +38,8 @@ class MalformedMessage(ValueError):
 
 
 def _align(offset: int, size: int) -> int:
-    """``offset`` (from the start of the buffer) aligned for a primitive of ``size`` bytes.
+    """
+    ``offset`` (from the start of the buffer) aligned for a primitive of ``size`` bytes.
 
     CDR counts alignment from the end of the 4-byte encapsulation header.
     """
@@ -70,7 +72,8 @@ class _Template:
         return offset
 
     def arrays(self, counts: Sequence[int]) -> tuple[int, struct.Struct]:
-        """Sequences<float64> of ``counts`` zeros to the end of the message.
+        """
+        Sequences<float64> of ``counts`` zeros to the end of the message.
 
         Returns where the first count is and a Struct that packs counts and values
         from there on, pads included (zeros, as in the template).
@@ -105,7 +108,8 @@ def _wrong_values(names: Sequence[str], counts: Sequence[int], arrays, exc=None)
 
 
 class JointStateWriter:
-    """sensor_msgs/JointState with fixed ``name`` and array lengths, as CDR bytes.
+    """
+    sensor_msgs/JointState with fixed ``name`` and array lengths, as CDR bytes.
 
     ``lengths`` = (len(position), len(velocity), len(effort)); each is 0 or
     len(names), as a joint_state_broadcaster or a command message has them.
@@ -127,7 +131,7 @@ class JointStateWriter:
         self._buf = t.buf
 
     def pack(self, t_ns: int, position=(), velocity=(), effort=()) -> bytes:
-        """The message stamped ``t_ns`` with these values (sequences of floats or arrays)."""
+        """Return the message stamped ``t_ns`` with these values (float sequences or arrays)."""
         buf = self._buf
         _put_stamp(buf, self._stamp, t_ns)
         p, v, e = self.lengths
@@ -230,7 +234,7 @@ def _read_names(data, offset: int) -> tuple[tuple, int]:
 
 
 def _parse_joint_state(data: bytes) -> tuple[JointStateView, int, tuple]:
-    """The view, the end of the names and the three (count offset, count) of the arrays."""
+    """Return the view, the end of the names and the three (count offset, count) of the arrays."""
     try:
         sec, nanosec = _STAMP.unpack_from(data, 4)
         length, offset = _read_u32(data, 12)          # header.frame_id
@@ -248,7 +252,8 @@ def _parse_joint_state(data: bytes) -> tuple[JointStateView, int, tuple]:
 
 
 def read_joint_state(data: bytes) -> JointStateView:
-    """A serialised sensor_msgs/JointState as a :class:`JointStateView`.
+    """
+    Return a serialised sensor_msgs/JointState as a :class:`JointStateView`.
 
     Raises :class:`MalformedMessage` for bytes that are not one.
     """
@@ -258,7 +263,8 @@ def read_joint_state(data: bytes) -> JointStateView:
 
 
 class JointStateReader:
-    """:func:`read_joint_state` for one topic, fast for the layout it saw last.
+    """
+    :func:`read_joint_state` for one topic, fast for the layout it saw last.
 
     A message of the same length whose frame_id and names are the same bytes as the
     last one's has its numbers where that one had them: one precompiled unpack reads
@@ -289,7 +295,7 @@ class JointStateReader:
         return view
 
     def _learn(self, data: bytes, view: JointStateView, names_end: int, blocks) -> None:
-        """The unpack of ``data``'s layout: stamp, then each array's count and values."""
+        """Return the unpack of ``data``'s layout: stamp, then each array's count and values."""
         fmt, offset, slices, index = ['<iI', f'{names_end - 12}x'], names_end, [], 2
         for count_at, count in blocks:
             fmt.append(f'{count_at - offset}xI')
@@ -309,7 +315,7 @@ class JointStateReader:
 
 
 def read_clock(data: bytes) -> int:
-    """A serialised rosgraph_msgs/Clock: its time in nanoseconds."""
+    """Return a serialised rosgraph_msgs/Clock: its time in nanoseconds."""
     if data[:2] != _LE:
         s = _deserialize(data, Clock).clock
         return int(s.sec) * _NS + int(s.nanosec)

@@ -9,23 +9,34 @@ import os
 import signal
 import sys
 
-import rclpy
-import yaml
 from builtin_interfaces.msg import Time
-from rcl_interfaces.msg import ParameterDescriptor, ParameterType
+from rcl_interfaces.msg import ParameterDescriptor
+from rcl_interfaces.msg import ParameterType
+import rclpy
 from rclpy._rclpy_pybind11 import RCLError
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
-from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
-from rclpy.signals import SignalHandlerOptions
+from rclpy.executors import ExternalShutdownException
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.lifecycle import LifecycleNode
+from rclpy.lifecycle import LifecycleState
+from rclpy.lifecycle import TransitionCallbackReturn
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy
+from rclpy.qos import HistoryPolicy
+from rclpy.qos import QoSProfile
+from rclpy.qos import ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
 from rclpy.time import Time as RclTime
 from rclpy.time_source import TimeSource
+import yaml
 
-from adaptive_ros.config import (NODE_PARAMETERS, SELECTORS, ConfigurationError, file_sections,
-                                 parameter_specs)
-from adaptive_ros.inputs import BadInput, input_file
+from adaptive_ros.config import ConfigurationError
+from adaptive_ros.config import file_sections
+from adaptive_ros.config import NODE_PARAMETERS
+from adaptive_ros.config import parameter_specs
+from adaptive_ros.config import SELECTORS
+from adaptive_ros.inputs import BadInput
+from adaptive_ros.inputs import input_file
 from adaptive_ros.loop import index_map
 
 #: Every topic of the loop: reliable, and deep enough that a slow subscriber (a recorder,
@@ -46,11 +57,14 @@ _ARGV: list = []
 
 
 def declare_spec(node: Node, name: str, spec) -> object:
-    """Declare parameter ``name`` by its config.Spec (once: a managed node configured again
-    reads it) and return its value, None if optional and not set."""
+    """
+    Declare parameter ``name`` by its config.Spec (once.
+
+    A managed node configured again reads it) and return its value, None if optional and not set.
+    """
     # use_sim_time is rclpy's own
     if name != 'use_sim_time' and not node.has_parameter(name):
-        ptype, rtype = _TYPES[spec.type]
+        ptype, rtype = _TYPES[spec.ros_type]
         descriptor = ParameterDescriptor(description=spec.description,
                                          read_only=spec.read_only, type=ptype)
         try:
@@ -58,20 +72,21 @@ def declare_spec(node: Node, name: str, spec) -> object:
                                    descriptor)
         except rclpy.exceptions.InvalidParameterTypeException as exc:
             raise ConfigurationError(
-                f'{node.get_name()}.{name}', f'a {spec.type.replace("_", " ")}'
-                + (' (write 2.0, not 2)' if 'double' in spec.type else ''),
+                f'{node.get_name()}.{name}', f'a {spec.ros_type.replace("_", " ")}'
+                + (' (write 2.0, not 2)' if 'double' in spec.ros_type else ''),
                 exc.parameter.value if hasattr(exc, 'parameter') else str(exc)) from None
     try:
         value = node.get_parameter(name).value
     except rclpy.exceptions.ParameterUninitializedException:
         return None                       # optional and not set
-    if spec.type.endswith('_array') and value is not None:
+    if spec.ros_type.endswith('_array') and value is not None:
         value = list(value)
     return value
 
 
 def ros_parameters(node: Node, kind: str) -> dict:
-    """Declare every parameter of ``kind`` (config.NODE_PARAMETERS) on ``node`` and read them.
+    """
+    Declare every parameter of ``kind`` (config.NODE_PARAMETERS) on ``node`` and read them.
 
     The class selector (plant/structure/reference) is read first, since it decides which
     ``parameters.*`` exist. A name in the parameter file that is not declared is an error.
@@ -96,8 +111,11 @@ def ros_parameters(node: Node, kind: str) -> dict:
 
 
 def command_line_values(argv=None) -> dict:
-    """The ``-p name:=value`` (``--param``) values among the ROS arguments, parsed as rcl does
-    (YAML)."""
+    """
+    Return the ``-p name:=value`` (``--param``) values among the ROS arguments.
+
+    Parsed as rcl does (YAML).
+    """
     argv = _ARGV if argv is None else argv
     out = {}
     for flag, arg in zip(argv, argv[1:]):
@@ -111,7 +129,8 @@ def command_line_values(argv=None) -> dict:
 
 
 def warn_shadowed_overrides(node: Node, values: dict) -> None:
-    """A ``-p`` that did not take effect says so.
+    """
+    Return a ``-p`` that did not take effect says so.
 
     rcl applies a parameter file's ``/**`` section, which ``-p`` joins, before the node's own
     section: a value that section sets wins over the command line. Silently, unless told.
@@ -129,7 +148,7 @@ def warn_shadowed_overrides(node: Node, values: dict) -> None:
 
 
 def params_files(argv=None) -> list[str]:
-    """The --params-file paths among this process's ROS arguments."""
+    """Return the --params-file paths among this process's ROS arguments."""
     argv = _ARGV if argv is None else argv
     return [argv[i + 1] for i, a in enumerate(argv[:-1]) if a == '--params-file']
 
@@ -155,7 +174,8 @@ SUCCESS, FAILURE = TransitionCallbackReturn.SUCCESS, TransitionCallbackReturn.FA
 
 
 class ManagedNode(LifecycleNode):
-    """A lifecycle (managed) node that brings itself up when ``autostart`` is true.
+    """
+    A lifecycle (managed) node that brings itself up when ``autostart`` is true.
 
     Subclasses give ``configure()`` (build from the parameters, create the node's
     publishers, subscriptions, services; raise ConfigurationError on a bad one),
@@ -288,7 +308,8 @@ def to_stamp(t_ns: int) -> Time:
 
 
 class StampClock:
-    """A node's clock on simulated time, set from stamps the node receives anyway.
+    """
+    A node's clock on simulated time, set from stamps the node receives anyway.
 
     What use_sim_time gives, without rclpy's own best-effort /clock subscription: in
     lock-step that is a second delivery of every tick to the process, ahead of the
@@ -302,7 +323,7 @@ class StampClock:
         self._source.attach_clock(self.clock)
         self._source.ros_time_is_active = True
 
-    def set(self, t_ns: int) -> None:
+    def set_time(self, t_ns: int) -> None:
         """Set the clock to ``t_ns``; a stamp before 0 (a negative ``sec``) leaves it."""
         if t_ns >= 0:            # rclpy's Time refuses negative values: not for a bad stamp
             self.clock.set_ros_time_override(RclTime(nanoseconds=t_ns,
@@ -310,8 +331,11 @@ class StampClock:
 
 
 class NameIndex:
-    """:func:`adaptive_ros.loop.index_map` of the ``wanted`` names in a message's ``name``
-    list, cached per distinct list; KeyError naming the missing ones.
+    """
+    Map the ``wanted`` names to their indices in a message's ``name`` list.
+
+    :func:`adaptive_ros.loop.index_map`, cached per distinct list; KeyError naming the
+    missing ones.
     """
 
     def __init__(self, wanted, what: str):
@@ -329,7 +353,8 @@ class NameIndex:
 
 
 def make_executor():
-    """rclpy's EventsExecutor (about twice the loop rate of the single-threaded one here).
+    """
+    Return rclpy's EventsExecutor (about twice the loop rate of the single-threaded one here).
 
     ADAPTIVE_ROS_EXECUTOR=single selects the SingleThreadedExecutor. Either is spun in
     short slices by run(): EventsExecutor.spin() does not return on SIGINT.
@@ -341,7 +366,8 @@ def make_executor():
 
 
 def set_thread_priority(node: Node, priority: int) -> bool:
-    """SCHED_FIFO ``priority`` for every thread of this process (0: leave as is).
+    """
+    SCHED_FIFO ``priority`` for every thread of this process (0: leave as is).
 
     Threads inherit the policy of their creator, but rclpy and the DDS layer have
     made theirs by now, so each is set by its id. Without the right to, a warning.
@@ -372,7 +398,8 @@ TEARDOWN_DEADLINE = 5.0
 
 
 def teardown(node, executor) -> None:
-    """Stop the node's timers, take it out of the executor, then destroy both and the context.
+    """
+    Stop the node's timers, take it out of the executor, then destroy both and the context.
 
     In this order because a node still held by the EventsExecutor (a timer callback under
     way, or not yet released) is "in use", and rclpy's destroy_node then waits for it for
@@ -405,7 +432,8 @@ def check_params_files(paths) -> None:
 
 
 def run(node_class, argv=None) -> int:
-    """Create ``node_class()``, spin until it finishes or is shut down, return the exit code.
+    """
+    Create ``node_class()``, spin until it finishes or is shut down, return the exit code.
 
     A bad configuration is logged as one error line and exits 2 before anything moves.
     A node that ends by itself sets ``node.done`` (a Future) to its exit code.
@@ -424,7 +452,7 @@ def run(node_class, argv=None) -> int:
         rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
     except (BadInput, RCLError) as exc:
         reason = str(exc).splitlines()[0] if isinstance(exc, BadInput) else (
-            f"--params-file: expected a parameter file rcl can parse, received "
+            f'--params-file: expected a parameter file rcl can parse, received '
             f"{params_files(argv)} ({str(exc).split('Error: ')[-1].split(', at ')[0]})")
         print(f'[ERROR] [{name}]: bad configuration: {reason}', file=sys.stderr, flush=True)
         return 2

@@ -1,4 +1,5 @@
-"""mcap_recorder: records topics into one MCAP file in rosbag2's own form.
+"""
+mcap_recorder: records topics into one MCAP file in rosbag2's own form.
 
 CDR bytes come straight from ``raw=True`` subscriptions (no re-serialisation);
 schemas are the installed .msg definitions; log time is the node's clock
@@ -25,15 +26,25 @@ import json
 import sys
 import time
 
-from rclpy.clock import Clock, ClockType
+from rclpy.clock import Clock
+from rclpy.clock import ClockType
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy
+from rclpy.qos import HistoryPolicy
+from rclpy.qos import QoSProfile
+from rclpy.qos import ReliabilityPolicy
 
 from adaptive_ros import __version__
-from adaptive_ros.config import RECORDER_PARAMETERS, ConfigurationError, check_thread_priority
+from adaptive_ros.config import check_thread_priority
+from adaptive_ros.config import ConfigurationError
+from adaptive_ros.config import RECORDER_PARAMETERS
 from adaptive_ros.inputs import output_file
-from adaptive_ros.nodes.common import declare_spec, params_files, run
-from adaptive_ros.recording.mcap_io import CONFIG_METADATA, Ros2McapWriter, qos_yaml
+from adaptive_ros.nodes.common import declare_spec
+from adaptive_ros.nodes.common import params_files
+from adaptive_ros.nodes.common import run
+from adaptive_ros.recording.mcap_io import CONFIG_METADATA
+from adaptive_ros.recording.mcap_io import qos_yaml
+from adaptive_ros.recording.mcap_io import Ros2McapWriter
 from adaptive_ros.recording.run_file import config_metadata
 
 PARAMETERS = RECORDER_PARAMETERS
@@ -57,7 +68,8 @@ class McapRecorder(Node):
         if p['chunk_size'] <= 0 or not 0.0 < p['flush_period'] < float('inf'):
             raise ConfigurationError('chunk_size/flush_period', 'positive values',
                                      (p['chunk_size'], p['flush_period']))
-        self.wanted = None if p['topics'] is None else {self.resolve_topic_name(t) for t in p['topics']}
+        self.wanted = (None if p['topics'] is None
+                       else {self.resolve_topic_name(t) for t in p['topics']})
         self.ready_topics = {self.resolve_topic_name(t) for t in (p['ready_topics'] or [])}
         self.gate_topics = {self.resolve_topic_name(t) for t in (p['gate_topics'] or [])}
         self.gate_delay = p['gate_delay']
@@ -142,7 +154,8 @@ class McapRecorder(Node):
         self.get_logger().info(f'recording {topic} ({type_name})')
 
     def drain(self, executor, quiet: float = 0.3, limit: float = 5.0) -> None:
-        """Take what is still queued before the file is finished.
+        """
+        Take what is still queued before the file is finished.
 
         Stopped right after the last sample (the runner's SIGINT follows the simulator's
         exit), the reader's history still holds the samples this node had not taken yet:

@@ -1,4 +1,5 @@
-"""mcap_replayer: plays an MCAP file back onto its topics with the recorded timing.
+"""
+mcap_replayer: plays an MCAP file back onto its topics with the recorded timing.
 
 The CDR bytes of each message are published as they were recorded, in log-time
 order, at ``rate`` times the recorded speed (0: as fast as possible), from
@@ -16,18 +17,26 @@ from __future__ import annotations
 import sys
 import time
 
-import yaml
 from mcap.reader import make_reader
-from rclpy.clock import Clock, ClockType
+from rclpy.clock import Clock
+from rclpy.clock import ClockType
 from rclpy.duration import Duration
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy
+from rclpy.qos import HistoryPolicy
+from rclpy.qos import QoSProfile
+from rclpy.qos import ReliabilityPolicy
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock as ClockMsg
+import yaml
 
-from adaptive_ros.config import ConfigurationError, Spec
+from adaptive_ros.config import ConfigurationError
+from adaptive_ros.config import Spec
 from adaptive_ros.inputs import mcap_file
-from adaptive_ros.nodes.common import CountingPublisher, declare_spec, run, to_stamp
+from adaptive_ros.nodes.common import CountingPublisher
+from adaptive_ros.nodes.common import declare_spec
+from adaptive_ros.nodes.common import run
+from adaptive_ros.nodes.common import to_stamp
 from adaptive_ros.nodes.mcap_recorder import message_class
 
 PARAMETERS = {
@@ -43,7 +52,8 @@ _BATCH = 500     # messages published per timer call at most
 
 
 def qos_from_metadata(metadata: dict) -> QoSProfile:
-    """The recorded offered reliability and durability (rosbag2's YAML), keep-all history.
+    """
+    Return the recorded offered reliability and durability (rosbag2's YAML), keep-all history.
 
     Keep-all makes a reliable publisher wait for a slow subscriber instead of
     overwriting what it has not acknowledged: playing fast must not drop messages.
@@ -102,8 +112,8 @@ class McapReplayer(Node):
         self._last_clock = None
         self.timer = self.create_timer(0.001, self.on_timer,
                                        clock=Clock(clock_type=ClockType.STEADY_TIME))
-        self.get_logger().info(f"playing {p['input']}: {len(self.topic_publishers)} topics at rate "
-                               f"{self.rate}")
+        count = len(self.topic_publishers)
+        self.get_logger().info(f"playing {p['input']}: {count} topics at rate {self.rate}")
 
     def _ready(self) -> bool:
         if self.min_subscribers <= 0:

@@ -1,4 +1,5 @@
-"""plant_simulator: integrates a plant model and publishes it as a robot driver would.
+"""
+plant_simulator: integrates a plant model and publishes it as a robot driver would.
 
 Publishes ``joint_states`` (sensor_msgs/JointState, like ros2_control's
 joint_state_broadcaster) and, in lock-step, ``/clock``; subscribes
@@ -21,22 +22,31 @@ the plant held; with ``autostart`` (the default) it brings itself up.
 from __future__ import annotations
 
 import json
+from math import isfinite
 import sys
 import time
-from math import isfinite
 
 import numpy as np
-from rclpy.clock import Clock, ClockType
+from rclpy.clock import Clock
+from rclpy.clock import ClockType
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 
 from adaptive_ros.config import build_plant
 from adaptive_ros.loop import step_plant
-from adaptive_ros.nodes.cdr import (ClockWriter, JointStateReader, JointStateView,
-                                    JointStateWriter, MalformedMessage)
-from adaptive_ros.nodes.common import (QOS, CountingPublisher, ManagedNode, NameIndex,
-                                       published_counts, ros_parameters, run)
+from adaptive_ros.nodes.cdr import ClockWriter
+from adaptive_ros.nodes.cdr import JointStateReader
+from adaptive_ros.nodes.cdr import JointStateView
+from adaptive_ros.nodes.cdr import JointStateWriter
+from adaptive_ros.nodes.cdr import MalformedMessage
+from adaptive_ros.nodes.common import CountingPublisher
+from adaptive_ros.nodes.common import ManagedNode
+from adaptive_ros.nodes.common import NameIndex
+from adaptive_ros.nodes.common import published_counts
+from adaptive_ros.nodes.common import QOS
+from adaptive_ros.nodes.common import ros_parameters
+from adaptive_ros.nodes.common import run
 
 
 class PlantSimulator(ManagedNode):
@@ -160,7 +170,7 @@ class PlantSimulator(ManagedNode):
 
     # ------------------------------------------------------------------ commands
     def command_effort(self, msg: JointStateView):
-        """The effort for the plant inputs from ``msg``, by joint name; None if unusable."""
+        """Return the effort for the plant inputs from ``msg``, by joint name; None if unusable."""
         try:
             effort = msg.effort
             u = [effort[i] for i in self.input_names(msg.name)]
@@ -177,7 +187,7 @@ class PlantSimulator(ManagedNode):
         return np.array(u)
 
     def on_command(self, data: bytes) -> None:
-        """An effort_command, serialised (a raw subscription: see nodes.cdr)."""
+        """Return an effort_command, serialised (a raw subscription: see nodes.cdr)."""
         if not self.active:
             return
         try:
@@ -244,7 +254,8 @@ class PlantSimulator(ManagedNode):
             self.publish_sample(self.t_ns())
 
     def on_real_time_start(self) -> None:
-        """Close the loop before the wall clock runs: sample 0, again every retry_period.
+        """
+        Close the loop before the wall clock runs: sample 0, again every retry_period.
 
         Matched counts on this side do not prove that the controller's side has matched
         too; a sample published before it has would reach it late (by some 150 ms here)

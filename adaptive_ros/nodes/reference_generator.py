@@ -1,4 +1,5 @@
-"""reference_generator: publishes the reference signals the controller needs.
+"""
+reference_generator: publishes the reference signals the controller needs.
 
 Publishes ``reference``: sensor_msgs/JointState whose ``name`` lists the
 signals (``q_r, q_r_dot, r`` for the reference model (27); ``r_d, r_d_1 ..
@@ -20,14 +21,21 @@ from __future__ import annotations
 
 import sys
 
-from rclpy.clock import Clock, ClockType
+from rclpy.clock import Clock
+from rclpy.clock import ClockType
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 
 from adaptive_ros.config import build_reference
-from adaptive_ros.nodes.cdr import JointStateWriter, MalformedMessage, read_clock
-from adaptive_ros.nodes.common import QOS, CountingPublisher, StampClock, ros_parameters, run
+from adaptive_ros.nodes.cdr import JointStateWriter
+from adaptive_ros.nodes.cdr import MalformedMessage
+from adaptive_ros.nodes.cdr import read_clock
+from adaptive_ros.nodes.common import CountingPublisher
+from adaptive_ros.nodes.common import QOS
+from adaptive_ros.nodes.common import ros_parameters
+from adaptive_ros.nodes.common import run
+from adaptive_ros.nodes.common import StampClock
 
 
 class ReferenceGenerator(Node):
@@ -58,14 +66,14 @@ class ReferenceGenerator(Node):
         self.pub.publish(self.msg.pack(stamp_ns, position=self.reference.sample(t)))
 
     def on_clock(self, data: bytes) -> None:
-        """A /clock tick, serialised (a raw subscription: see nodes.cdr)."""
+        """Return a /clock tick, serialised (a raw subscription: see nodes.cdr)."""
         try:
             t_ns = read_clock(data)
         except MalformedMessage as exc:
             self.get_logger().error(f'/clock unreadable: {exc}; ignored',
                                     throttle_duration_sec=1.0)
             return
-        self.sim_clock.set(t_ns)
+        self.sim_clock.set_time(t_ns)
         if t_ns != self.ahead_ns:
             self.publish(t_ns, t_ns * 1e-9)
         if self.preview_ns:

@@ -1,4 +1,5 @@
-"""MCAP files in rosbag2's own form, written and read without ROS.
+"""
+MCAP files in rosbag2's own form, written and read without ROS.
 
 Written: profile ``ros2``, schemas ``ros2msg`` (from the installed .msg files),
 messages ``cdr``, channel metadata ``offered_qos_profiles`` and ``topic_type_hash``
@@ -11,19 +12,22 @@ from __future__ import annotations
 
 import os
 
-from mcap.writer import CompressionType, Writer
+from mcap.writer import CompressionType
+from mcap.writer import Writer
 from mcap_ros2._dynamic import serialize_dynamic
 from mcap_ros2.reader import read_ros2_messages
 
 from adaptive_ros import __version__
-from adaptive_ros.recording.schemas import normalise, ros2msg_schema, type_hash
+from adaptive_ros.recording.schemas import normalise
+from adaptive_ros.recording.schemas import ros2msg_schema
+from adaptive_ros.recording.schemas import type_hash
 
 _NEVER = '    sec: 9223372036\n    nsec: 854775807\n'
 
 
 def qos_yaml(reliability: str = 'reliable', durability: str = 'volatile',
              history: str = 'keep_last', depth: int = 100) -> str:
-    """An ``offered_qos_profiles`` entry in the YAML form rosbag2 (Jazzy) stores."""
+    """Return an ``offered_qos_profiles`` entry in the YAML form rosbag2 (Jazzy) stores."""
     return (f'- history: {history}\n  depth: {depth}\n  reliability: {reliability}\n'
             f'  durability: {durability}\n  deadline:\n{_NEVER}  lifespan:\n{_NEVER}'
             f'  liveliness: automatic\n  liveliness_lease_duration:\n{_NEVER}'
@@ -31,7 +35,8 @@ def qos_yaml(reliability: str = 'reliable', durability: str = 'volatile',
 
 
 class Ros2McapWriter:
-    """Append-only writer of one rosbag2-style MCAP file.
+    """
+    Append-only writer of one rosbag2-style MCAP file.
 
     ``chunk_size`` bounds what an unfinished file can lose: messages reach the
     disk a chunk at a time, so after a crash at most the last (unfinished)

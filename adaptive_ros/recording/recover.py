@@ -1,4 +1,5 @@
-"""Recover an MCAP file that was never finished (the recorder was killed).
+"""
+Recover an MCAP file that was never finished (the recorder was killed).
 
 Every record up to the first truncated one is read in order (a chunk that was
 cut short is lost whole; the recorder's flush period bounds how much that is)
@@ -11,9 +12,13 @@ from __future__ import annotations
 import struct
 
 from mcap.exceptions import McapError
-from mcap.records import Channel, Message, Metadata, Schema
+from mcap.records import Channel
+from mcap.records import Message
+from mcap.records import Metadata
+from mcap.records import Schema
 from mcap.stream_reader import StreamReader
-from mcap.writer import CompressionType, Writer
+from mcap.writer import CompressionType
+from mcap.writer import Writer
 
 
 def recover(source: str, target: str) -> dict:

@@ -1,4 +1,5 @@
-"""A run as MCAP: write a Trajectory as the nodes' topics, read any run back as arrays.
+"""
+A run as MCAP: write a Trajectory as the nodes' topics, read any run back as arrays.
 
 The same reader serves offline runs and ROS recordings, so plots, analysis and
 re-runs work on both.
@@ -6,16 +7,20 @@ re-runs work on both.
 
 from __future__ import annotations
 
-import os
 from collections import defaultdict
+import os
 
 import numpy as np
 
-from adaptive_ros.core.supervisor import state_labels, state_vector
+from adaptive_ros.core.supervisor import state_labels
+from adaptive_ros.core.supervisor import state_vector
 from adaptive_ros.loop import Trajectory
 from adaptive_ros.recording import topics as T
-from adaptive_ros.recording.mcap_io import (CONFIG_METADATA, Ros2McapWriter, read_messages, stamp,
-                                            stamp_ns)
+from adaptive_ros.recording.mcap_io import CONFIG_METADATA
+from adaptive_ros.recording.mcap_io import read_messages
+from adaptive_ros.recording.mcap_io import Ros2McapWriter
+from adaptive_ros.recording.mcap_io import stamp
+from adaptive_ros.recording.mcap_io import stamp_ns
 
 
 def config_metadata(config_path: str) -> dict:
@@ -34,7 +39,8 @@ def float64_array(values) -> dict:
 
 
 def write_trajectory(path: str, tr: Trajectory, config_path: str | None = None) -> dict:
-    """Write ``tr`` as the five run topics; returns the message count per topic.
+    """
+    Write ``tr`` as the five run topics; returns the message count per topic.
 
     ``config_path``: the experiment file, stored in the file's metadata.
     """
@@ -58,7 +64,8 @@ def write_trajectory(path: str, tr: Trajectory, config_path: str | None = None) 
 
 
 def read_trajectory(path: str, namespace: str = '') -> Trajectory:
-    """Rebuild a Trajectory from a run's MCAP (offline or recorded), matched by stamp.
+    """
+    Rebuild a Trajectory from a run's MCAP (offline or recorded), matched by stamp.
 
     Samples are the stamps present on both joint_states and the controller
     state; the reference is taken at the same stamps where recorded. ``namespace``

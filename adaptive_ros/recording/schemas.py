@@ -1,4 +1,5 @@
-"""ros2msg schemas of the installed .msg definitions, in the form rosbag2 writes them.
+"""
+ros2msg schemas of the installed .msg definitions, in the form rosbag2 writes them.
 
 The text comes from the ``rosbags`` library (``generate_msgdef``, ros_version 2)
 after the installed ``.msg`` files of the type and of every type it uses are
@@ -22,7 +23,9 @@ import os
 import re
 import sys
 
-from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+from rosbags.typesys import get_types_from_msg
+from rosbags.typesys import get_typestore
+from rosbags.typesys import Stores
 
 PRIMITIVES = {
     'bool', 'byte', 'char', 'float32', 'float64', 'int8', 'uint8', 'int16', 'uint16',
@@ -49,7 +52,7 @@ def _find(type_name: str, extension: str) -> str:
 
 @functools.lru_cache(maxsize=None)
 def msg_text(type_name: str) -> str:
-    """The text of ``pkg/msg/Type`` (or ``pkg/Type``) from the installed .msg file."""
+    """Return the text of ``pkg/msg/Type`` (or ``pkg/Type``) from the installed .msg file."""
     with open(_find(type_name, 'msg'), encoding='utf-8') as fh:
         return fh.read()
 
@@ -101,7 +104,7 @@ def _register(type_name: str) -> None:
 
 @functools.lru_cache(maxsize=None)
 def ros2msg_schema(type_name: str) -> str:
-    """The complete definition of ``type_name`` with every dependency, rosbag2's form."""
+    """Return the complete definition of ``type_name`` with every dependency, rosbag2's form."""
     type_name = normalise(type_name)
     _register(type_name)
     text, _ = _typestore().generate_msgdef(type_name, ros_version=2)
@@ -110,7 +113,7 @@ def ros2msg_schema(type_name: str) -> str:
 
 @functools.lru_cache(maxsize=None)
 def type_hash(type_name: str) -> str | None:
-    """The RIHS01 type hash of ``type_name`` as rosidl generated it, or None if not installed."""
+    """Return the RIHS01 type hash of ``type_name`` as rosidl made it; None if not installed."""
     type_name = normalise(type_name)
     try:
         with open(_find(type_name, 'json'), encoding='utf-8') as fh:

@@ -1,4 +1,5 @@
-"""The topics of a run and how their messages are laid out (shared by runner, nodes, tools).
+"""
+The topics of a run and how their messages are laid out (shared by runner, nodes, tools).
 
 ``reference`` and ``~/state`` are sensor_msgs/JointState used as a stamped,
 self-describing vector: ``name`` lists the signals, ``position`` holds their
@@ -7,8 +8,11 @@ values (no custom .msg, so the package stays pure Python).
 
 
 def namespace_prefix(namespace: str | None) -> str:
-    """What a namespace puts before the topics: '/robot1' for '/robot1', 'robot1' or
-    'robot1/'; '' for the root ('', '/' or None)."""
+    """
+    Return what a namespace puts before the topics.
+
+    '/robot1' for '/robot1', 'robot1' or 'robot1/'; '' for the root ('', '/' or None).
+    """
     name = (namespace or '').strip('/')
     return f'/{name}' if name else ''
 

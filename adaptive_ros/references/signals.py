@@ -1,4 +1,5 @@
-"""Reference signals, each a pure function of time (so any process can sample any t).
+"""
+Reference signals, each a pure function of time (so any process can sample any t).
 
 A reference publishes the named signals in ``signals``; ``sample(t)`` returns
 their values at t seconds as an array (len(signals),).
@@ -11,14 +12,16 @@ import math
 import numpy as np
 
 from adaptive_ros.core.matrices import ConfigurationError
-from adaptive_ros.core.registry import Parameter, merge_parameters
+from adaptive_ros.core.registry import merge_parameters
+from adaptive_ros.core.registry import Parameter
 
 #: r_d and its first four derivatives, the signals a tracking structure reads.
 TRAJECTORY_SIGNALS = ('r_d', 'r_d_1', 'r_d_2', 'r_d_3', 'r_d_4')
 
 
 class Reference:
-    """The base of every reference, the package's and a user's own (``module:Class``).
+    """
+    The base of every reference, the package's and a user's own (``module:Class``).
 
     A subclass sets ``signals`` (tuple of str: the names it publishes, in order) and
     ``PARAMETERS`` ({name: registry.Parameter}, read as ``self.params``), and implements
@@ -32,7 +35,7 @@ class Reference:
         self.params = merge_parameters('reference', self.PARAMETERS, parameters or {})
 
     def sample(self, t: float) -> np.ndarray:
-        """The signals' values at t seconds, (len(signals),)."""
+        """Return the signals' values at t seconds, (len(signals),)."""
         raise NotImplementedError
 
 
@@ -88,7 +91,8 @@ class Sine(Reference):
 
 
 class ReferenceModel(Reference):
-    """Second-order reference model (27), q_r'' = -a0 q_r - a1 q_r' + r, r = A sin(omega t).
+    """
+    Second-order reference model (27), q_r'' = -a0 q_r - a1 q_r' + r, r = A sin(omega t).
 
     Solved exactly: x_r(t) = e^{A t} (x_r(0) - x_p(0)) + x_p(t), with x_p the
     sinusoidal steady state and e^{A t} of A = [[0, 1], [-a0, -a1]] in closed form
@@ -117,7 +121,7 @@ class ReferenceModel(Reference):
         self._x0 = (p['q_r0'] - xp0, p['q_r_dot0'] - xp1)
 
     def _particular(self, t) -> tuple:
-        """The sinusoidal steady state (q_r, q_r'), floats (NumPy scalars cost here)."""
+        """Return the sinusoidal steady state (q_r, q_r'), floats (NumPy scalars cost here)."""
         w = self.params['r_omega']
         z = self._H * complex(math.cos(w * t), math.sin(w * t))
         return z.imag, (1j * w * z).imag
@@ -133,7 +137,8 @@ class ReferenceModel(Reference):
 
 
 def expm_companion(a0: float, a1: float, t: float) -> tuple:
-    """e^{A t} for A = [[0, 1], [-a0, -a1]], as rows ((e00, e01), (e10, e11)).
+    """
+    e^{A t} for A = [[0, 1], [-a0, -a1]], as rows ((e00, e01), (e10, e11)).
 
     With lam = -a1/2 and delta^2 = a1^2/4 - a0, e^{A t} = e^{lam t} (c I + s (A - lam I)),
     c = cosh(delta t), s = sinh(delta t)/delta (overdamped), c = cos, s = sin/|delta|
@@ -154,7 +159,8 @@ def expm_companion(a0: float, a1: float, t: float) -> tuple:
 
 
 class FlexibleJointTrajectory(Reference):
-    """The piecewise smooth-velocity move (41)-(42), read as paper-notes section 4 does.
+    """
+    The piecewise smooth-velocity move (41)-(42), read as paper-notes section 4 does.
 
     r_d = (V_m/2)(t - (T_a/pi) sin(pi t/T_a))                          0 <= t < T_a
           V_m (t - T_a/2)                                              T_a <= t < T_b

@@ -1,4 +1,5 @@
-"""The controller's structural knowledge of each example: x, F(x) and w_bar(x, t).
+"""
+The controller's structural knowledge of each example: x, F(x) and w_bar(x, t).
 
 A structure reads named joints and named reference signals and returns
 
@@ -18,12 +19,14 @@ import math
 import numpy as np
 
 from adaptive_ros.core.matrices import ConfigurationError
-from adaptive_ros.core.registry import Parameter, merge_parameters
+from adaptive_ros.core.registry import merge_parameters
+from adaptive_ros.core.registry import Parameter
 from adaptive_ros.references.signals import TRAJECTORY_SIGNALS
 
 
 class Structure:
-    """The base of every structure, the package's and a user's own (``module:Class``).
+    """
+    The base of every structure, the package's and a user's own (``module:Class``).
 
     A subclass sets, as class or instance attributes:
 
@@ -54,14 +57,19 @@ class Structure:
 
     def evaluate(self, t: float, positions: np.ndarray, velocities: np.ndarray,
                  reference: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """x (n,), F (s,), w_bar (d, p) at time t (s, the structure's time origin is the
-        stamps'), from positions and velocities (len(joint_names),) in ``joint_names``
-        order and reference (len(reference_signals),) in ``reference_signals`` order."""
+        """
+        Return x (n,), F (s,), w_bar (d, p) at time t.
+
+        t in s (the structure's time origin is the stamps'), from positions and velocities
+        (len(joint_names),) in ``joint_names`` order and reference
+        (len(reference_signals),) in ``reference_signals`` order.
+        """
         raise NotImplementedError
 
 
 class VanDerPolStructure(Structure):
-    """Example A (23): x = [v, v'], F = [x2, x1^2 x2], w_bar = cos(omega t) I_d.
+    """
+    Example A (23): x = [v, v'], F = [x2, x1^2 x2], w_bar = cos(omega t) I_d.
 
     ``disturbance_dim`` 2 is the paper's choice (theta1 = [0, q], D0 = I_2);
     1 is the scalar matched form of paper-notes section 1 (D0 = B0).
@@ -89,7 +97,8 @@ class VanDerPolStructure(Structure):
 
 
 class OneLinkStructure(Structure):
-    """Example B (28)-(30), corrected (paper-notes section 3).
+    """
+    Example B (28)-(30), corrected (paper-notes section 3).
 
     x = e = [q - q_r, q' - q_r'],  F = e,  w_bar = [[q_r, q_r', cos q, sin q, r]] (d = 1).
     """
@@ -107,7 +116,8 @@ class OneLinkStructure(Structure):
 
 
 class FlexibleJointStructure(Structure):
-    """Example C (37)-(40), corrected (paper-notes section 4).
+    """
+    Example C (37)-(40), corrected (paper-notes section 4).
 
     From link (th1) and motor (th2) measurements and nominal K, I, mgl:
         x = [th1, th1', th1'', th1'''],

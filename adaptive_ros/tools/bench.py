@@ -1,4 +1,5 @@
-"""adaptive-ros-bench: every performance figure, each beside its baseline in the same run.
+"""
+adaptive-ros-bench: every performance figure, each beside its baseline in the same run.
 
 1. controller step (effort + update of K, Phi, theta1_hat, theta2_hat) per example,
    median and p99, beside a plain NumPy implementation written as the paper reads;
@@ -25,10 +26,15 @@ import time
 import numpy as np
 
 from adaptive_ros.config import load_experiment
-from adaptive_ros.loop import run_closed_loop
 from adaptive_ros.inputs import output_file
-from adaptive_ros.tools.cli import Parser, as_type, integer_in
-from adaptive_ros.tools.experiment import ProcessGroup, node_command, ros_env, run_experiment
+from adaptive_ros.loop import run_closed_loop
+from adaptive_ros.tools.cli import as_type
+from adaptive_ros.tools.cli import integer_in
+from adaptive_ros.tools.cli import Parser
+from adaptive_ros.tools.experiment import node_command
+from adaptive_ros.tools.experiment import ProcessGroup
+from adaptive_ros.tools.experiment import ros_env
+from adaptive_ros.tools.experiment import run_experiment
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CONFIG = os.path.join(ROOT, 'config')
@@ -87,10 +93,14 @@ def _inputs(law, n, seed=0):
 
 
 def bench_step(name, n=5000, random_start=False):
-    """Median and p99 of one controller step beside the paper-direct law, and how far apart
-    their efforts and parameters end. ``random_start``: both start from the same random
-    K, Phi, theta1_hat (and theta2_hat if estimated) instead of zero, so that every path of
-    the laws moves the effort from the first step (what the tests hold equal)."""
+    """
+    Time one controller step beside the paper-direct law (median and p99).
+
+    Also how far apart their efforts and parameters end. ``random_start``: both start from
+    the same random K, Phi, theta1_hat (and theta2_hat if estimated) instead of zero, so
+    that every path of the laws moves the effort from the first step (what the tests hold
+    equal).
+    """
     exp = load_experiment(os.path.join(CONFIG, f'{name}.yaml'))
     _, _, controller = exp.build()
     law = controller.law
@@ -121,7 +131,8 @@ def bench_step(name, n=5000, random_start=False):
                              paper.theta2.ravel()])
     params = np.abs(ours_p - base_p).max() / max(np.abs(base_p).max(), 1e-300)
     return {'example': name, 'dims': f'n={law.n} s={law.s} d={law.d} p={law.p}',
-            'median_us': float(np.median(ours)) / 1e3, 'p99_us': float(np.percentile(ours, 99)) / 1e3,
+            'median_us': float(np.median(ours)) / 1e3,
+            'p99_us': float(np.percentile(ours, 99)) / 1e3,
             'baseline_median_us': float(np.median(base)) / 1e3,
             'baseline_p99_us': float(np.percentile(base, 99)) / 1e3,
             'speedup': float(np.median(base) / np.median(ours)),
@@ -130,7 +141,8 @@ def bench_step(name, n=5000, random_start=False):
 
 
 def bench_offline(name, steps=2000, rounds=5):
-    """Steps/s of the offline runner, beside the same runner on the baselines.
+    """
+    Steps/s of the offline runner, beside the same runner on the baselines.
 
     ``baseline``: the paper-direct controller (:class:`PaperController`) and the plant
     on its NumPy path (the generic RK4 over ``f``), both as plainly as they read;
@@ -191,8 +203,12 @@ def bench_lock_step(name, domain, record, priority=0):
 
 
 def bench_timer_floor(seconds=10.0, priority=0, role='timer'):
-    """What this machine allows, in a process of its own: ``role`` 'timer', a bare Python
-    loop sleeping to 1 kHz deadlines; 'spin', a loop that never sleeps (CPU taken away)."""
+    """
+    Return what this machine allows, in a process of its own.
+
+    ``role`` 'timer', a bare Python loop sleeping to 1 kHz deadlines; 'spin', a loop that never
+    sleeps (CPU taken away).
+    """
     import subprocess
     args = [str(seconds)] + ([str(priority)] if role == 'timer' else [])
     out = subprocess.run([sys.executable, '-m', 'adaptive_ros.tools.bench_ring', role, *args],
@@ -202,7 +218,7 @@ def bench_timer_floor(seconds=10.0, priority=0, role='timer'):
 
 
 def bench_real_time(domain, seconds=10.0, priority=0):
-    """Simulator and controller at 1 kHz on the wall clock; ``priority``: thread_priority."""
+    """Run simulator and controller at 1 kHz on the wall clock (``priority``: thread_priority)."""
     cfg = os.path.join(CONFIG, 'van_der_pol.yaml')
     with tempfile.TemporaryDirectory() as tmp:
         group = ProcessGroup(ros_env(domain), tmp)
@@ -269,9 +285,10 @@ def main(argv=None) -> int:
                 'ratio_to_bare_ring': bare['steps_per_s'] / ring,
                 'ratio_to_bare_ring_cdr': bare['steps_per_s'] / ring_cdr,
                 'ratio_with_recorder': rec['steps_per_s'] / ring}
+            rate = bare['steps_per_s']
             print(f"   {label:<19} bare ring {ring:>6.0f} (its CDR as the nodes' {ring_cdr:>6.0f})"
-                  f"   three processes {bare['steps_per_s']:>6.0f} ({bare['steps_per_s'] / ring:.0%}"
-                  f" / {bare['steps_per_s'] / ring_cdr:.0%}, loop {bare['loop_seconds']:.1f} s)"
+                  f'   three processes {rate:>6.0f} ({rate / ring:.0%}'
+                  f" / {rate / ring_cdr:.0%}, loop {bare['loop_seconds']:.1f} s)"
                   f"   with the recorder {rec['steps_per_s']:>6.0f} "
                   f"({rec['steps_per_s'] / ring:.0%}, loop {rec['loop_seconds']:.1f} s)")
         print('4. real time at 1 kHz, 10 s (van der Pol)')
@@ -280,7 +297,7 @@ def main(argv=None) -> int:
             rt = bench_real_time(d, priority=priority)
             floor = bench_timer_floor(priority=priority)
             result['real_time'][label] = {**rt, 'bare_timer_loop': floor}
-            print(f"   {label:<19} stamp-to-command delay median "
+            print(f'   {label:<19} stamp-to-command delay median '
                   f"{_ms(rt.get('delay_median_ms'))}, p99 {_ms(rt.get('delay_p99_ms'))}, "
                   f"max {_ms(rt.get('delay_max_ms'))}; missed periods "
                   f"{rt.get('missed_periods')} of {rt.get('samples')} (a bare Python timer "
@@ -288,13 +305,14 @@ def main(argv=None) -> int:
                   f"{_ms(floor.get('max_period_ms'))})")
         spin = bench_timer_floor(role='spin')
         result['real_time']['cpu_gaps_busy_loop'] = spin
-        print(f"   a loop that never sleeps (normal scheduling) lost the CPU for over "
-              f"{spin.get('gaps_over_ms')} ms {spin.get('gaps')} times in {spin.get('seconds')} s, "
+        print(f'   a loop that never sleeps (normal scheduling) lost the CPU for over '
+              f"{spin.get('gaps_over_ms')} ms {spin.get('gaps')} times in "
+              f"{spin.get('seconds')} s, "
               f"longest {_ms(spin.get('longest_gap_ms'))}")
         startup = result['lock_step'][SCHEDULING[0][0]]['with_recorder'][
             'startup_to_first_command_s']
         result['startup_to_first_command_s'] = startup
-        print(f"5. start-up, runner start to the first command (four processes): {startup:.2f} s")
+        print(f'5. start-up, runner start to the first command (four processes): {startup:.2f} s')
     text = json.dumps(result, indent=2)
     if args.output:
         with open(args.output, 'w', encoding='utf-8') as fh:

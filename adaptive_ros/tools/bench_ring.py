@@ -1,4 +1,5 @@
-"""A bare rclpy lock-step ring of three processes: the benchmark's baseline.
+"""
+A bare rclpy lock-step ring of three processes: the benchmark's baseline.
 
 The same message types, QoS, executor and hand-shake as plant_simulator,
 reference_generator and adaptive_controller, and no control math, no model.
@@ -21,9 +22,16 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from adaptive_ros.nodes.cdr import (ClockWriter, Float64ArrayWriter, JointStateReader,
-                                    JointStateWriter, read_clock)
-from adaptive_ros.nodes.common import QOS, make_executor, set_thread_priority, to_ns, to_stamp
+from adaptive_ros.nodes.cdr import ClockWriter
+from adaptive_ros.nodes.cdr import Float64ArrayWriter
+from adaptive_ros.nodes.cdr import JointStateReader
+from adaptive_ros.nodes.cdr import JointStateWriter
+from adaptive_ros.nodes.cdr import read_clock
+from adaptive_ros.nodes.common import make_executor
+from adaptive_ros.nodes.common import QOS
+from adaptive_ros.nodes.common import set_thread_priority
+from adaptive_ros.nodes.common import to_ns
+from adaptive_ros.nodes.common import to_stamp
 
 DT_NS = 100_000
 
@@ -43,7 +51,8 @@ class Sim(Node):
         self.timer = self.create_timer(0.01, self.maybe_start)
 
     def maybe_start(self):
-        """Sample 0 once matched, again every 0.1 s until answered.
+        """
+        Sample 0 once matched, again every 0.1 s until answered.
 
         A match seen here does not prove the other side has matched: a first sample
         sent too early is lost (no retry would leave the ring waiting for ever).
@@ -159,7 +168,7 @@ class Ctl(Node):
 
 
 def timer_floor(seconds: float, priority: int, period: float = 0.001) -> dict:
-    """The machine's own floor for item 4: a bare Python loop sleeping to 1 kHz deadlines."""
+    """Measure the machine's own floor (item 4): a Python loop sleeping to 1 kHz deadlines."""
     if priority > 0:
         os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
     missed, worst = 0, 0.0
@@ -179,7 +188,8 @@ def timer_floor(seconds: float, priority: int, period: float = 0.001) -> dict:
 
 
 def cpu_gaps(seconds: float, threshold: float = 0.0005) -> dict:
-    """A loop that never sleeps, reading the clock: how often the CPU is taken from it.
+    """
+    Return a loop that never sleeps, reading the clock: how often the CPU is taken from it.
 
     Normal scheduling only: under SCHED_FIFO the kernel's RT throttling
     (sched_rt_runtime_us) stops a spinning task for 50 ms each second.

@@ -1,4 +1,5 @@
-"""What every command of the package shares: bad input answered with one line and exit code 2.
+"""
+What every command of the package shares: bad input answered with one line and exit code 2.
 
 Each tool parses with :class:`Parser` and checks its paths and numbers with the ``type=``
 helpers below (the checks of :mod:`adaptive_ros.inputs`) before doing any work: a bad argument
@@ -10,7 +11,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from adaptive_ros.inputs import BadInput, number
+from adaptive_ros.inputs import BadInput
+from adaptive_ros.inputs import number
 
 
 class Parser(argparse.ArgumentParser):
@@ -19,10 +21,10 @@ class Parser(argparse.ArgumentParser):
     def error(self, message: str):
         self.exit(2, f'{self.prog}: {message}\n')
 
-    def add_namespace(self, help: str = "the nodes' namespace, for a recording of a "
+    def add_namespace(self, text: str = "the nodes' namespace, for a recording of a "
                       'namespaced run') -> None:
-        """``--namespace NS`` ('/robot1'; the root if not given)."""
-        self.add_argument('--namespace', default='', metavar='NS', help=help)
+        """Add ``--namespace NS`` ('/robot1'; the root if not given)."""
+        self.add_argument('--namespace', default='', metavar='NS', help=text)
 
     def fail(self, exc: Exception) -> int:
         """Print ``exc`` as the command's one error line; returns 2 (for ``return``)."""
@@ -31,7 +33,7 @@ class Parser(argparse.ArgumentParser):
 
 
 def _checked(argument: str, check):
-    """An argparse ``type`` that runs ``check(text)`` and turns BadInput into its line."""
+    """Return an argparse ``type`` that runs ``check(text)`` and turns BadInput into its line."""
     def convert(text: str):
         try:
             return check(text)

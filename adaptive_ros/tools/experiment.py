@@ -1,4 +1,5 @@
-"""adaptive-ros-experiment: one experiment in separate processes, recorded, without launch.
+"""
+adaptive-ros-experiment: one experiment in separate processes, recorded, without launch.
 
 Starts mcap_recorder, adaptive_controller, reference_generator and
 plant_simulator at once. The recorder subscribes to joint_states only once it
@@ -25,11 +26,19 @@ import time
 
 import yaml
 
-from adaptive_ros.config import ConfigurationError, load_experiment
-from adaptive_ros.inputs import BadInput, input_file, mcap_file, output_dir
+from adaptive_ros.config import ConfigurationError
+from adaptive_ros.config import load_experiment
+from adaptive_ros.inputs import BadInput
+from adaptive_ros.inputs import input_file
+from adaptive_ros.inputs import mcap_file
+from adaptive_ros.inputs import output_dir
 from adaptive_ros.recording import topics as T
 from adaptive_ros.recording.run_file import read_trajectory
-from adaptive_ros.tools.cli import Parser, as_type, integer_in, nonnegative, positive
+from adaptive_ros.tools.cli import as_type
+from adaptive_ros.tools.cli import integer_in
+from adaptive_ros.tools.cli import nonnegative
+from adaptive_ros.tools.cli import Parser
+from adaptive_ros.tools.cli import positive
 from adaptive_ros.tools.sim import print_summary
 
 # relative, so that they resolve in the run's namespace
@@ -80,12 +89,13 @@ class ProcessGroup:
         log.close()
 
     def failed(self) -> dict:
-        """Processes that already exited with a non-zero code."""
+        """Return processes that already exited with a non-zero code."""
         return {n: p.returncode for n, p in self.procs.items()
                 if p.poll() is not None and p.returncode != 0}
 
     def stop(self, names=None, grace: float = 10.0) -> dict:
-        """SIGINT, then SIGTERM, then SIGKILL; returns each exit code.
+        """
+        SIGINT, then SIGTERM, then SIGKILL; returns each exit code.
 
         A process still there after SIGINT's grace gets SIGTERM, on which the nodes write
         every thread's stack to their log (faulthandler) before they stop: where it hung.
@@ -118,7 +128,8 @@ def run_experiment(config: str, output: str, duration: float | None = None,
                    plot: bool = True, extra_args: dict | None = None,
                    record: bool = True, thread_priority: int = 0,
                    namespace: str | None = None) -> dict:
-    """Run ``config`` in four processes; returns the summary (ExperimentFailed on failure).
+    """
+    Run ``config`` in four processes; returns the summary (ExperimentFailed on failure).
 
     ``record=False`` runs the three loop processes only (no recording, no summary of the
     trajectory; for benchmarks). ``thread_priority`` > 0 runs every process under
@@ -205,7 +216,8 @@ def run_experiment(config: str, output: str, duration: float | None = None,
 
 
 def _bring_up(group: ProcessGroup, domain_id: int | None, nodes: list) -> None:
-    from adaptive_ros.tools.lifecycle import LifecycleClient, LifecycleError
+    from adaptive_ros.tools.lifecycle import LifecycleClient
+    from adaptive_ros.tools.lifecycle import LifecycleError
     client = LifecycleClient(domain_id, 'experiment_lifecycle')
     try:
         client.bring_up(nodes)
@@ -217,7 +229,8 @@ def _bring_up(group: ProcessGroup, domain_id: int | None, nodes: list) -> None:
 
 
 def _judge(codes: dict, group: ProcessGroup, mcap_path: str | None) -> list:
-    """Judge the run by its results; returns warnings, raises ExperimentFailed.
+    """
+    Judge the run by its results; returns warnings, raises ExperimentFailed.
 
     The simulator must have finished by itself with 0, the others must not have failed by
     themselves (a positive exit code). One that wrote all it had to and then had to be
@@ -244,7 +257,7 @@ def _judge(codes: dict, group: ProcessGroup, mcap_path: str | None) -> list:
 
 
 def _complete(path: str) -> bool:
-    """A finished MCAP file whose summary reads back."""
+    """Return a finished MCAP file whose summary reads back."""
     try:
         mcap_file(path)
         from mcap.reader import make_reader
@@ -284,7 +297,7 @@ def main(argv=None) -> int:
     ap.add_argument('--duration', type=nonnegative('--duration'), help='override the duration, s')
     ap.add_argument('--domain-id', type=integer_in('--domain-id', 0, 232),
                     help='ROS_DOMAIN_ID for this run')
-    ap.add_namespace("run every node in this namespace (its clock on NS/clock), e.g. "
+    ap.add_namespace('run every node in this namespace (its clock on NS/clock), e.g. '
                      "'/robot1': two experiments then share a domain without meeting")
     ap.add_argument('--timeout', type=positive('--timeout'), help='wall-time limit of the run, s')
     ap.add_argument('--no-plot', action='store_true', help='do not draw the figures')

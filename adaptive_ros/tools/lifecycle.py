@@ -1,14 +1,18 @@
-"""Drive managed nodes through their standard ``~/change_state`` service (what
-``ros2 lifecycle set`` and a lifecycle manager do)."""
+"""
+Drive managed nodes through their standard ``~/change_state`` service.
+
+As ``ros2 lifecycle set`` and a lifecycle manager do.
+"""
 
 from __future__ import annotations
 
 import os
 import time
 
-import rclpy
 from lifecycle_msgs.msg import Transition
-from lifecycle_msgs.srv import ChangeState, GetState
+from lifecycle_msgs.srv import ChangeState
+from lifecycle_msgs.srv import GetState
+import rclpy
 from rclpy.executors import SingleThreadedExecutor
 
 TRANSITIONS = {'configure': Transition.TRANSITION_CONFIGURE,
@@ -53,7 +57,7 @@ class LifecycleClient:
         return future.result()
 
     def state(self, node: str, timeout: float = 10.0) -> str:
-        """The label of ``node``'s state (``unconfigured``, ``inactive``, ``active``, ...)."""
+        """Return the label of ``node``'s state: ``unconfigured``, ``inactive``, ``active``..."""
         return self._call(GetState, f'{node}/get_state', GetState.Request(),
                           timeout).current_state.label
 
@@ -64,8 +68,11 @@ class LifecycleClient:
         return self._call(ChangeState, f'{node}/change_state', request, timeout).success
 
     def bring_up(self, nodes, timeout: float = 30.0) -> None:
-        """Configure every node, then activate them, in the order given; LifecycleError at
-        the first refusal."""
+        """
+        Configure every node, then activate them, in the order given.
+
+        LifecycleError at the first refusal.
+        """
         for transition in ('configure', 'activate'):
             for node in nodes:
                 if not self.change(node, transition, timeout):

@@ -1,4 +1,5 @@
-"""adaptive-ros-plot: PNG figures of a run from its MCAP (offline or recorded).
+"""
+adaptive-ros-plot: PNG figures of a run from its MCAP (offline or recorded).
 
 Figures of the kinds the paper shows: the phase portrait (Fig. 1), states
 against the reference (Figs. 3, 5, 6), the effort (Figs. 2, 4, 7) and the
@@ -11,14 +12,18 @@ import os
 import sys
 
 import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
 
+from adaptive_ros.inputs import BadInput
+from adaptive_ros.inputs import mcap_file
+from adaptive_ros.inputs import output_dir
+from adaptive_ros.recording.run_file import read_trajectory
+from adaptive_ros.tools.cli import as_type
+from adaptive_ros.tools.cli import Parser
+
+# Files only, never a window (switching is allowed while no figure exists).
 matplotlib.use('Agg')
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from adaptive_ros.inputs import BadInput, mcap_file, output_dir  # noqa: E402
-from adaptive_ros.recording.run_file import read_trajectory  # noqa: E402
-from adaptive_ros.tools.cli import Parser, as_type  # noqa: E402
 
 
 def _save(fig, path):
@@ -29,7 +34,8 @@ def _save(fig, path):
 
 
 def plot_run(mcap_path: str, output: str, namespace: str = '') -> list[str]:
-    """Write the figures of ``mcap_path`` into ``output``; returns their paths.
+    """
+    Write the figures of ``mcap_path`` into ``output``; returns their paths.
 
     ``namespace``: the nodes' namespace in a recording of a namespaced run ('/robot1').
     """

@@ -5,9 +5,12 @@ from __future__ import annotations
 import os
 import sys
 
-from adaptive_ros.inputs import BadInput, mcap_file, output_file
+from adaptive_ros.inputs import BadInput
+from adaptive_ros.inputs import mcap_file
+from adaptive_ros.inputs import output_file
 from adaptive_ros.recording.recover import recover
-from adaptive_ros.tools.cli import Parser, as_type
+from adaptive_ros.tools.cli import as_type
+from adaptive_ros.tools.cli import Parser
 
 
 def main(argv=None) -> int:

@@ -1,4 +1,5 @@
-"""adaptive-ros-rerun: feed a log's states and references through the controller core again.
+"""
+adaptive-ros-rerun: feed a log's states and references through the controller core again.
 
 With the run's own configuration (stored in the MCAP's metadata by the runner
 and the recorder) the efforts agree with the logged ones to floating-point
@@ -15,17 +16,26 @@ import tempfile
 
 import numpy as np
 
-from adaptive_ros.config import ConfigurationError, build_controller, load_experiment
+from adaptive_ros.config import build_controller
+from adaptive_ros.config import ConfigurationError
+from adaptive_ros.config import load_experiment
 from adaptive_ros.core.controller import sample_period
-from adaptive_ros.inputs import BadInput, input_file, mcap_file, output_dir
+from adaptive_ros.inputs import BadInput
+from adaptive_ros.inputs import input_file
+from adaptive_ros.inputs import mcap_file
+from adaptive_ros.inputs import output_dir
 from adaptive_ros.loop import index_map
-from adaptive_ros.recording.mcap_io import CONFIG_METADATA, read_metadata
+from adaptive_ros.recording.mcap_io import CONFIG_METADATA
+from adaptive_ros.recording.mcap_io import read_metadata
 from adaptive_ros.recording.run_file import read_trajectory
-from adaptive_ros.tools.cli import Parser, as_type, nonnegative
+from adaptive_ros.tools.cli import as_type
+from adaptive_ros.tools.cli import nonnegative
+from adaptive_ros.tools.cli import Parser
 
 
 def rerun(log_path: str, params: str | None = None, namespace: str = '') -> dict:
-    """Re-run the controller on the log; returns the comparison and the new efforts.
+    """
+    Re-run the controller on the log; returns the comparison and the new efforts.
 
     ``namespace``: the nodes' namespace in a recording of a namespaced run ('/robot1'); the
     experiment file's sections are matched for it.

@@ -1,4 +1,5 @@
-"""adaptive-ros-sim: the closed loop of one experiment file in one process.
+"""
+adaptive-ros-sim: the closed loop of one experiment file in one process.
 
 Writes DIR/run.mcap (the nodes' topics, rosbag2's form) and DIR/summary.json.
 """
@@ -9,11 +10,16 @@ import json
 import os
 import sys
 
-from adaptive_ros.config import ConfigurationError, load_experiment
-from adaptive_ros.inputs import BadInput, input_file, output_dir
+from adaptive_ros.config import ConfigurationError
+from adaptive_ros.config import load_experiment
+from adaptive_ros.inputs import BadInput
+from adaptive_ros.inputs import input_file
+from adaptive_ros.inputs import output_dir
 from adaptive_ros.loop import run_closed_loop
 from adaptive_ros.recording.run_file import write_trajectory
-from adaptive_ros.tools.cli import Parser, as_type, nonnegative
+from adaptive_ros.tools.cli import as_type
+from adaptive_ros.tools.cli import nonnegative
+from adaptive_ros.tools.cli import Parser
 
 
 def steps_of(duration: float, dt_ns: int) -> int:

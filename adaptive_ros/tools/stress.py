@@ -1,4 +1,5 @@
-"""Start-up and shutdown, again and again: short four-process experiments back to back.
+"""
+Start-up and shutdown, again and again: short four-process experiments back to back.
 
     python -m adaptive_ros.tools.stress [--cycles 50] [--config config/one_link.yaml]
         [--duration 0.2] [--output DIR]
@@ -20,9 +21,15 @@ import sys
 import tempfile
 import time
 
-from adaptive_ros.inputs import BadInput, input_file, output_dir
-from adaptive_ros.tools.cli import Parser, as_type, integer_in, positive
-from adaptive_ros.tools.experiment import ExperimentFailed, run_experiment
+from adaptive_ros.inputs import BadInput
+from adaptive_ros.inputs import input_file
+from adaptive_ros.inputs import output_dir
+from adaptive_ros.tools.cli import as_type
+from adaptive_ros.tools.cli import integer_in
+from adaptive_ros.tools.cli import Parser
+from adaptive_ros.tools.cli import positive
+from adaptive_ros.tools.experiment import ExperimentFailed
+from adaptive_ros.tools.experiment import run_experiment
 
 SHM = '/dev/shm'
 
