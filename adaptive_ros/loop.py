@@ -83,6 +83,8 @@ class Trajectory:
             'final_position_error': float(e1[-1]),
             'max_position_error': float(e1.max()),
             'max_abs_effort': float(np.abs(self.u).max()),
+            'max_abs_x': [float(v) for v in np.abs(self.x).max(axis=0)],        # per x_i
+            'max_abs_u': [float(v) for v in np.abs(self.u).max(axis=0)],        # per input
             'saturated_samples': int(np.count_nonzero(self.saturated)),
             'final_effort': [float(v) for v in self.u[-1]],
             'all_finite': bool(np.all(np.isfinite(self.x)) and np.all(np.isfinite(self.u))

@@ -21,7 +21,7 @@ from adaptive_ros.core.integrate import rk4_zoh
 from adaptive_ros.core.integrate import rk4_zoh_floats
 from adaptive_ros.loop import run_closed_loop
 from adaptive_ros.models import InputDisturbance
-from adaptive_ros.models.plants import PLANTS
+from adaptive_ros.models import PLANTS
 from adaptive_ros.references.signals import expm_companion
 from adaptive_ros.tools.bench import PaperController
 from conftest import CONFIG

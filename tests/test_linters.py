@@ -23,10 +23,8 @@ EXCLUDE = ['--exclude', os.path.join(ROOT, 'tests', 'foxglove')]
 
 @pytest.mark.linter
 def test_flake8():
-    out = io.StringIO()
-    with contextlib.redirect_stdout(out):
-        rc, errors = flake8_main(argv=['--config', os.path.join(ROOT, 'setup.cfg'), *PATHS,
-                                       *EXCLUDE])
+    # flake8 writes its report to sys.stdout.buffer: left to pytest's capture
+    rc, errors = flake8_main(argv=['--config', os.path.join(ROOT, 'setup.cfg'), *PATHS, *EXCLUDE])
     assert rc == 0, f'{len(errors)} flake8 findings:\n' + '\n'.join(errors)
 
 

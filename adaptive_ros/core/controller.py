@@ -56,6 +56,8 @@ class AdaptiveController:
                  anti_windup: bool = False):
         self.structure = structure
         self.law = law
+        # A position-dependent input gain (Structure.input_gain) multiplies the law's u.
+        self._input_gain = getattr(structure, 'input_gain', None)
         self.adapting = True
         self.set_effort_limit(effort_limit)
         self.anti_windup = anti_windup
@@ -76,14 +78,20 @@ class AdaptiveController:
         used = law.state.as_vector()
         if not self.anti_windup:         # whether to adapt is known before u: one fused step
             u, V_s = law.step_with_lyapunov(x, F, w_bar, dt, self.adapting)
+            u = self._gained(positions, u)
             return ControlSample(u, x, V_s, used, self._clip(u), self.adapting)
         w_hat = law.w_hat(w_bar)
-        u = law.effort(F, w_bar, w_hat=w_hat)
+        u = self._gained(positions, u=law.effort(F, w_bar, w_hat=w_hat))
         saturated = self._clip(u)
         adapt = self.adapting and not saturated
         if adapt:
             law.advance(x, F, w_bar, dt, w_hat)
         return ControlSample(u, x, law.V_s(x), used, saturated, adapt)
+
+    def _gained(self, positions, u: np.ndarray) -> np.ndarray:
+        """Return u (m,) times the structure's input_gain(positions) if it has one."""
+        gain = self._input_gain(positions) if self._input_gain is not None else None
+        return u if gain is None else gain.dot(u)
 
     def _clip(self, u: np.ndarray) -> bool:
         """Clip u (m,) in place to the effort limit; True if it was clipped (or is NaN)."""

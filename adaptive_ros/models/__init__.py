@@ -1,4 +1,10 @@
-"""Plant models (simulation only: the controller never imports them)."""
+"""
+Plant models.
+
+The simulation's side: no controller code imports a plant. The two-link arm's equations
+(models.two_link) are written once, and the two-link structure builds its nominal model
+from those functions with nominal parameters.
+"""
 
 from adaptive_ros.models.base import InputDisturbance
 from adaptive_ros.models.base import MeasurementNoise
@@ -6,8 +12,11 @@ from adaptive_ros.models.base import ParameterEvent
 from adaptive_ros.models.base import Plant
 from adaptive_ros.models.plants import FlexibleJoint
 from adaptive_ros.models.plants import OneLink
-from adaptive_ros.models.plants import PLANTS
 from adaptive_ros.models.plants import VanDerPol
+from adaptive_ros.models.two_link import TwoLinkArm
+
+PLANTS = {'van_der_pol': VanDerPol, 'one_link': OneLink, 'flexible_joint': FlexibleJoint,
+          'two_link': TwoLinkArm}
 
 __all__ = ['PLANTS', 'FlexibleJoint', 'InputDisturbance', 'MeasurementNoise', 'OneLink',
-           'ParameterEvent', 'Plant', 'VanDerPol']
+           'ParameterEvent', 'Plant', 'TwoLinkArm', 'VanDerPol']

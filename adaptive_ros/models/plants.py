@@ -88,6 +88,3 @@ class FlexibleJoint(Plant):
 
     def joints(self, x):
         return np.array([x[0], x[2]]), np.array([x[1], x[3]])
-
-
-PLANTS = {'van_der_pol': VanDerPol, 'one_link': OneLink, 'flexible_joint': FlexibleJoint}

@@ -205,6 +205,73 @@ class FlexibleJointTrajectory(Reference):
         return np.array([vh * (tc + tb - ta), 0.0, 0.0, 0.0, 0.0])
 
 
+#: Per joint of a two-joint move: position, velocity and acceleration.
+ARM_SIGNALS = ('q1_r', 'q1_r_dot', 'q1_r_ddot', 'q2_r', 'q2_r_dot', 'q2_r_ddot')
+
+
+def minimum_jerk(tau: float) -> tuple:
+    """
+    Return s, ds/dtau, d2s/dtau2 of the minimum-jerk blend s = 10 tau^3 - 15 tau^4 + 6 tau^5.
+
+    It rises from 0 to 1 over tau in [0, 1] with zero velocity and acceleration at both ends.
+    """
+    t2 = tau * tau
+    return (t2 * tau * (10.0 - 15.0 * tau + 6.0 * t2), 30.0 * t2 * (1.0 - tau) ** 2,
+            60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau))
+
+
+class PointToPoint(Reference):
+    """
+    Two joints moved together from start to goal and back, each leg a minimum-jerk blend.
+
+    One cycle: out over ``move_time``, hold ``hold_time``, back over ``move_time``, hold
+    ``hold_time``; ``cycles`` of them, then at rest at the start. Position, velocity and
+    acceleration are continuous (the jerk jumps at the ends of each leg). Publishes
+    ARM_SIGNALS: q1_r, q1_r_dot, q1_r_ddot, then the same of joint 2.
+    """
+
+    signals = ARM_SIGNALS
+    PARAMETERS = {
+        'start_1': Parameter(-1.0, 'joint 1 start (and end) position, rad'),
+        'goal_1': Parameter(1.0, 'joint 1 goal position, rad'),
+        'start_2': Parameter(1.0, 'joint 2 start (and end) position, rad'),
+        'goal_2': Parameter(-1.0, 'joint 2 goal position, rad'),
+        'move_time': Parameter(1.5, 'duration of each leg, s'),
+        'hold_time': Parameter(0.5, 'rest at the goal and at the start, s'),
+        'cycles': Parameter(1, 'out-and-back cycles (then at rest at the start)'),
+    }
+
+    def __init__(self, parameters=None):
+        super().__init__(parameters)
+        p = self.params
+        if p['move_time'] <= 0.0 or p['hold_time'] < 0.0 or p['cycles'] < 0:
+            raise ConfigurationError('reference.move_time/hold_time/cycles',
+                                     'move_time > 0, hold_time >= 0, cycles >= 0',
+                                     (p['move_time'], p['hold_time'], p['cycles']))
+
+    def sample(self, t):
+        p = self.params
+        T, hold = p['move_time'], p['hold_time']
+        period = 2.0 * (T + hold)
+        # blend b from 0 (at the start) to 1 (at the goal), and its time derivatives
+        b = db = ddb = 0.0
+        if 0.0 < t < p['cycles'] * period:
+            c = math.fmod(t, period)
+            if c < T:
+                b, db, ddb = minimum_jerk(c / T)
+            elif c < T + hold:
+                b = 1.0
+            elif c < 2.0 * T + hold:
+                s, ds, dds = minimum_jerk((c - T - hold) / T)
+                b, db, ddb = 1.0 - s, -ds, -dds
+        db, ddb = db / T, ddb / (T * T)
+        out = []
+        for start, goal in ((p['start_1'], p['goal_1']), (p['start_2'], p['goal_2'])):
+            span = goal - start
+            out += [start + span * b, span * db, span * ddb]
+        return np.array(out)
+
+
 REFERENCES = {
     'none': NoReference,
     'constant': Constant,
@@ -212,4 +279,5 @@ REFERENCES = {
     'sine': Sine,
     'reference_model': ReferenceModel,
     'flexible_joint_trajectory': FlexibleJointTrajectory,
+    'point_to_point': PointToPoint,
 }

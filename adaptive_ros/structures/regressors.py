@@ -21,6 +21,11 @@ import numpy as np
 from adaptive_ros.core.matrices import ConfigurationError
 from adaptive_ros.core.registry import merge_parameters
 from adaptive_ros.core.registry import Parameter
+from adaptive_ros.models.two_link import ARM_PARAMETERS
+from adaptive_ros.models.two_link import base_parameters
+from adaptive_ros.models.two_link import inertia
+from adaptive_ros.models.two_link import regressor
+from adaptive_ros.references.signals import ARM_SIGNALS
 from adaptive_ros.references.signals import TRAJECTORY_SIGNALS
 
 
@@ -37,8 +42,9 @@ class Structure:
     - ``PARAMETERS``: {name: registry.Parameter} it accepts under ``parameters.`` (nominal
       values the paper lets the controller know), read as ``self.params``;
 
-    and implements :meth:`evaluate`; :meth:`G_hat` if its input gain is not the identity.
-    The configuration names only a subclass of this class; anything else is refused.
+    and implements :meth:`evaluate`; :meth:`G_hat` if its input gain is not the identity,
+    :meth:`input_gain` if it depends on the joint positions. The configuration names only a
+    subclass of this class; anything else is refused.
     """
 
     joint_names: tuple = ()
@@ -53,6 +59,17 @@ class Structure:
 
     def G_hat(self) -> np.ndarray | None:
         """Known input-gain normaliser of Theorem 2.1, (m, m); None means identity."""
+        return None
+
+    def input_gain(self, positions: np.ndarray) -> np.ndarray | None:
+        """
+        Return a position-dependent input gain (m, m) the effort is multiplied by, or None.
+
+        Called with the positions :meth:`evaluate` received: u = input_gain(q) G_hat (K F +
+        Phi w_hat). Theorem 2.1 takes G_hat constant; a gain that follows q (a nominal inertia
+        matrix) keeps B G_hat(q) near B0 where a constant one cannot. None (this default):
+        the constant G_hat alone.
+        """
         return None
 
     def evaluate(self, t: float, positions: np.ndarray, velocities: np.ndarray,
@@ -194,8 +211,48 @@ class FlexibleJointStructure(Structure):
         return np.array(e), F, w_bar
 
 
+class TwoLinkStructure(Structure):
+    """
+    Example D: the two-link arm (models.two_link) tracking q_r, from a nominal model.
+
+    With M_hat(q) and the regressor Y of the nominal base parameters a_hat:
+        x = [e1, e2, e1', e2'],  e = q - q_r,  F = x  (s = 4),
+        w_bar = M_hat(q)^-1 Y(q, q', q_r'')        (d = 2, p = 7),
+        input_gain(q) = M_hat(q),  B0 = D0 = [0; I2].
+    With tau = M_hat(q) v and M = M_hat, e'' = v + w with w = -M_hat^-1 Y a = w_bar theta1,
+    theta1 = -a: K_g = [-Kp I, -Kd I], Phi* = -I, theta1* = -a match exactly. A payload (or
+    any M != M_hat) leaves e'' = M^-1 M_hat v - M^-1 Y a: B G(q) is M^-1 M_hat, near I but
+    not constant, and the disturbance only near w_bar theta1 (README, how this differs).
+    """
+
+    joint_names = command_joints = ('shoulder', 'elbow')
+    reference_signals = ARM_SIGNALS
+    n, s, d, p, m = 4, 4, 2, 7, 2
+    PARAMETERS = {name: Parameter(spec.default, 'nominal ' + spec.description)
+                  for name, spec in ARM_PARAMETERS.items()}
+
+    def __init__(self, parameters=None):
+        super().__init__(parameters)
+        self.a_hat = base_parameters(self.params)
+
+    def input_gain(self, positions):
+        m11, m12, m22 = inertia(self.a_hat, float(positions[1]))
+        return np.array([[m11, m12], [m12, m22]])
+
+    def evaluate(self, t, positions, velocities, reference):
+        q1, q2 = float(positions[0]), float(positions[1])
+        w1, w2 = float(velocities[0]), float(velocities[1])
+        r = reference.tolist()
+        x = np.array([q1 - r[0], q2 - r[3], w1 - r[1], w2 - r[4]])
+        m11, m12, m22 = inertia(self.a_hat, q2)
+        det = m11 * m22 - m12 * m12
+        M_inv = np.array([[m22, -m12], [-m12, m11]]) / det
+        return x, x.copy(), M_inv @ regressor(q1, q2, w1, w2, r[2], r[5])
+
+
 STRUCTURES = {
     'van_der_pol': VanDerPolStructure,
     'one_link': OneLinkStructure,
     'flexible_joint': FlexibleJointStructure,
+    'two_link': TwoLinkStructure,
 }

@@ -50,6 +50,9 @@ def print_summary(s: dict, out=sys.stdout) -> None:
           f"max {s['max_position_error']:.3e}", file=out)
     print(f"  |x| final {s['final_error_norm']:.3e}   max |u| {s['max_abs_effort']:.4g}   "
           f"final u {[round(v, 4) for v in s['final_effort']]}", file=out)
+    if len(s['max_abs_x']) > 2 or len(s['max_abs_u']) > 1:
+        print(f"  max |x_i| {' '.join(f'{v:.3e}' for v in s['max_abs_x'])}   "
+              f"max |u_j| {' '.join(f'{v:.4g}' for v in s['max_abs_u'])}", file=out)
     rate = s['steps_per_s']
     print(f"  wall {s['wall_time_s']:.2f} s, {rate:.0f} steps/s" if rate else '', file=out)
     if 'mcap' in s:
