@@ -489,7 +489,7 @@ def fully_qualified(namespace: str, node: str) -> str:
 
 def _is_wildcard(section: str) -> bool:
     """
-    Return a section whose last token is '*' or '**' ('/**', '/ns/*').
+    Return whether a section's last token is '*' or '**' ('/**', '/ns/*').
 
     Rcl gives a node only the parameters it has of it.
     """
@@ -612,7 +612,7 @@ def _merge_recorder(matching) -> dict:
 
 
 def check_compatible(plant, reference, controller) -> None:
-    """Return the controller's joints and reference signals exist in the plant and reference."""
+    """Check that the controller's joints and reference signals exist in the plant and reference."""
     st = controller.structure
     missing = [j for j in st.joint_names if j not in plant.joint_names]
     if missing:

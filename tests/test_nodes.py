@@ -17,6 +17,7 @@ from rclpy.qos import ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 from test_examples import FIGURES
+from test_two_link import FIGURES as ARM_FIGURES
 
 from adaptive_ros.config import load_experiment
 from adaptive_ros.loop import run_closed_loop
@@ -79,7 +80,7 @@ def offline(name, duration):
 # each example's whole run but van der Pol's (20 s of its 60 s, to keep the suite short;
 # README, Nodes, says so)
 CASES = {'one_link': 2.0, 'flexible_joint': 1.5, 'van_der_pol': 20.0,
-         'flexible_joint_paper': 1.5}
+         'flexible_joint_paper': 1.5, 'two_link': 4.0}
 
 
 @pytest.fixture(scope='module', params=list(CASES))
@@ -120,6 +121,17 @@ def test_bounds_on_what_a_subscriber_received(experiment):
         assert np.abs(e).max() <= FIGURES['flexible max |e1|'] * within
         assert np.abs(u).max() <= FIGURES['flexible max |u|'] * within
         assert np.abs(recorded.u).max() == pytest.approx(FIGURES['flexible max |u|'], rel=1e-9)
+    elif name == 'two_link':
+        # both joints in the command, by name; the error per joint from the reference's
+        # q1_r and q2_r against the shoulder's and the elbow's positions
+        assert all(list(cmd[t].name) == ['shoulder', 'elbow'] for t in stamps)
+        e = np.array([[js[t].position[j] - ref[t].position[3 * j] for j in (0, 1)]
+                      for t in stamps])
+        assert np.all(np.abs(e).max(axis=0) <= np.array(ARM_FIGURES['1 kHz max |e|']) * within)
+        u = np.array([cmd[t].effort for t in stamps])
+        assert np.all(np.abs(u).max(axis=0) <= np.array(ARM_FIGURES['1 kHz max |u|']) * within)
+        assert np.abs(recorded.x[:, :2]).max(axis=0).tolist() == pytest.approx(
+            ARM_FIGURES['1 kHz max |e|'], rel=1e-9)
     elif name == 'flexible_joint_paper':
         assert np.abs(recorded.u).max() <= FIGURES['paper gains max |u|'] * within
         assert np.abs(recorded.positions[:, 0]).max() < 1e-3      # the link barely moves

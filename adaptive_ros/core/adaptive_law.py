@@ -199,7 +199,7 @@ class AdaptiveLaw:
         self.robustness = robustness or Robustness()
 
     def _make_scratch(self) -> None:
-        """Return the one-input step's scratch: z, then P x and b, as views into one buffer."""
+        """Make the one-input step's scratch: z, then P x and b, as views into one buffer."""
         n, s, d, p = self.n, self.s, self.d, self.p
         buf = np.zeros(s + d + p + d + n + 1)
         sd, sdp = s + d, s + d + p
@@ -248,7 +248,7 @@ class AdaptiveLaw:
 
     def _gain_products(self) -> None:
         """
-        Return what the laws use of Y, Z, P1, P2.
+        Form what the laws use of Y, Z, P1, P2.
 
         P1^-1, P2^-1, P2^-1 D0^T P and, for one input, the fused step's G (at construction and
         after :meth:`set_gains`).

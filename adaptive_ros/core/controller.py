@@ -63,7 +63,7 @@ class AdaptiveController:
         self.anti_windup = anti_windup
 
     def set_effort_limit(self, effort_limit) -> None:
-        """Return a new limit (m,) of |u|, from the next step on; None: no limit."""
+        """Set a new limit (m,) of |u|, from the next step on; None: no limit."""
         self.effort_limit = None if effort_limit is None else np.asarray(effort_limit, float)
         self._limit0 = None if effort_limit is None else float(self.effort_limit.ravel()[0])
 

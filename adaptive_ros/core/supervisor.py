@@ -311,7 +311,7 @@ class Supervisor:
         """
         Return the safe effort on leaving control (a managed node's deactivation).
 
-        Zero, at the last stamp answered.
+        It is zero, at the last stamp answered.
         """
         self.last_u = np.zeros(self.m)
         self.pending.clear()

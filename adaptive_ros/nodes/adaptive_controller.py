@@ -150,7 +150,7 @@ class AdaptiveControllerNode(ManagedNode):
 
     def log_event(self, level: str, text: str, key: str) -> None:
         """
-        Return the supervisor's messages.
+        Log the supervisor's messages.
 
         A repeated kind at most once a second (a fault and the watchdog come once per event
         anyway).
@@ -224,9 +224,9 @@ class AdaptiveControllerNode(ManagedNode):
     # ------------------------------------------------------------------ outputs
     def publish(self, commands) -> None:
         """
-        Each command.
+        Publish each command: effort_command, the forward command, ~/state.
 
-        Effort_command first (the simulator waits for it), then the forward command and ~/state.
+        effort_command first: the simulator waits for it.
         """
         for cmd in commands:
             self.pub_command.publish(self.msg_command.pack(cmd.t_ns, effort=cmd.u))

@@ -295,7 +295,7 @@ class JointStateReader:
         return view
 
     def _learn(self, data: bytes, view: JointStateView, names_end: int, blocks) -> None:
-        """Return the unpack of ``data``'s layout: stamp, then each array's count and values."""
+        """Learn the unpack of ``data``'s layout: stamp, then each array's count and values."""
         fmt, offset, slices, index = ['<iI', f'{names_end - 12}x'], names_end, [], 2
         for count_at, count in blocks:
             fmt.append(f'{count_at - offset}xI')

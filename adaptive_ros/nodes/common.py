@@ -58,9 +58,9 @@ _ARGV: list = []
 
 def declare_spec(node: Node, name: str, spec) -> object:
     """
-    Declare parameter ``name`` by its config.Spec (once.
+    Declare parameter ``name`` by its config.Spec and return its value.
 
-    A managed node configured again reads it) and return its value, None if optional and not set.
+    Declared once (a managed node configured again reads it); None if optional and not set.
     """
     # use_sim_time is rclpy's own
     if name != 'use_sim_time' and not node.has_parameter(name):
@@ -130,7 +130,7 @@ def command_line_values(argv=None) -> dict:
 
 def warn_shadowed_overrides(node: Node, values: dict) -> None:
     """
-    Return a ``-p`` that did not take effect says so.
+    Warn of a ``-p`` that did not take effect.
 
     rcl applies a parameter file's ``/**`` section, which ``-p`` joins, before the node's own
     section: a value that section sets wins over the command line. Silently, unless told.

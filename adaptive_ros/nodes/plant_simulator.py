@@ -187,7 +187,7 @@ class PlantSimulator(ManagedNode):
         return np.array(u)
 
     def on_command(self, data: bytes) -> None:
-        """Return an effort_command, serialised (a raw subscription: see nodes.cdr)."""
+        """Take an effort_command, serialised (a raw subscription: see nodes.cdr)."""
         if not self.active:
             return
         try:

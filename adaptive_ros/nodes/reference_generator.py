@@ -66,7 +66,7 @@ class ReferenceGenerator(Node):
         self.pub.publish(self.msg.pack(stamp_ns, position=self.reference.sample(t)))
 
     def on_clock(self, data: bytes) -> None:
-        """Return a /clock tick, serialised (a raw subscription: see nodes.cdr)."""
+        """Take a /clock tick, serialised (a raw subscription: see nodes.cdr)."""
         try:
             t_ns = read_clock(data)
         except MalformedMessage as exc:

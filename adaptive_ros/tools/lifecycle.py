@@ -71,7 +71,7 @@ class LifecycleClient:
         """
         Configure every node, then activate them, in the order given.
 
-        LifecycleError at the first refusal.
+        Raises LifecycleError at the first refusal.
         """
         for transition in ('configure', 'activate'):
             for node in nodes:

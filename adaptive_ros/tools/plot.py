@@ -57,11 +57,13 @@ def plot_run(mcap_path: str, output: str, namespace: str = '') -> list[str]:
     nj = len(tr.joint_names)
     fig, axes = plt.subplots(nj, 1, figsize=(8, 2.8 * nj + 0.6), squeeze=False)
     ref_pos = {n: i for i, n in enumerate(tr.reference_names)}
-    ref_key = 'r_d' if 'r_d' in ref_pos else 'q_r' if 'q_r' in ref_pos else None
     for j, name in enumerate(tr.joint_names):
         ax = axes[j, 0]
         ax.plot(t, tr.positions[:, j], label=f'{name} position')
-        if ref_key and j == 0:
+        # each joint's own reference (q1_r, q2_r, ...); r_d or q_r of a one-joint move
+        keys = [f'q{j + 1}_r'] + (['r_d', 'q_r'] if j == 0 else [])
+        ref_key = next((k for k in keys if k in ref_pos), None)
+        if ref_key:
             ax.plot(t, tr.reference[:, ref_pos[ref_key]], '--', label=f'reference {ref_key}')
         ax.set(xlabel='time [s]', ylabel='position [rad]', title=f'Joint {name!r}')
         ax.grid(True)
