@@ -612,7 +612,7 @@ def _merge_recorder(matching) -> dict:
 
 
 def check_compatible(plant, reference, controller) -> None:
-    """Check that the controller's joints and reference signals exist in the plant and reference."""
+    """Check that the controller's joints and signals exist in the plant and reference."""
     st = controller.structure
     missing = [j for j in st.joint_names if j not in plant.joint_names]
     if missing:
