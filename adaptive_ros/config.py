@@ -300,12 +300,12 @@ def build_plant(params: dict):
         plant = cls(_class_parameters(p), p['initial_state'], p['substeps'], events, noise,
                     disturbance)
     if p['joint_names'] is not None:
-        if len(p['joint_names']) != len(cls.joint_names):
+        if len(p['joint_names']) != len(plant.joint_names):
             raise ConfigurationError('plant_simulator.joint_names',
-                                     f'{len(cls.joint_names)} names', p['joint_names'])
-        rename = dict(zip(cls.joint_names, p['joint_names']))
+                                     f'{len(plant.joint_names)} names', p['joint_names'])
+        rename = dict(zip(plant.joint_names, p['joint_names']))
         plant.joint_names = tuple(p['joint_names'])
-        plant.input_joints = tuple(rename[j] for j in cls.input_joints)
+        plant.input_joints = tuple(rename[j] for j in plant.input_joints)
     return plant
 
 

@@ -44,6 +44,17 @@ def files(tmp_path_factory):
     tree = yaml.safe_load(open(f'{CONFIG}/one_link.yaml', encoding='utf-8'))
     tree['/**/plant_simulator']['ros__parameters']['plant'] = 'builtins:print'
     (d / 'print_plant.yaml').write_text(yaml.safe_dump(tree))
+    # MuJoCo plants: a model file that is not there, one that is not MJCF, one whose
+    # actuator is not an effort (motor) actuator
+    model = open(f'{CONFIG}/models/two_link.xml', encoding='utf-8').read()
+    (d / 'position.xml').write_text(model.replace(
+        '<motor name="elbow_motor" joint="elbow" gear="1"/>',
+        '<position name="elbow_motor" joint="elbow" kp="10"/>'))
+    for name, path in (('mj_missing', d / 'missing.xml'), ('mj_not_mjcf', d / 'notes.txt'),
+                       ('mj_position', d / 'position.xml')):
+        tree = yaml.safe_load(open(f'{CONFIG}/two_link_mujoco.yaml', encoding='utf-8'))
+        tree['/**/plant_simulator']['ros__parameters']['parameters']['model'] = str(path)
+        (d / f'{name}.yaml').write_text(yaml.safe_dump(tree))
     from adaptive_ros.tools import sim
     assert sim.main([f'{CONFIG}/one_link.yaml', '--output', str(d / 'run'),
                      '--duration', '0.05']) == 0
@@ -69,6 +80,12 @@ def rows():
         add(exe, [one, '--output', '{d}/notes.txt'], '--output', 'a directory')
         add(exe, ['{d}/print_plant.yaml'], 'plant_simulator.plant',
             'a subclass of adaptive_ros.models.base.Plant', 'builtins:print')
+        add(exe, ['{d}/mj_missing.yaml'], 'plant_simulator.parameters.model',
+            'an existing MJCF file', 'missing.xml')
+        add(exe, ['{d}/mj_not_mjcf.yaml'], 'plant_simulator.parameters.model',
+            'an MJCF file MuJoCo loads', 'notes.txt')
+        add(exe, ['{d}/mj_position.yaml'], 'plant_simulator.parameters.model',
+            'motor (effort) actuators only', 'elbow_motor')
     add('adaptive-ros-experiment', [one, '--domain-id', '300'], '--domain-id', 'an integer 0-232')
     add('adaptive-ros-experiment', [one, '--thread-priority', '150'], '--thread-priority',
         'an integer 0-99')
@@ -100,6 +117,11 @@ def rows():
             'a parameter file rcl can parse')
     add('plant_simulator', ['--ros-args', '--params-file', '{d}/print_plant.yaml'],
         'plant_simulator.plant', 'a subclass of adaptive_ros.models.base.Plant')
+    for case, expected in (('mj_missing', 'an existing MJCF file'),
+                           ('mj_not_mjcf', 'an MJCF file MuJoCo loads'),
+                           ('mj_position', 'motor (effort) actuators only')):
+        add('plant_simulator', ['--ros-args', '--params-file', f'{{d}}/{case}.yaml'],
+            'plant_simulator.parameters.model', expected)
     add('mcap_recorder', ['--ros-args', '-p', 'output:={d}/a_dir'], 'output', 'not a directory')
     add('mcap_recorder', ['--ros-args', '-p', 'output:={d}/notes.txt/run.mcap'], 'output',
         'a directory')

@@ -27,7 +27,8 @@ from adaptive_ros.tools.bench import PaperController
 from conftest import CONFIG
 
 
-@pytest.mark.parametrize('name', sorted(PLANTS))
+# every plant of the package's own equations (MuJoCo steps its own: tests/test_mujoco.py)
+@pytest.mark.parametrize('name', sorted(set(PLANTS) - {'mujoco'}))
 @pytest.mark.parametrize('disturbed', [False, True])
 def test_plant_on_floats_is_the_numpy_rk4_bit_for_bit(name, disturbed):
     rng = np.random.default_rng(1)

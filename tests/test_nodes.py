@@ -80,7 +80,7 @@ def offline(name, duration):
 # each example's whole run but van der Pol's (20 s of its 60 s, to keep the suite short;
 # README, Nodes, says so)
 CASES = {'one_link': 2.0, 'flexible_joint': 1.5, 'van_der_pol': 20.0,
-         'flexible_joint_paper': 1.5, 'two_link': 4.0}
+         'flexible_joint_paper': 1.5, 'two_link': 4.0, 'two_link_mujoco': 4.0}
 
 
 @pytest.fixture(scope='module', params=list(CASES))
@@ -105,7 +105,9 @@ def test_bounds_on_what_a_subscriber_received(experiment):
     samples = steps_of(CASES[name], load_experiment(f'{CONFIG}/{name}.yaml').sample_period_ns) + 1
     assert len(js) == samples
     stamps = sorted(set(js) & set(cmd) & (set(ref) if name != 'van_der_pol' else set(js)))
-    assert len(stamps) > samples // 2 and stamps[-1] == max(js)
+    # (at 1 kHz the two-link run is 4 s of wall time, and discovery may take 2 of them: there
+    # at least a second of samples; the recording below holds every one of them)
+    assert len(stamps) > min(samples // 2, 1000) and stamps[-1] == max(js)
     recorded = read_trajectory(summary['mcap'])
     u = np.array([cmd[t].effort[0] for t in stamps])
     # within the figures the offline runs are held to (test_examples.FIGURES): the same
@@ -121,7 +123,7 @@ def test_bounds_on_what_a_subscriber_received(experiment):
         assert np.abs(e).max() <= FIGURES['flexible max |e1|'] * within
         assert np.abs(u).max() <= FIGURES['flexible max |u|'] * within
         assert np.abs(recorded.u).max() == pytest.approx(FIGURES['flexible max |u|'], rel=1e-9)
-    elif name == 'two_link':
+    elif name.startswith('two_link'):      # the package's arm, or MuJoCo's
         # both joints in the command, by name; the error per joint from the reference's
         # q1_r and q2_r against the shoulder's and the elbow's positions
         assert all(list(cmd[t].name) == ['shoulder', 'elbow'] for t in stamps)

@@ -10,13 +10,15 @@ from adaptive_ros.models.base import InputDisturbance
 from adaptive_ros.models.base import MeasurementNoise
 from adaptive_ros.models.base import ParameterEvent
 from adaptive_ros.models.base import Plant
+from adaptive_ros.models.mujoco_plant import MujocoPlant
 from adaptive_ros.models.plants import FlexibleJoint
 from adaptive_ros.models.plants import OneLink
 from adaptive_ros.models.plants import VanDerPol
 from adaptive_ros.models.two_link import TwoLinkArm
 
 PLANTS = {'van_der_pol': VanDerPol, 'one_link': OneLink, 'flexible_joint': FlexibleJoint,
-          'two_link': TwoLinkArm}
+          'two_link': TwoLinkArm, 'mujoco': MujocoPlant}
 
-__all__ = ['PLANTS', 'FlexibleJoint', 'InputDisturbance', 'MeasurementNoise', 'OneLink',
+__all__ = ['PLANTS', 'FlexibleJoint', 'InputDisturbance', 'MeasurementNoise', 'MujocoPlant',
+           'OneLink',
            'ParameterEvent', 'Plant', 'TwoLinkArm', 'VanDerPol']

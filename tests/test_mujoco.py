@@ -1,0 +1,133 @@
+"""
+MuJoCo as a plant (models.mujoco_plant), against the package's own two-link arm.
+
+The shipped MJCF model is the same arm as models.two_link: its inertia matrix and bias
+forces are the package's at any state (within 3e-15 relative, measured), before and after
+the payload event; the controller file runs unchanged against either plant and the two
+runs agree to what was measured. Bad models are refused naming the parameter
+(tests/test_bad_input.py runs them as processes).
+"""
+
+import numpy as np
+import pytest
+
+from adaptive_ros.config import load_experiment
+from adaptive_ros.core.matrices import ConfigurationError
+from adaptive_ros.loop import run_closed_loop
+from adaptive_ros.models import MujocoPlant
+from adaptive_ros.models.two_link import ARM_PARAMETERS
+from adaptive_ros.models.two_link import base_parameters
+from adaptive_ros.models.two_link import bias
+from adaptive_ros.models.two_link import inertia
+from adaptive_ros.tools.sim import steps_of
+from conftest import CONFIG
+
+MODEL = f'{CONFIG}/models/two_link.xml'
+DEFAULTS = {name: spec.default for name, spec in ARM_PARAMETERS.items()}
+#: Largest differences of the two 4 s runs at 1 kHz (measured 2026-12-15: 9.1e-15 rad,
+#: 8.7e-13 rad/s, 8.6e-11 N m): the same RK4 on the same equations, summed in another order.
+#: The bounds are ten times those; link 2's inertia changed by 1e-6 kg m^2 in the MJCF file
+#: moves them to 6.6e-9, 6.9e-7 and 7.3e-5.
+AGREE = {'positions': 1e-13, 'velocities': 1e-11, 'u': 1e-9}
+
+
+def arm(**events):
+    return MujocoPlant({'model': MODEL}, substeps=4, **events)
+
+
+def mujoco_dynamics(plant, q, w):
+    """Return MuJoCo's M(q) (2, 2) and C q' + g + F_v q' (2,) at q, q'."""
+    import mujoco
+    plant._set_state(np.concatenate([q, w]))
+    M = np.zeros((2, 2))
+    mujoco.mj_fullM(plant.model, plant.data, M)          # MuJoCo 4's signature
+    return M, plant.data.qfrc_bias - plant.data.qfrc_passive
+
+
+@pytest.mark.parametrize('payload', [0.0, 0.5])
+def test_the_mjcf_arm_is_the_packages_arm(payload):
+    plant = arm()
+    if payload:
+        plant.params['mass.payload'] = payload
+        plant._push_params()
+    a = base_parameters(dict(DEFAULTS, payload=payload))
+    rng = np.random.default_rng(2)
+    for _ in range(20):
+        q, w = rng.uniform(-3, 3, 2), rng.uniform(-3, 3, 2)
+        M, b = mujoco_dynamics(plant, q, w)
+        m11, m12, m22 = inertia(a, q[1])
+        np.testing.assert_allclose(M, [[m11, m12], [m12, m22]], rtol=1e-13)
+        np.testing.assert_allclose(b, bias(a, q[0], q[1], w[0], w[1]), rtol=1e-13, atol=1e-13)
+
+
+def test_joints_actuators_and_the_models_quantities():
+    plant = arm()
+    assert plant.joint_names == plant.input_joints == ('shoulder', 'elbow')
+    assert (plant.state_size, plant.input_size) == (4, 2)
+    assert plant.params['mass.payload'] == 0.0 and plant.params['damping.elbow'] == 0.5
+    swapped = MujocoPlant({'model': MODEL,
+                           'actuators': 'elbow:elbow_motor,shoulder:shoulder_motor'})
+    assert swapped.input_joints == ('elbow', 'shoulder')
+
+
+def test_a_payload_event_changes_the_model_at_its_time():
+    from adaptive_ros.models import ParameterEvent
+    plant = arm(events=[ParameterEvent(2_000_000, 'mass.payload', 0.5)])
+    plant.reset()
+    masses = []
+    for _ in range(3):
+        masses.append(float(plant.model.body_mass[-1]))
+        plant.step([0.0, 0.0], 1_000_000)
+    masses.append(float(plant.model.body_mass[-1]))
+    assert masses == [0.0, 0.0, 0.5, 0.5]
+    plant.reset()                                    # a reset puts the model back
+    assert plant.model.body_mass[-1] == 0.0
+
+
+def run(name):
+    exp = load_experiment(f'{CONFIG}/{name}.yaml')
+    plant, reference, controller = exp.build()
+    return exp, run_closed_loop(plant, reference, controller, exp.sample_period_ns,
+                                steps_of(exp.duration, exp.sample_period_ns),
+                                exp.supervisor(controller))
+
+
+def test_the_same_controller_file_on_either_plant_agrees():
+    ours, a = run('two_link')
+    theirs, b = run('two_link_mujoco')
+    for node in ('adaptive_controller', 'reference_generator'):
+        assert ours.nodes[node] == theirs.nodes[node], node           # unchanged
+    assert a.joint_names == b.joint_names
+    for field, bound in AGREE.items():
+        assert np.abs(getattr(a, field) - getattr(b, field)).max() <= bound, field
+    assert np.abs(b.x[:, :2]).max() <= 1e-3                          # and it tracks
+
+
+@pytest.mark.parametrize('parameters, name, expected', [
+    ({'model': ''}, 'plant.model', 'an existing MJCF file'),
+    ({'model': __file__}, 'plant.model', 'an MJCF file MuJoCo loads'),
+    ({'model': MODEL, 'actuators': 'shoulder:nothing'}, 'plant.actuators', 'actuators of'),
+    ({'model': MODEL, 'actuators': 'wrist:elbow_motor'}, 'plant.actuators', 'joints of'),
+    ({'model': MODEL, 'actuators': 'shoulder:elbow_motor'}, 'plant.actuators', 'drives elbow'),
+    ({'model': MODEL, 'actuators': 'shoulder'}, 'plant.actuators', "'joint:actuator' pairs"),
+])
+def test_bad_models_and_maps_are_refused(parameters, name, expected):
+    with pytest.raises(ConfigurationError) as err:
+        MujocoPlant(parameters)
+    assert name in str(err.value) and expected in str(err.value)
+
+
+@pytest.mark.parametrize('edit, expected', [
+    (('<motor name="elbow_motor" joint="elbow" gear="1"/>',
+      '<position name="elbow_motor" joint="elbow" kp="10"/>'), 'motor (effort) actuators only'),
+    (('type="hinge" axis="0 -1 0" damping="0.5"/>\n        <inertial',
+      'type="ball" damping="0.5"/>\n        <inertial'), 'hinge and slide joints only'),
+])
+def test_models_it_cannot_drive_are_refused(tmp_path, edit, expected):
+    text = open(MODEL).read()
+    assert edit[0] in text
+    bad = tmp_path / 'bad.xml'
+    bad.write_text(text.replace(edit[0], edit[1]))
+    with pytest.raises(ConfigurationError) as err:
+        MujocoPlant({'model': str(bad)})
+    assert expected in str(err.value)
