@@ -165,17 +165,24 @@ def test_colcon_build_installs_executables_index_and_config(tmp_path):
         assert os.access(prefix / 'lib' / 'adaptive_ros' / exe, os.X_OK), exe
     assert (prefix / 'share' / 'ament_index' / 'resource_index' / 'packages' /
             'adaptive_ros').exists()
-    assert sorted(p.name for p in (prefix / 'share' / 'adaptive_ros' / 'config').iterdir()) == \
-        sorted(p for p in os.listdir(CONFIG) if p.endswith('.yaml'))
+    share = prefix / 'share' / 'adaptive_ros' / 'config'
+    assert sorted(p.name for p in share.iterdir()) == \
+        sorted([p for p in os.listdir(CONFIG) if p.endswith('.yaml')] + ['models'])
+    assert sorted(p.name for p in (share / 'models').iterdir()) == \
+        sorted(os.listdir(os.path.join(CONFIG, 'models')))
     assert (prefix / 'share' / 'adaptive_ros' / 'package.xml').exists()
     # The installed executable starts and imports the installed package.
     script = (f'. "{ws}/install/setup.sh" && "{prefix}/lib/adaptive_ros/adaptive_controller" '
               f'--help && "{prefix}/lib/adaptive_ros/adaptive-ros-sim" '
-              f'"{prefix}/share/adaptive_ros/config/one_link.yaml" --duration 0.01')
+              f'"{prefix}/share/adaptive_ros/config/one_link.yaml" --duration 0.01 && '
+              # the MJCF model found in the install's share directory, from another directory
+              f'"{prefix}/lib/adaptive_ros/adaptive-ros-sim" '
+              f'"{prefix}/share/adaptive_ros/config/two_link_mujoco.yaml" --duration 0.01')
     run = subprocess.run(['bash', '-c', script], capture_output=True, text=True, timeout=120,
                          env=ros_env(1), cwd=tmp_path)
     assert run.returncode == 0, run.stdout + run.stderr
     assert 'usage: adaptive_controller' in run.stdout and '101 samples' in run.stdout
+    assert 'two_link_mujoco.yaml: 11 samples' in run.stdout
     # colcon test runs pytest (not unittest's "Ran 0 tests") and reports what it collected
     selection = 'tests/test_references.py'
     tested = subprocess.run([colcon, 'test', '--return-code-on-test-failure',

@@ -65,7 +65,8 @@ class AdaptiveController:
     def set_effort_limit(self, effort_limit) -> None:
         """Set a new limit (m,) of |u|, from the next step on; None: no limit."""
         self.effort_limit = None if effort_limit is None else np.asarray(effort_limit, float)
-        self._limit0 = None if effort_limit is None else float(self.effort_limit.ravel()[0])
+        self._limits = None if effort_limit is None else \
+            tuple(float(v) for v in np.broadcast_to(self.effort_limit, (self.law.m,)))
 
     def step(self, t: float, positions, velocities, reference, dt: float) -> ControlSample:
         """
@@ -95,15 +96,14 @@ class AdaptiveController:
 
     def _clip(self, u: np.ndarray) -> bool:
         """Clip u (m,) in place to the effort limit; True if it was clipped (or is NaN)."""
-        if self.effort_limit is None:
+        if self._limits is None:
             return False
-        if self.law.m == 1:              # one input: a float comparison, not np.clip
-            lim, u0 = self._limit0, float(u[0])
-            if u0 > lim or u0 < -lim:
-                u[0] = lim if u0 > lim else -lim
-                return True
-            return u0 != u0                          # NaN passes, flagged, as with np.clip
-        clipped = np.clip(u, -self.effort_limit, self.effort_limit)
-        saturated = bool(np.any(clipped != u))
-        u[...] = clipped
+        saturated = False
+        for i, lim in enumerate(self._limits):    # float comparisons: np.clip costs 10 us here
+            ui = float(u[i])
+            if ui > lim or ui < -lim:
+                u[i] = lim if ui > lim else -lim
+                saturated = True
+            elif ui != ui:                        # NaN passes, flagged, as with np.clip
+                saturated = True
         return saturated

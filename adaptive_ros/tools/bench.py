@@ -38,7 +38,9 @@ from adaptive_ros.tools.experiment import run_experiment
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CONFIG = os.path.join(ROOT, 'config')
-EXAMPLES = ('van_der_pol', 'one_link', 'flexible_joint')
+EXAMPLES = ('van_der_pol', 'one_link', 'flexible_joint', 'two_link')
+#: The offline loop's rows: the examples, and the two-link arm on MuJoCo.
+OFFLINE = EXAMPLES + ('two_link_mujoco',)
 #: (label, thread_priority): the schedulings items 3 and 4 are each measured under.
 SCHEDULING = (('normal scheduling', 0), ('thread_priority 50', 50))
 
@@ -48,8 +50,10 @@ class PaperLaw:
 
     def __init__(self, law):
         self.law = law
-        self.K, self.Phi = np.zeros((law.m, law.s)), np.zeros((law.m, law.d))
-        self.theta1, self.theta2 = np.zeros((law.p, 1)), np.zeros((law.d, 1))
+        st = law.initial_state            # zeros in the paper's examples, K_g etc. in D's
+        self.K, self.Phi = st.K.copy(), st.Phi.copy()
+        self.theta1 = st.theta1_hat.reshape(-1, 1).copy()
+        self.theta2 = st.theta2_hat.reshape(-1, 1).copy()
 
     def step(self, x, F, w_bar, dt):
         L = self.law
@@ -83,6 +87,9 @@ class PaperController:
         params = np.concatenate([p.K.ravel(), p.Phi.ravel(), p.theta1.ravel(),
                                  p.theta2.ravel()])
         u = p.step(x, F, w_bar, dt)
+        gain = self.structure.input_gain(positions)          # M_hat(q) of the two-link arm
+        if gain is not None:
+            u = gain @ u
         return ControlSample(u, x, float(x @ self.law.P @ x), params)
 
 
@@ -264,7 +271,7 @@ def main(argv=None) -> int:
               f"{r['max_rel_effort_difference']:>10.1e}")
     print('2. offline closed loop, steps/s')
     result['offline'] = []
-    for name in EXAMPLES:
+    for name in OFFLINE:
         r = bench_offline(name)
         result['offline'].append(r)
         print(f"   {name:<16}{r['steps_per_s']:>10.0f}  baseline {r['baseline_steps_per_s']:>8.0f}"
