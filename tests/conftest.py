@@ -17,10 +17,10 @@ def config_path():
 #: ``ros`` runs rclpy in this process, ``processes`` starts other processes (nodes, colcon,
 #: node.js). ``pytest -m core`` runs the core alone; a new module must be listed here.
 TIERS = {
-    'core': ('test_adaptive_law', 'test_bench', 'test_config', 'test_drift', 'test_examples',
-             'test_fast_paths', 'test_general_law', 'test_linters', 'test_lyapunov', 'test_mujoco',
-             'test_recording_offline', 'test_references', 'test_structures', 'test_supervisor',
-             'test_two_link'),
+    'core': ('test_adaptive_law', 'test_batch', 'test_bench', 'test_config', 'test_drift',
+             'test_examples', 'test_fast_paths', 'test_general_law', 'test_linters',
+             'test_lyapunov', 'test_mujoco', 'test_recording_offline', 'test_references',
+             'test_structures', 'test_supervisor', 'test_two_link'),
     'ros': ('test_cdr', 'test_controller_inputs', 'test_lock_step_protocol',
             'test_readme_claims', 'test_sections', 'test_two_joint_node'),
     'processes': ('test_bad_input', 'test_extension', 'test_faults', 'test_foxglove',

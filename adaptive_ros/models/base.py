@@ -74,6 +74,12 @@ class Plant:
     state_size: int = 0
     input_size: int = 1
     PARAMETERS: dict = {}
+    #: ``equations(t, x, u, p, lib)``: the right-hand side written once for one run and for
+    #: many (adaptive_ros.batch): x (n values), u (m values) and the parameters ``p``
+    #: (:meth:`derived`) are floats with ``lib = math``, or (N,) arrays, one entry per trial,
+    #: with ``lib = numpy``; returns n values of the same kind. None: :meth:`rhs` or
+    #: :meth:`f` instead (such a plant is stepped trial by trial in a batch).
+    equations = None
 
     def __init__(self, parameters: dict | None = None, initial_state=None,
                  substeps: int = 4, events=(), noise: 'MeasurementNoise | None' = None,
@@ -95,7 +101,8 @@ class Plant:
         # Floats when the plant gives rhs and not its own f; set False for the NumPy path
         # (the reference form, and the benchmark's baseline).
         cls = type(self)
-        self.float_path = cls.rhs is not Plant.rhs and cls.f is Plant.f
+        self.float_path = (cls.rhs is not Plant.rhs or cls.equations is not None) \
+            and cls.f is Plant.f
         self.events = sorted(events, key=lambda e: e.t_ns)
         self.noise = noise if noise is not None and noise.active else None
         self.disturbance = disturbance if disturbance is not None and disturbance.active \
@@ -109,23 +116,34 @@ class Plant:
         self.x = self._initial[1].copy()
         self.t_ns = 0
         self._next_event = 0
+        self._p = self.derived(self.params)
         self._apply_events()
 
+    @staticmethod
+    def derived(p: dict) -> dict:
+        """Return what :attr:`equations` reads of the parameters ``p`` (all of them here)."""
+        return p
+
     def _apply_events(self) -> None:
+        applied = self._next_event
         while self._next_event < len(self.events) and \
                 self.events[self._next_event].t_ns <= self.t_ns:
             ev = self.events[self._next_event]
             self.params[ev.name] = ev.value
             self._next_event += 1
+        if applied != self._next_event:
+            self._p = self.derived(self.params)
 
     def rhs(self, t: float, x, u) -> tuple:
         """
         Return x' = f(t, x, u) in scalar form: x (n floats), u (m floats) -> n floats.
 
-        A plant that gives ``rhs`` (and not its own :meth:`f`) is integrated on
-        floats (:func:`rk4_zoh_floats`), bit-for-bit as :meth:`f` would be.
+        A plant that gives ``rhs`` or :attr:`equations` (and not its own :meth:`f`) is
+        integrated on floats (:func:`rk4_zoh_floats`), bit-for-bit as :meth:`f` would be.
         """
-        raise NotImplementedError
+        if self.equations is None:
+            raise NotImplementedError
+        return self.equations(t, x, u, self._p, math)
 
     def f(self, t: float, x: np.ndarray, u: np.ndarray) -> np.ndarray:
         """Return x' for state x (n,) and input u (m,) at t, as (n,); :meth:`rhs` by default."""

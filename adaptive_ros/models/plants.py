@@ -25,10 +25,10 @@ class VanDerPol(Plant):
         'omega': Parameter(2.463, 'forcing frequency omega, rad/s'),
     }
 
-    def rhs(self, t, x, u):
-        p = self.params
+    @staticmethod
+    def equations(t, x, u, p, lib=math):
         return (x[1], p['mu'] * (1.0 - x[0] * x[0]) * x[1] - x[0] + u[0]
-                + p['q'] * math.cos(p['omega'] * t))
+                + p['q'] * lib.cos(p['omega'] * t))
 
     def joints(self, x):
         return x[:1].copy(), x[1:2].copy()
@@ -51,11 +51,11 @@ class OneLink(Plant):
         'phi': Parameter(math.pi / 6, 'surface tilt phi, rad (not given in the paper)'),
     }
 
-    def rhs(self, t, x, u):
-        p = self.params
+    @staticmethod
+    def equations(t, x, u, p, lib=math):
         ml2 = p['m'] * p['l'] ** 2
         return (x[1], (-p['d'] * x[1] + u[0]) / ml2
-                - (p['g'] / p['l']) * math.cos(x[0] + p['phi']))
+                - (p['g'] / p['l']) * lib.cos(x[0] + p['phi']))
 
     def joints(self, x):
         return x[:1].copy(), x[1:2].copy()
@@ -80,10 +80,10 @@ class FlexibleJoint(Plant):
         'mgl': Parameter(0.5, 'gravity torque coefficient m g l, N m'),
     }
 
-    def rhs(self, t, x, u):
-        p = self.params
+    @staticmethod
+    def equations(t, x, u, p, lib=math):
         spring = p['K'] * (x[2] - x[0])
-        return (x[1], (spring - p['mgl'] * math.sin(x[0])) / p['I'],
+        return (x[1], (spring - p['mgl'] * lib.sin(x[0])) / p['I'],
                 x[3], (u[0] - p['beta'] * x[3] - spring) / p['J'])
 
     def joints(self, x):

@@ -60,17 +60,21 @@ def base_parameters(p: dict) -> tuple:
             h2 * p['g'], p['fv1'], p['fv2'])
 
 
-def inertia(a, q2: float) -> tuple:
-    """Return M(q) as (M11, M12, M22) for base parameters ``a``; it depends on q2 only."""
-    c2 = math.cos(q2)
+def inertia(a, q2, lib=math) -> tuple:
+    """
+    Return M(q) as (M11, M12, M22) for base parameters ``a``; it depends on q2 only.
+
+    Floats with ``lib = math``; (N,) arrays (one per trial) with ``lib = numpy``.
+    """
+    c2 = lib.cos(q2)
     return a[0] + 2.0 * a[1] * c2, a[2] + a[1] * c2, a[2]
 
 
-def bias(a, q1: float, q2: float, w1: float, w2: float) -> tuple:
-    """Return C(q, q') q' + g(q) + F_v q' (2 floats) at q = (q1, q2), q' = (w1, w2)."""
-    s2, c12 = math.sin(q2), math.cos(q1 + q2)
+def bias(a, q1, q2, w1, w2, lib=math) -> tuple:
+    """Return C(q, q') q' + g(q) + F_v q' (2 values) at q = (q1, q2), q' = (w1, w2)."""
+    s2, c12 = lib.sin(q2), lib.cos(q1 + q2)
     g2 = a[4] * c12
-    return (-a[1] * s2 * w2 * (2.0 * w1 + w2) + a[3] * math.cos(q1) + g2 + a[5] * w1,
+    return (-a[1] * s2 * w2 * (2.0 * w1 + w2) + a[3] * lib.cos(q1) + g2 + a[5] * w1,
             a[1] * s2 * w1 * w1 + g2 + a[6] * w2)
 
 
@@ -87,6 +91,17 @@ def regressor(q1: float, q2: float, w1: float, w2: float, a1: float, a2: float) 
     ])
 
 
+def regressor_batch(q1, q2, w1, w2, a1, a2) -> np.ndarray:
+    """Return :func:`regressor` for N trials, (N, 2, 7): q, q' (N,) arrays, a1, a2 floats."""
+    s2, c2, c12 = np.sin(q2), np.cos(q2), np.cos(q1 + q2)
+    zero, one = np.zeros_like(q1), np.ones_like(q1)
+    return np.stack([
+        np.stack([a1 * one, c2 * (2.0 * a1 + a2) - s2 * w2 * (2.0 * w1 + w2), a2 * one,
+                  np.cos(q1), c12, w1, zero], axis=-1),
+        np.stack([zero, c2 * a1 + s2 * w1 * w1, (a1 + a2) * one, zero, c12, zero, w2], axis=-1),
+    ], axis=-2)
+
+
 class TwoLinkArm(Plant):
     """
     Example D: the rigid two-link arm under gravity, joints 'shoulder' and 'elbow'.
@@ -100,17 +115,16 @@ class TwoLinkArm(Plant):
     input_size = 2
     PARAMETERS = ARM_PARAMETERS
 
-    def _apply_events(self) -> None:
-        applied = self._next_event
-        super()._apply_events()
-        if applied != self._next_event or self.t_ns == 0:      # a reset, or an event
-            self._a = base_parameters(self.params)
+    @staticmethod
+    def derived(p):
+        """Return the base parameters a of ``p`` (formed again only when an event applies)."""
+        return base_parameters(p)
 
-    def rhs(self, t, x, u):
-        a = self._a
+    @staticmethod
+    def equations(t, x, u, a, lib=math):
         q1, w1, q2, w2 = x[0], x[1], x[2], x[3]
-        m11, m12, m22 = inertia(a, q2)
-        b1, b2 = bias(a, q1, q2, w1, w2)
+        m11, m12, m22 = inertia(a, q2, lib)
+        b1, b2 = bias(a, q1, q2, w1, w2, lib)
         r1, r2 = u[0] - b1, u[1] - b2
         det = m11 * m22 - m12 * m12
         return (w1, (m22 * r1 - m12 * r2) / det, w2, (m11 * r2 - m12 * r1) / det)

@@ -25,6 +25,7 @@ from adaptive_ros.models.two_link import ARM_PARAMETERS
 from adaptive_ros.models.two_link import base_parameters
 from adaptive_ros.models.two_link import inertia
 from adaptive_ros.models.two_link import regressor
+from adaptive_ros.models.two_link import regressor_batch
 from adaptive_ros.references.signals import ARM_SIGNALS
 from adaptive_ros.references.signals import TRAJECTORY_SIGNALS
 
@@ -83,6 +84,24 @@ class Structure:
         """
         raise NotImplementedError
 
+    def evaluate_batch(self, t: float, positions: np.ndarray, velocities: np.ndarray,
+                       reference: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """
+        Return X (N, n), F (N, s), W_bar (N, d, p): :meth:`evaluate` for N trials at once.
+
+        positions, velocities (N, len(joint_names)); the reference (len(reference_signals),)
+        is the trials' common one. This default calls :meth:`evaluate` per trial; the
+        package's structures override it with the same arithmetic on arrays (a test holds
+        the two equal).
+        """
+        out = [self.evaluate(t, q, w, reference) for q, w in zip(positions, velocities)]
+        return tuple(np.array([o[i] for o in out]) for i in range(3))
+
+    def input_gain_batch(self, positions: np.ndarray) -> np.ndarray | None:
+        """Return :meth:`input_gain` for N trials, (N, m, m), or None."""
+        gains = [self.input_gain(q) for q in positions]
+        return None if gains[0] is None else np.array(gains)
+
 
 class VanDerPolStructure(Structure):
     """
@@ -112,6 +131,13 @@ class VanDerPolStructure(Structure):
         F = np.array([x[1], x[0] * x[0] * x[1]])
         return x, F, math.cos(self.params['omega'] * t) * self._eye
 
+    def evaluate_batch(self, t, positions, velocities, reference):
+        x = np.stack([positions[:, 0], velocities[:, 0]], axis=1)
+        F = np.stack([x[:, 1], x[:, 0] * x[:, 0] * x[:, 1]], axis=1)
+        w_bar = np.broadcast_to(math.cos(self.params['omega'] * t) * self._eye,
+                                (len(x), self.d, self.p))
+        return x, F, w_bar
+
 
 class OneLinkStructure(Structure):
     """
@@ -130,6 +156,14 @@ class OneLinkStructure(Structure):
         e = np.array([q - q_r, qd - q_r_dot])
         w_bar = np.array([[q_r, q_r_dot, math.cos(q), math.sin(q), r]])
         return e, e.copy(), w_bar
+
+    def evaluate_batch(self, t, positions, velocities, reference):
+        q, qd = positions[:, 0], velocities[:, 0]
+        q_r, q_r_dot, r = float(reference[0]), float(reference[1]), float(reference[2])
+        e = np.stack([q - q_r, qd - q_r_dot], axis=1)
+        ones = np.ones_like(q)
+        w_bar = np.stack([q_r * ones, q_r_dot * ones, np.cos(q), np.sin(q), r * ones], axis=1)
+        return e, e.copy(), w_bar[:, None, :]
 
 
 class FlexibleJointStructure(Structure):
@@ -210,6 +244,21 @@ class FlexibleJointStructure(Structure):
             w_bar[3] = [-sr, r[1] * cr, -r[2] * cr, r[1] * r[1] * sr, sr]
         return np.array(e), F, w_bar
 
+    def evaluate_batch(self, t, positions, velocities, reference):
+        p = self.params
+        th1, th2 = positions[:, 0], positions[:, 1]
+        w1, w2 = velocities[:, 0], velocities[:, 1]
+        s1, c1 = np.sin(th1), np.cos(th1)
+        x3 = (p['K'] * (th2 - th1) - p['mgl'] * s1) / p['I']
+        x4 = (p['K'] * (w2 - w1) - p['mgl'] * c1 * w1) / p['I']
+        r = reference.tolist()
+        e = np.stack([th1 - r[0], w1 - r[1], x3 - r[2], x4 - r[3]], axis=1)
+        F = np.concatenate([e, np.stack([s1, x3 * c1, w1 * c1, w1 * w1 * s1], axis=1)], axis=1)
+        N = len(e)
+        # the reference's rows are the trials' common ones: formed once, broadcast
+        w_bar = self.evaluate(t, positions[0], velocities[0], reference)[2]
+        return e, F, np.broadcast_to(w_bar, (N,) + w_bar.shape)
+
 
 class TwoLinkStructure(Structure):
     """
@@ -248,6 +297,23 @@ class TwoLinkStructure(Structure):
         det = m11 * m22 - m12 * m12
         M_inv = np.array([[m22, -m12], [-m12, m11]]) / det
         return x, x.copy(), M_inv @ regressor(q1, q2, w1, w2, r[2], r[5])
+
+    def input_gain_batch(self, positions):
+        m11, m12, m22 = inertia(self.a_hat, positions[:, 1], np)
+        m22 = np.full_like(m11, m22)
+        return np.stack([np.stack([m11, m12], -1), np.stack([m12, m22], -1)], -2)
+
+    def evaluate_batch(self, t, positions, velocities, reference):
+        q1, q2 = positions[:, 0], positions[:, 1]
+        w1, w2 = velocities[:, 0], velocities[:, 1]
+        r = reference.tolist()
+        x = np.stack([q1 - r[0], q2 - r[3], w1 - r[1], w2 - r[4]], axis=1)
+        m11, m12, m22 = inertia(self.a_hat, q2, np)
+        det = m11 * m22 - m12 * m12
+        m22 = np.full_like(m11, m22)
+        M_inv = np.stack([np.stack([m22, -m12], -1), np.stack([-m12, m11], -1)], -2)
+        M_inv /= det[:, None, None]
+        return x, x.copy(), M_inv @ regressor_batch(q1, q2, w1, w2, r[2], r[5])
 
 
 STRUCTURES = {

@@ -176,6 +176,16 @@ def bench_offline(name, steps=2000, rounds=5):
             'max_effort_difference': u_diff}
 
 
+def bench_batch(name, trials=1000, steps=300):
+    """Trial-steps/s of the batched loop (adaptive_ros.batch) on ``trials`` copies of ``name``."""
+    from adaptive_ros.batch import build_trials
+    from adaptive_ros.batch import run_batch
+    exp = load_experiment(os.path.join(CONFIG, f'{name}.yaml'))
+    result = run_batch(build_trials(exp, [{}] * trials), exp.sample_period_ns, steps)
+    return {'example': name, 'trials': trials,
+            'trial_steps_per_s': trials * steps / result.wall_time}
+
+
 def _loop_line(text):
     found = re.findall(r'^loop: (\{.*\})$', text, re.M)
     return json.loads(found[-1]) if found else None
@@ -277,6 +287,14 @@ def main(argv=None) -> int:
         print(f"   {name:<16}{r['steps_per_s']:>10.0f}  baseline {r['baseline_steps_per_s']:>8.0f}"
               f"  {r['speedup']:.2f}x  (controller only {r['speedup_controller_only']:.2f}x)"
               f"  max |du| {r['max_effort_difference']:.1e}")
+    print('2b. batched closed loop, 1000 trials at once, trial-steps/s (beside 2.)')
+    result['batch'] = []
+    for name, single in zip(EXAMPLES, result['offline']):
+        r = bench_batch(name)
+        r['speedup_over_offline'] = r['trial_steps_per_s'] / single['steps_per_s']
+        result['batch'].append(r)
+        print(f"   {name:<16}{r['trial_steps_per_s']:>10.0f}  "
+              f"{r['speedup_over_offline']:.1f}x the one-run loop")
     if not args.quick:
         d = args.domain_id
         print('3. lock-step across processes (flexible joint, 15 000 steps), steps/s')

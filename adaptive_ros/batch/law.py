@@ -1,0 +1,190 @@
+"""
+The adaptive law (5)-(9) and its supervision for N trials at once, the trial axis first.
+
+Each trial is an :class:`adaptive_ros.core.controller.AdaptiveController` with its own gains
+and initial values (built by the configuration as for one run); this module stacks them and
+does their arithmetic on arrays. Shapes: x (N, n), F (N, s), w_bar (N, d, p), u (N, m); the
+parameters of each trial are packed as AdaptiveState.as_vector does (K, Phi row-major, then
+theta1_hat, theta2_hat), (N, P).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def _stack(values) -> np.ndarray:
+    return np.array([np.asarray(v, dtype=float) for v in values])
+
+
+class BatchLaw:
+    """
+    Theorem 2.1's law for N trials: the effort (5), the laws (6)-(9) by forward Euler.
+
+    The same operations as :meth:`AdaptiveLaw.effort` and :meth:`AdaptiveLaw.advance`
+    (the drift protections included), per trial; every trial has the same n, m, s, d, p.
+    """
+
+    def __init__(self, laws: list):
+        first = laws[0]
+        dims = {(lw.n, lw.m, lw.s, lw.d, lw.p, lw.use_theta2) for lw in laws}
+        if len(dims) != 1:
+            raise ValueError(f'trials with different law dimensions: {sorted(dims)}')
+        self.n, self.m, self.s, self.d, self.p = first.n, first.m, first.s, first.d, first.p
+        self.use_theta2 = first.use_theta2
+        self.N = len(laws)
+        self.P = _stack(lw.P for lw in laws)                          # (N, n, n)
+        self.BD0tP = _stack(lw._BD0tP for lw in laws)                 # (N, m + d, n)
+        self.Y, self.Z = _stack(lw.Y for lw in laws), _stack(lw.Z for lw in laws)
+        self.P1_inv = _stack(lw.P1_inv for lw in laws)
+        self.P2_inv = _stack(lw.P2_inv for lw in laws)
+        self.G_hat = _stack(lw.G_hat for lw in laws)                  # (N, m, m)
+        rb = [lw.robustness for lw in laws]
+        self.sigma = np.array([r.sigma for r in rb])
+        self.e_modification = np.array([r.e_modification for r in rb])
+        self.projection_bound = np.array([r.projection_bound for r in rb])
+        self.dead_zone = np.array([r.dead_zone for r in rb])
+        self.initial = _stack(lw.initial_state.vector for lw in laws)    # (N, P)
+        self.vector = self.initial.copy()
+        m, s, d, p = self.m, self.s, self.d, self.p
+        ms, md = m * s, m * d
+        self._slices = {'K': (0, ms, (m, s)), 'Phi': (ms, ms + md, (m, d)),
+                        'theta1_hat': (ms + md, ms + md + p, (p,)),
+                        'theta2_hat': (ms + md + p, ms + md + p + d, (d,))}
+
+    def group(self, name: str, vector: np.ndarray | None = None) -> np.ndarray:
+        """Return the view of parameter group ``name`` of every trial, (N, ...shape)."""
+        a, b, shape = self._slices[name]
+        v = self.vector if vector is None else vector
+        return v[:, a:b].reshape((len(v),) + shape)
+
+    def w_hat(self, w_bar: np.ndarray) -> np.ndarray:
+        """Return w_bar theta1_hat + theta2_hat, (N, d)."""
+        return np.einsum('tdp,tp->td', w_bar, self.group('theta1_hat')) \
+            + self.group('theta2_hat')
+
+    def effort(self, F: np.ndarray, w_hat: np.ndarray) -> np.ndarray:
+        """Return (5): u = G_hat (K F + Phi w_hat), (N, m)."""
+        inner = np.einsum('tms,ts->tm', self.group('K'), F) \
+            + np.einsum('tmd,td->tm', self.group('Phi'), w_hat)
+        return np.einsum('tij,tj->ti', self.G_hat, inner)
+
+    def V_s(self, x: np.ndarray) -> np.ndarray:
+        """Return x^T P x per trial, (N,)."""
+        return np.einsum('ti,ti->t', x, np.einsum('tij,tj->ti', self.P, x))
+
+    def advance(self, x, F, w_bar, w_hat, dt: float, adapt: np.ndarray) -> None:
+        """Advance the trials where ``adapt`` (N,) bool: forward Euler on (6)-(9)."""
+        adapt = adapt & ~((self.dead_zone > 0.0)
+                          & (np.linalg.norm(x, axis=1) <= self.dead_zone))
+        if not adapt.any():
+            return
+        m = self.m
+        bg = np.einsum('tij,tj->ti', self.BD0tP, x)                  # [B0^T P x; D0^T P x]
+        g = bg[:, m:]
+        leak = self.sigma + np.where(self.e_modification > 0.0,
+                                     self.e_modification * 2.0 * np.linalg.norm(bg[:, :m], axis=1),
+                                     0.0)
+        new = self.vector.copy()
+        leaking = leak > 0.0
+        if leaking.any():
+            new[leaking] *= (1.0 - dt * leak[leaking])[:, None]
+        b = dt * bg[:, :m]
+        K, Phi = self.group('K', new), self.group('Phi', new)
+        K -= b[:, :, None] * np.einsum('tij,tj->ti', self.Y, F)[:, None, :]        # (6)
+        Phi -= b[:, :, None] * np.einsum('tij,tj->ti', self.Z, w_hat)[:, None, :]  # (7)
+        th1 = self.group('theta1_hat', new)
+        th1 += np.einsum('tij,tj->ti', self.P1_inv,
+                         np.einsum('tdp,td->tp', w_bar, dt * g))                   # (8)
+        if self.use_theta2:
+            self.group('theta2_hat', new)[...] += np.einsum('tij,tj->ti', self.P2_inv,
+                                                            dt * g)                # (9)
+        bound = self.projection_bound
+        if (bound > 0.0).any():
+            for name in self._slices:
+                v = self.group(name, new).reshape(self.N, -1)
+                norm = np.linalg.norm(v, axis=1)
+                over = (bound > 0.0) & (norm > bound)
+                v[over] *= (bound[over] / norm[over])[:, None]
+        self.vector[adapt] = new[adapt]
+
+
+class BatchController:
+    """
+    N controllers and their supervisors (lock-step): the step of Supervisor.sample per trial.
+
+    ``controllers`` and ``supervisors``: one each per trial (config builders). The structure
+    is evaluated for all trials at once when every trial's is the same (type and nominal
+    parameters), trial by trial otherwise.
+    """
+
+    def __init__(self, controllers: list, supervisors: list):
+        self.law = BatchLaw([c.law for c in controllers])
+        self.N, m = len(controllers), self.law.m
+        first = controllers[0].structure
+        same = all(type(c.structure) is type(first) and c.structure.params == first.params
+                   for c in controllers)
+        self.structure = first if same else None
+        self.structures = [c.structure for c in controllers]
+        limits = [c.effort_limit for c in controllers]
+        self.limit = np.array([np.broadcast_to(np.inf if lim is None else lim, (m,))
+                               for lim in limits], dtype=float)
+        self.anti_windup = np.array([c.anti_windup for c in controllers])
+        self.adapting = np.array([c.adapting for c in controllers])
+        self.fault_error_bound = np.array([s.fault_error_bound for s in supervisors])
+        self.dt = np.array([s.dt_ns for s in supervisors])
+        if len(set(self.dt.tolist())) != 1:
+            raise ValueError('trials with different sample periods run in separate batches')
+        self.fault = np.zeros(self.N, dtype=bool)
+
+    def evaluate(self, t, positions, velocities, reference):
+        if self.structure is not None:
+            return self.structure.evaluate_batch(t, positions, velocities, reference)
+        out = [st.evaluate(t, q, w, reference)
+               for st, q, w in zip(self.structures, positions, velocities)]
+        return tuple(np.array([o[i] for o in out]) for i in range(3))
+
+    def input_gain(self, positions):
+        if self.structure is not None:
+            return self.structure.input_gain_batch(positions)
+        gains = [st.input_gain(q) for st, q in zip(self.structures, positions)]
+        return None if gains[0] is None else np.array(gains)
+
+    def sample(self, t_ns: int, positions, velocities, reference, live):
+        """
+        Return u (N, m), x (N, n), V_s (N,), the parameters (N, P), saturated, fault (N,).
+
+        What Supervisor.sample returns per trial: the effort from the parameters held, the
+        laws advanced (not while faulted, frozen or, with anti-windup, saturated); a fault
+        (non-finite effort or parameters, |x| above fault_error_bound) latches zero effort,
+        x NaN and the parameters held from that sample on. ``live`` (N,) bool: the trials
+        still running (a diverged one is left alone).
+        """
+        law = self.law
+        dt = float(self.dt[0]) * 1e-9
+        x, F, w_bar = self.evaluate(t_ns * 1e-9, positions, velocities, reference)
+        w_hat = law.w_hat(w_bar)
+        u = law.effort(F, w_hat)
+        gain = self.input_gain(positions)
+        if gain is not None:
+            u = np.einsum('tij,tj->ti', gain, u)
+        used = law.vector.copy()
+        clipped = np.clip(u, -self.limit, self.limit)
+        saturated = np.any(clipped != u, axis=1)            # NaN counts, as in the clip
+        u = clipped
+        running = live & ~self.fault
+        adapt = running & self.adapting & ~(self.anti_windup & saturated)
+        law.advance(x, F, w_bar, w_hat, dt, adapt)
+        finite = np.isfinite(u).all(axis=1) & np.isfinite(law.vector).all(axis=1)
+        bound = self.fault_error_bound
+        over = (bound > 0.0) & (np.linalg.norm(x, axis=1) > bound)
+        latched = running & (~finite | over)
+        self.fault |= latched
+        faulted = self.fault & live
+        u[faulted] = 0.0
+        x = x.copy()
+        x[faulted] = np.nan
+        V = law.V_s(x)
+        params = np.where(faulted[:, None], law.vector, used)
+        saturated = saturated & ~faulted
+        return u, x, V, params, saturated, faulted

@@ -1,0 +1,151 @@
+"""
+The batched closed loop (adaptive_ros.batch) against the single-run offline runner.
+
+Every example runs as a batch of trials with parameters of their own (a plant parameter
+off by +-10 %, another gain, noise, a disturbance), and each trial's trajectory is held to
+the single run of the same parameters. A trial that diverges or faults is a result for that
+trial only. The structures' batched forms are held to their one-run forms.
+"""
+
+import numpy as np
+import pytest
+
+from adaptive_ros.batch import build_trials
+from adaptive_ros.batch import run_batch
+from adaptive_ros.config import load_experiment
+from adaptive_ros.loop import run_closed_loop
+from adaptive_ros.structures import STRUCTURES
+from adaptive_ros.tools.sim import steps_of
+from conftest import CONFIG
+
+FIELDS = ('positions', 'velocities', 'u', 'x', 'adaptive')
+#: Largest relative difference allowed (max |batch - one run| / max |one run|, per field):
+#: 1e-9, except where the example's own loop amplifies rounding past it. The tuned flexible
+#: joint (Y = 1e5 I) is one: one run moves by 7.7e-6 (x) and 5.7e-6 (u) when the stiffness K
+#: moves by one ulp (test_the_tuned_flexible_joint_amplifies_one_ulp), and the batch sums
+#: (6)-(9) in another order. There each trial is held to ten times what one ulp of K does to
+#: its own single run (measured: the batch is within 0.1-0.4 of that one-ulp change).
+REL = 1e-9
+ILL_CONDITIONED = {'flexible_joint'}
+
+# (example, seconds, the parameter varied per trial, by how much): the tuned flexible joint's
+# motor inertia J (K, I or mgl 1 % off make it diverge: test_the_tuned_flexible_joint_...)
+CASES = [('van_der_pol', 5.0, ('plant_simulator', 'parameters.mu'), 0.1),
+         ('one_link', 1.0, ('plant_simulator', 'parameters.m'), 0.1),
+         ('flexible_joint', 1.5, ('plant_simulator', 'parameters.J'), 0.1),
+         ('flexible_joint_paper', 0.5, ('plant_simulator', 'parameters.K'), 0.1),
+         ('two_link', 2.0, ('plant_simulator', 'parameters.m2'), 0.1),
+         ('two_link_mujoco', 1.5, ('adaptive_controller', 'Y'), 0.1)]
+
+
+def one_run(exp, over, steps):
+    plant, reference, controller, supervisor = build_trials(exp, [over])[0]
+    return run_closed_loop(plant, reference, controller, exp.sample_period_ns, steps,
+                           supervisor)
+
+
+def differences(batch, i, single):
+    n = len(single.t_ns)
+    record = batch['record'] if isinstance(batch, dict) else batch.record
+    out = {}
+    for field in FIELDS:
+        a, b = record[field][i, :n], getattr(single, field)
+        out[field] = float(np.nanmax(np.abs(a - b)) / max(np.nanmax(np.abs(b)), 1e-300))
+    return out
+
+
+def scaled(value, factor):
+    return [v * factor for v in value] if isinstance(value, list) else value * factor
+
+
+@pytest.mark.parametrize('name, seconds, key, by', CASES, ids=[c[0] for c in CASES])
+def test_each_trial_is_the_single_run(name, seconds, key, by):
+    exp = load_experiment(f'{CONFIG}/{name}.yaml')
+    node, param = key
+    base = exp.nodes[node][param]
+    overrides = [{}, {node: {param: scaled(base, 1.0 - by)}},
+                 {node: {param: scaled(base, 1.0 + by)}},
+                 {'plant_simulator': {'noise.position_std': 1e-5, 'noise.velocity_std': 1e-4,
+                                      'noise.seed': 7},
+                  'adaptive_controller': {'anti_windup': True}},
+                 {'plant_simulator': {'disturbance.constant': 0.01,
+                                      'disturbance.amplitude': 0.02,
+                                      'disturbance.frequency': 3.0}}]
+    steps = steps_of(seconds, exp.sample_period_ns)
+    batch = run_batch(build_trials(exp, overrides), exp.sample_period_ns, steps, record=True)
+    for i, over in enumerate(overrides):
+        single = one_run(exp, over, steps)
+        bound = dict.fromkeys(FIELDS, REL)
+        if name in ILL_CONDITIONED:
+            K = exp.nodes['plant_simulator']['parameters.K']
+            nudged = {**over, 'plant_simulator': {**over.get('plant_simulator', {}),
+                                                  'parameters.K': float(np.nextafter(K, 10.0))}}
+            ulp = differences({'record': {f: getattr(one_run(exp, nudged, steps), f)[None]
+                                          for f in FIELDS}}, 0, single)
+            bound = {f: max(REL, 10 * ulp[f]) for f in FIELDS}
+        assert batch.samples[i] == len(single.t_ns)
+        np.testing.assert_array_equal(batch.record['fault'][i], single.fault)
+        got = differences(batch, i, single)
+        assert all(got[f] <= bound[f] for f in FIELDS), (i, got)
+        x = np.abs(single.x[~single.fault])
+        np.testing.assert_allclose(batch.max_abs_x[i], x.max(axis=0), rtol=bound['x'])
+        np.testing.assert_allclose(batch.max_abs_u[i], np.abs(single.u).max(axis=0),
+                                   rtol=bound['u'])
+        assert batch.saturated_samples[i] == int(single.saturated.sum())
+
+
+def test_the_tuned_flexible_joint_amplifies_one_ulp():
+    exp = load_experiment(f'{CONFIG}/flexible_joint.yaml')
+    K = exp.nodes['plant_simulator']['parameters.K']
+    a = one_run(exp, {}, 15000)
+    b = one_run(exp, {'plant_simulator': {'parameters.K': float(np.nextafter(K, 10.0))}},
+                15000)
+    for field, at_least in (('x', 5e-6), ('u', 4e-6)):
+        moved = np.abs(getattr(a, field) - getattr(b, field)).max()
+        assert moved / np.abs(getattr(a, field)).max() > at_least
+
+
+def test_a_trial_that_diverges_or_faults_is_its_own_result():
+    # van der Pol with mu = 3e4 is too stiff for RK4 at 1 kHz: it diverges; a fault bound
+    # below |x(0)| latches another trial at once; the trial between them runs as if alone.
+    exp = load_experiment(f'{CONFIG}/van_der_pol.yaml')
+    overrides = [{'plant_simulator': {'parameters.mu': 3e4, 'initial_state': [2.0, 0.0]}},
+                 {},
+                 {'adaptive_controller': {'fault_error_bound': 0.5}}]
+    steps = 3000
+    batch = run_batch(build_trials(exp, overrides), exp.sample_period_ns, steps, record=True)
+    singles = [one_run(exp, over, steps) for over in overrides]
+    assert singles[0].diverged_at_ns is not None
+    assert batch.diverged_at_s[0] == singles[0].diverged_at_ns * 1e-9
+    assert batch.samples[0] == len(singles[0].t_ns) < steps + 1
+    assert np.isnan(batch.diverged_at_s[1:]).all()
+    assert np.isfinite(batch.max_abs_x[1:]).all() and np.isfinite(batch.max_abs_u).all()
+    assert differences(batch, 1, singles[1]) == dict.fromkeys(FIELDS, pytest.approx(0, abs=1e-9))
+    fault_at = singles[2].t[np.argmax(singles[2].fault)]
+    assert singles[2].fault.any() and batch.fault_at_s[2] == fault_at == 0.0
+    for i in (0, 2):          # the stiff one latched a fault (a non-finite effort) first
+        np.testing.assert_array_equal(batch.record['fault'][i, :batch.samples[i]],
+                                      singles[i].fault)
+    assert np.isnan(batch.fault_at_s[1])
+
+
+@pytest.mark.parametrize('name', sorted(STRUCTURES))
+def test_batched_structures_are_the_one_run_forms(name):
+    files = {'van_der_pol': 'van_der_pol', 'one_link': 'one_link',
+             'flexible_joint': 'flexible_joint', 'two_link': 'two_link'}
+    exp = load_experiment(f'{CONFIG}/{files[name]}.yaml')
+    structure = exp.build()[2].structure
+    rng = np.random.default_rng(4)
+    nj = len(structure.joint_names)
+    q, w = rng.uniform(-2, 2, (50, nj)), rng.uniform(-3, 3, (50, nj))
+    ref = rng.uniform(-1, 1, len(structure.reference_signals))
+    batched = structure.evaluate_batch(0.37, q, w, ref)
+    for i in range(50):
+        for got, want in zip(batched, structure.evaluate(0.37, q[i], w[i], ref)):
+            np.testing.assert_allclose(got[i], want, rtol=1e-15, atol=1e-15)
+    gain = structure.input_gain_batch(q)
+    if gain is None:
+        assert structure.input_gain(q[0]) is None
+    else:
+        for i in range(50):
+            np.testing.assert_array_equal(gain[i], structure.input_gain(q[i]))
