@@ -15,6 +15,8 @@ setup(
         ('share/' + package_name, ['package.xml']),
         (os.path.join('share', package_name, 'config'), glob('config/*.yaml')),
         (os.path.join('share', package_name, 'config', 'models'), glob('config/models/*.xml')),
+        (os.path.join('share', package_name, 'config', 'campaigns'),
+         glob('config/campaigns/*.yaml')),
     ],
     install_requires=['setuptools', 'numpy', 'scipy', 'PyYAML', 'mcap', 'mcap-ros2-support',
                       'rosbags', 'matplotlib'],
@@ -39,6 +41,7 @@ setup(
             'adaptive-ros-bench = adaptive_ros.tools.bench:main',
             'adaptive-ros-recover = adaptive_ros.tools.recover:main',
             'adaptive-ros-experiment = adaptive_ros.tools.experiment:main',
+            'adaptive-ros-campaign = adaptive_ros.tools.campaign:main',
         ],
     },
 )

@@ -23,8 +23,8 @@ TIERS = {
              'test_structures', 'test_supervisor', 'test_two_link'),
     'ros': ('test_cdr', 'test_controller_inputs', 'test_lock_step_protocol',
             'test_readme_claims', 'test_sections', 'test_two_joint_node'),
-    'processes': ('test_bad_input', 'test_extension', 'test_faults', 'test_foxglove',
-                  'test_lifecycle',
+    'processes': ('test_bad_input', 'test_campaign', 'test_extension', 'test_faults',
+                  'test_foxglove', 'test_lifecycle',
                   'test_live_parameters', 'test_namespaces', 'test_node_cli', 'test_nodes',
                   'test_recipe', 'test_recording_ros', 'test_robot_driver', 'test_stress'),
 }

@@ -55,6 +55,15 @@ def files(tmp_path_factory):
         tree = yaml.safe_load(open(f'{CONFIG}/two_link_mujoco.yaml', encoding='utf-8'))
         tree['/**/plant_simulator']['ros__parameters']['parameters']['model'] = str(path)
         (d / f'{name}.yaml').write_text(yaml.safe_dump(tree))
+    # campaigns: an unknown key, an unknown distribution, a parameter the experiment lacks
+    good = {'experiment': f'{CONFIG}/one_link.yaml', 'trials': 2,
+            'draw': {'plant_simulator.parameters.m': {'uniform': [0.8, 1.2]}}}
+    for name, change in (('c_key', {'trails': 3}),
+                         ('c_dist', {'draw': {'plant_simulator.parameters.m': {'beta': [1, 2]}}}),
+                         ('c_param', {'draw': {'plant_simulator.parameters.mass':
+                                               {'uniform': [0.8, 1.2]}}}),
+                         ('c_trials', {'trials': 0})):
+        (d / f'{name}.yaml').write_text(yaml.safe_dump({**good, **change}))
     from adaptive_ros.tools import sim
     assert sim.main([f'{CONFIG}/one_link.yaml', '--output', str(d / 'run'),
                      '--duration', '0.05']) == 0
@@ -86,6 +95,15 @@ def rows():
             'an MJCF file MuJoCo loads', 'notes.txt')
         add(exe, ['{d}/mj_position.yaml'], 'plant_simulator.parameters.model',
             'motor (effort) actuators only', 'elbow_motor')
+    camp = 'adaptive-ros-campaign'
+    add(camp, ['{d}/missing.yaml', '--output', '{d}/c'], 'campaign', 'an existing file')
+    add(camp, ['{d}/binary.yaml', '--output', '{d}/c'], 'a well-formed YAML file')
+    add(camp, ['{d}/c_key.yaml', '--output', '{d}/c'], 'campaign.trails', 'one of')
+    add(camp, ['{d}/c_dist.yaml', '--output', '{d}/c'], 'campaign.draw.plant_simulator',
+        "one of ['uniform', 'normal', 'log_uniform']")
+    add(camp, ['{d}/c_param.yaml', '--output', '{d}/c'], 'plant_simulator.parameters.mass')
+    add(camp, ['{d}/c_trials.yaml', '--output', '{d}/c'], 'campaign.trials', 'an integer >= 1')
+    add(camp, ['{d}/c_key.yaml', '--output', '{d}/notes.txt'], '--output', 'a directory')
     add('adaptive-ros-experiment', [one, '--domain-id', '300'], '--domain-id', 'an integer 0-232')
     add('adaptive-ros-experiment', [one, '--thread-priority', '150'], '--thread-priority',
         'an integer 0-99')

@@ -1,0 +1,260 @@
+"""
+Campaigns: a base experiment, quantities drawn or swept per trial, run in chunks.
+
+A campaign file (YAML)::
+
+    experiment: one_link.yaml          # relative to the campaign file
+    trials: 1000                       # per grid point
+    seed: 1
+    chunk: 250                         # trials per chunk: what one worker holds at a time
+    duration: 2.0                      # optional: the experiment's own if not set
+    worst: 3                           # trials re-run alone into MCAP (tools.campaign)
+    draw:                              # node.parameter (flat names, as the file's sections)
+      plant_simulator.parameters.m: {uniform: [0.8, 1.2]}
+      plant_simulator.noise.position_std: {log_uniform: [1.0e-6, 1.0e-4]}
+      adaptive_controller.Y: {scale: {normal: [1.0, 0.1]}}     # a factor on the file's value
+    grid:                              # every combination, each with ``trials`` trials
+      sample_period_ns: [100000, 200000]
+
+Draws are made up front from ``seed``, in the file's order, so the same file gives the same
+trials wherever the chunks run. ``sample_period_ns`` is set on every node; trials of
+different periods run in separate batches.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+import itertools
+import math
+import os
+import tempfile
+
+import numpy as np
+import yaml
+
+from adaptive_ros.batch.loop import build_trials
+from adaptive_ros.batch.loop import run_batch
+from adaptive_ros.config import load_experiment
+from adaptive_ros.config import NODES
+from adaptive_ros.core.matrices import ConfigurationError
+
+DISTRIBUTIONS = ('uniform', 'normal', 'log_uniform')
+KEYS = {'experiment', 'trials', 'seed', 'chunk', 'duration', 'worst', 'draw', 'grid'}
+
+
+@dataclass(frozen=True)
+class Quantity:
+    """One drawn or swept quantity: ``name`` 'node.parameter' (or 'sample_period_ns')."""
+
+    name: str
+    node: str
+    param: str
+    scale: bool = False                  # a factor on the file's value
+    distribution: str = ''
+    args: tuple = ()
+    grid: tuple = ()
+
+
+@dataclass
+class Campaign:
+    """A loaded, checked campaign file (see the module docstring)."""
+
+    path: str
+    experiment_path: str
+    experiment_text: str
+    trials: int
+    seed: int
+    chunk: int
+    duration: float
+    worst: int
+    quantities: list
+
+    @property
+    def total(self) -> int:
+        points = 1
+        for q in self.quantities:
+            points *= len(q.grid) if q.grid else 1
+        return self.trials * points
+
+
+def _quantity(name: str, spec, grid=None) -> Quantity:
+    where = f'campaign.{"grid" if grid is not None else "draw"}.{name}'
+    if name == 'sample_period_ns':
+        node, param = '/**', 'sample_period_ns'
+    else:
+        node, _, param = name.partition('.')
+        if node not in NODES or not param:
+            raise ConfigurationError(where, f"'node.parameter' with a node of {list(NODES)}",
+                                     name)
+    if grid is not None:
+        if not isinstance(grid, list) or not grid:
+            raise ConfigurationError(where, 'a non-empty list of values', grid)
+        return Quantity(name, node, param, grid=tuple(
+            tuple(v) if isinstance(v, list) else v for v in grid))
+    scale = False
+    if isinstance(spec, dict) and set(spec) == {'scale'}:
+        scale, spec = True, spec['scale']
+    if not (isinstance(spec, dict) and len(spec) == 1 and next(iter(spec)) in DISTRIBUTIONS):
+        raise ConfigurationError(where, f'one of {list(DISTRIBUTIONS)} (optionally under '
+                                 "'scale'), e.g. {uniform: [0.8, 1.2]}", spec)
+    dist, args = next(iter(spec.items()))
+    if not (isinstance(args, list) and len(args) == 2
+            and all(isinstance(a, (int, float)) and math.isfinite(a) for a in args)):
+        raise ConfigurationError(where, 'two finite numbers', args)
+    low, high = float(args[0]), float(args[1])
+    if dist in ('uniform', 'log_uniform') and not low < high:
+        raise ConfigurationError(where, 'low < high', args)
+    if dist == 'log_uniform' and low <= 0.0:
+        raise ConfigurationError(where, 'positive bounds for log_uniform', args)
+    if dist == 'normal' and high < 0.0:
+        raise ConfigurationError(where, 'a standard deviation >= 0', args)
+    return Quantity(name, node, param, scale, dist, (low, high))
+
+
+def load_campaign(path: str) -> Campaign:
+    """Read and check a campaign file; ConfigurationError names what is wrong."""
+    try:
+        with open(path, encoding='utf-8') as fh:
+            tree = yaml.safe_load(fh)
+    except (yaml.YAMLError, UnicodeDecodeError) as exc:
+        raise ConfigurationError(path, 'a well-formed YAML file',
+                                 str(exc).splitlines()[0]) from None
+    if not isinstance(tree, dict):
+        raise ConfigurationError(path, 'a mapping (experiment, trials, draw, ...)',
+                                 type(tree).__name__)
+    unknown = sorted(set(tree) - KEYS)
+    if unknown:
+        raise ConfigurationError(f'campaign.{unknown[0]}', f'one of {sorted(KEYS)}', unknown[0])
+    if 'experiment' not in tree:
+        raise ConfigurationError('campaign.experiment', 'the base experiment file', None)
+    exp_path = os.path.join(os.path.dirname(os.path.abspath(path)), str(tree['experiment']))
+    exp = load_experiment(exp_path)           # checked here, once, with its own messages
+
+    def integer(key, default, minimum):
+        value = tree.get(key, default)
+        if not isinstance(value, int) or isinstance(value, bool) or value < minimum:
+            raise ConfigurationError(f'campaign.{key}', f'an integer >= {minimum}', value)
+        return value
+
+    duration = tree.get('duration', exp.duration)
+    if not isinstance(duration, (int, float)) or not math.isfinite(duration) or duration <= 0:
+        raise ConfigurationError('campaign.duration', 'a finite number > 0', duration)
+    quantities = [_quantity(k, v) for k, v in (tree.get('draw') or {}).items()]
+    quantities += [_quantity(k, None, v) for k, v in (tree.get('grid') or {}).items()]
+    names = [q.name for q in quantities]
+    if len(set(names)) != len(names):
+        raise ConfigurationError('campaign.grid', 'quantities not also drawn', names)
+    with open(exp_path, encoding='utf-8') as fh:
+        text = fh.read()
+    campaign = Campaign(os.path.abspath(path), exp_path, text, integer('trials', 100, 1),
+                        integer('seed', 0, 0), integer('chunk', 250, 1), float(duration),
+                        integer('worst', 3, 0), quantities)
+    values = draw(campaign)                  # the first trial is built as a check
+    build_trials(exp, [overrides(campaign, exp, values, 0)])
+    return campaign
+
+
+def draw(campaign: Campaign) -> dict:
+    """Return {quantity name: values (total,)} of every trial, in trial order, from the seed."""
+    rng = np.random.default_rng(campaign.seed)
+    grids = [q for q in campaign.quantities if q.grid]
+    points = list(itertools.product(*(q.grid for q in grids))) or [()]
+    n, total = campaign.trials, campaign.total
+    values = {}
+    for q in campaign.quantities:
+        if q.grid:
+            continue
+        low, high = q.args
+        if q.distribution == 'uniform':
+            values[q.name] = rng.uniform(low, high, total)
+        elif q.distribution == 'normal':
+            values[q.name] = rng.normal(low, high, total)
+        else:
+            values[q.name] = np.exp(rng.uniform(math.log(low), math.log(high), total))
+    for j, q in enumerate(grids):
+        column = [point[j] for point in points for _ in range(n)]
+        values[q.name] = np.array(column, dtype=object if isinstance(column[0], tuple)
+                                  else None)
+    return values
+
+
+def overrides(campaign: Campaign, exp, values: dict, i: int) -> dict:
+    """Return what trial i sets instead of the file, {node: {parameter: value}}."""
+    out: dict = {}
+    for q in campaign.quantities:
+        v = values[q.name][i]
+        nodes = NODES if q.node == '/**' else (q.node,)
+        for node in nodes:
+            params = exp.nodes[node]
+            if q.param not in params:
+                raise ConfigurationError(f'campaign.{q.name}',
+                                         f'a parameter of {node} in the experiment', q.param)
+            base = params[q.param]
+            if q.scale:
+                if isinstance(base, list):
+                    v_node = [b * float(v) for b in base]
+                elif isinstance(base, float):
+                    v_node = base * float(v)
+                else:
+                    raise ConfigurationError(f'campaign.{q.name}', 'a number or list of numbers '
+                                             'set in the experiment (to scale)', base)
+            elif isinstance(v, tuple):
+                v_node = list(v)
+            elif isinstance(base, int) and not isinstance(base, bool):
+                v_node = int(round(float(v)))
+            else:
+                v_node = float(v)
+            out.setdefault(node, {})[q.param] = v_node
+    return out
+
+
+def figures(result, m: int, start: int) -> dict:
+    """Return the per-trial outcome columns of one batch result, trial index from ``start``."""
+    N, n = result.max_abs_x.shape
+    cols = {'trial': np.arange(start, start + N)}
+    with np.errstate(all='ignore'):
+        cols['max_error'] = result.max_abs_x[:, :m].max(axis=1)
+        cols['final_error'] = np.nanmax(result.final_abs_x[:, :m], axis=1)
+    cols['max_effort'] = result.max_abs_u.max(axis=1)
+    for i in range(n):
+        cols[f'max_abs_x{i}'] = result.max_abs_x[:, i]
+        cols[f'final_abs_x{i}'] = result.final_abs_x[:, i]
+    for j in range(result.max_abs_u.shape[1]):
+        cols[f'max_abs_u{j}'] = result.max_abs_u[:, j]
+    cols['saturated_samples'] = result.saturated_samples
+    cols['diverged_at_s'] = result.diverged_at_s
+    cols['fault_at_s'] = result.fault_at_s
+    cols['failed'] = ~np.isnan(result.diverged_at_s) | ~np.isnan(result.fault_at_s)
+    return cols
+
+
+def run_chunk(campaign: Campaign, start: int, stop: int) -> dict:
+    """
+    Run trials [start, stop) and return their columns (drawn values, then outcomes).
+
+    Self-contained (the experiment travels as text), so any worker can run it.
+    """
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, os.path.basename(campaign.experiment_path))
+        with open(path, 'w', encoding='utf-8') as fh:
+            fh.write(campaign.experiment_text)
+        exp = load_experiment(path)
+    values = draw(campaign)
+    trials = build_trials(exp, [overrides(campaign, exp, values, i) for i in range(start, stop)])
+    periods = [t[3].dt_ns for t in trials]
+    columns: dict = {}
+    for period in sorted(set(periods)):
+        idx = [k for k, p in enumerate(periods) if p == period]
+        steps = int(round(campaign.duration * 1e9 / period))
+        result = run_batch([trials[k] for k in idx], period, steps)
+        cols = figures(result, trials[idx[0]][2].law.m, 0)
+        cols['trial'] = np.array([start + k for k in idx])
+        for key, value in cols.items():
+            columns.setdefault(key, []).append(value)
+    merged = {k: np.concatenate(v) for k, v in columns.items()}
+    order = np.argsort(merged['trial'], kind='stable')
+    out = {q.name: [list(v) if isinstance(v, tuple) else v
+                    for v in values[q.name][start:stop]] if values[q.name].dtype == object
+           else values[q.name][start:stop] for q in campaign.quantities}
+    out.update({k: v[order] for k, v in merged.items()})
+    return out

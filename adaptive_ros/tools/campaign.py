@@ -1,0 +1,294 @@
+"""
+adaptive-ros-campaign: thousands of closed loops (Monte-Carlo or a grid) from a campaign file.
+
+Writes DIR/trials.parquet (one row per trial: the drawn values and the outcome figures),
+DIR/summary.json, figures (the distribution of the max error, the error against the two
+quantities it depends on most, the worst trials) and DIR/worst/trial_<i>/: each worst trial
+as an experiment file and its single run (run.mcap, summary.json). Chunks of trials run on
+this machine's cores, or on a Dask cluster with --scheduler (or DASK_SCHEDULER_ADDRESS).
+Ctrl-C leaves a valid trials.parquet of the chunks finished (exit code 130).
+"""
+
+from __future__ import annotations
+
+from concurrent.futures import as_completed as local_completed
+from concurrent.futures import ProcessPoolExecutor
+import json
+import os
+import signal
+import sys
+import time
+
+import numpy as np
+import yaml
+
+from adaptive_ros.batch.campaign import load_campaign
+from adaptive_ros.batch.campaign import run_chunk
+from adaptive_ros.core.matrices import ConfigurationError
+from adaptive_ros.inputs import BadInput
+from adaptive_ros.inputs import input_file
+from adaptive_ros.inputs import output_dir
+from adaptive_ros.tools.cli import as_type
+from adaptive_ros.tools.cli import Parser
+
+
+class Progress:
+    """Trials done and trials per second, on one line of stderr."""
+
+    def __init__(self, total: int, out=sys.stderr):
+        self.total, self.done, self.out = total, 0, out
+        self.start = time.perf_counter()
+
+    def add(self, n: int) -> None:
+        self.done += n
+        rate = self.done / max(time.perf_counter() - self.start, 1e-9)
+        self.out.write(f'\rcampaign: {self.done}/{self.total} trials, {rate:,.0f} trials/s ')
+        self.out.flush()
+
+    def close(self) -> None:
+        self.out.write('\n')
+
+
+class OrderedTable:
+    """Chunks written to a parquet file in trial order as they complete (any order)."""
+
+    def __init__(self, path: str):
+        self.path, self.writer, self.pending, self.next = path, None, {}, 0
+        self.rows: list[dict] = []
+
+    def add(self, index: int, columns: dict) -> None:
+        self.pending[index] = columns
+        while self.next in self.pending:
+            self._write(self.pending.pop(self.next))
+            self.next += 1
+
+    def _write(self, columns: dict) -> None:
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+        table = pa.table({k: (list(v) if not isinstance(v, np.ndarray) else v)
+                          for k, v in columns.items()})
+        if self.writer is None:
+            self.writer = pq.ParquetWriter(self.path, table.schema)
+        self.writer.write_table(table)
+        n = len(columns['trial'])
+        self.rows.extend({k: columns[k][i] for k in columns} for i in range(n))
+
+    def close(self) -> None:
+        if self.writer is not None:
+            self.writer.close()
+
+
+def chunks(total: int, size: int) -> list[tuple[int, int]]:
+    return [(a, min(a + size, total)) for a in range(0, total, size)]
+
+
+def _ignore_sigint() -> None:
+    # Ctrl-C is the parent's to handle: it stops the campaign and closes the table
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def run_local(campaign, table, progress, workers: int) -> None:
+    spans = chunks(campaign.total, campaign.chunk)
+    with ProcessPoolExecutor(max_workers=workers, initializer=_ignore_sigint) as pool:
+        futures = {pool.submit(run_chunk, campaign, a, b): i for i, (a, b) in enumerate(spans)}
+        try:
+            for future in local_completed(futures):
+                cols = future.result()
+                table.add(futures[future], cols)
+                progress.add(len(cols['trial']))
+        except KeyboardInterrupt:
+            pool.shutdown(wait=False, cancel_futures=True)
+            raise
+
+
+def run_dask(campaign, table, progress, address: str) -> None:
+    from dask.distributed import as_completed
+    from dask.distributed import Client
+    spans = chunks(campaign.total, campaign.chunk)
+    with Client(address, timeout='10s') as client:
+        futures = [client.submit(run_chunk, campaign, a, b, pure=False) for a, b in spans]
+        index = {f.key: i for i, f in enumerate(futures)}
+        try:
+            for future in as_completed(futures):
+                cols = future.result()
+                table.add(index[future.key], cols)
+                progress.add(len(cols['trial']))
+        except KeyboardInterrupt:
+            client.cancel(futures)
+            raise
+
+
+def _numeric(values) -> np.ndarray | None:
+    try:
+        out = np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        return None
+    finite = out[np.isfinite(out)] if out.ndim == 1 else out[:0]
+    return out if len(finite) and finite.max() > finite.min() else None
+
+
+def summarise(campaign, rows: list[dict], wall: float, interrupted: bool) -> dict:
+    from scipy.stats import spearmanr
+    names = [q.name for q in campaign.quantities]
+    err = np.array([r['max_error'] for r in rows], dtype=float)
+    failed = np.array([bool(r['failed']) for r in rows])
+    good = err[~failed & np.isfinite(err)]
+    effort = np.array([r['max_effort'] for r in rows], dtype=float)[~failed]
+    correlation = {}
+    for name in names:
+        col = _numeric([r[name] for r in rows])
+        if col is not None and len(good) > 2:
+            rho = spearmanr(col[~failed], err[~failed], nan_policy='omit').statistic
+            correlation[name] = None if not np.isfinite(rho) else float(rho)
+    # the worst: failed trials first (earliest failure), then the largest max error
+    when = [min(v for v in (r['diverged_at_s'], r['fault_at_s']) if v == v) if r['failed']
+            else np.inf for r in rows]
+    order = sorted(range(len(rows)), key=lambda i: (not failed[i], when[i], -err[i]))
+    worst = [{'trial': int(rows[i]['trial']), 'failed': bool(failed[i]),
+              'max_error': float(err[i]), 'max_effort': float(rows[i]['max_effort']),
+              'values': {n: _plain(rows[i][n]) for n in names}}
+             for i in order[:campaign.worst]]
+
+    def pct(a):
+        return {f'p{q}': float(np.percentile(a, q)) for q in (50, 95, 99)} | \
+            {'max': float(a.max())} if len(a) else {}
+
+    return {'campaign': campaign.path, 'experiment': campaign.experiment_path,
+            'seed': campaign.seed, 'trials': campaign.total, 'trials_done': len(rows),
+            'interrupted': interrupted, 'wall_time_s': wall,
+            'trials_per_s': len(rows) / wall if wall > 0 else None,
+            'failed': int(failed.sum()), 'max_error': pct(good), 'max_effort': pct(effort),
+            'spearman_max_error': correlation, 'worst': worst}
+
+
+def _plain(v):
+    if isinstance(v, (np.floating, float)):
+        return float(v)
+    if isinstance(v, (np.integer, int)):
+        return int(v)
+    return [float(x) for x in v]
+
+
+def plot(campaign, rows: list[dict], summary: dict, output: str) -> list[str]:
+    import matplotlib
+    import matplotlib.pyplot as plt
+    matplotlib.use('Agg')
+    out = []
+    err = np.array([r['max_error'] for r in rows], dtype=float)
+    failed = np.array([bool(r['failed']) for r in rows])
+    good = err[~failed & (err > 0) & np.isfinite(err)]
+    fig, ax = plt.subplots(figsize=(7, 4))
+    if len(good):
+        bins = np.logspace(np.log10(good.min()), np.log10(good.max()) + 1e-9, 40)
+        ax.hist(good, bins=bins)
+        ax.set_xscale('log')
+        for q in (50, 95):
+            ax.axvline(np.percentile(good, q), ls='--', color='k', lw=0.8)
+    ax.set(xlabel='max tracking error [rad]', ylabel='trials',
+           title=f'{len(rows)} trials, {int(failed.sum())} failed (diverged or faulted); '
+                 'dashed: p50, p95')
+    fig.tight_layout()
+    out.append(os.path.join(output, 'max_error.png'))
+    fig.savefig(out[-1], dpi=110)
+    plt.close(fig)
+    ranked = sorted(summary['spearman_max_error'].items(), key=lambda kv: -abs(kv[1] or 0))[:2]
+    if ranked:
+        fig, axes = plt.subplots(1, len(ranked), figsize=(6 * len(ranked), 4), squeeze=False)
+        for ax, (name, rho) in zip(axes[0], ranked):
+            col = _numeric([r[name] for r in rows])
+            ax.scatter(col[~failed], err[~failed], s=4)
+            ax.scatter(col[failed], np.full(failed.sum(), np.nanmax(good) if len(good) else 1),
+                       s=12, marker='x', color='r', label='failed')
+            ax.set_yscale('log')
+            scaled = any(q.scale for q in campaign.quantities if q.name == name)
+            ax.set(xlabel=name + (" (a factor on the file's value)" if scaled else ''),
+                   ylabel='max tracking error [rad]',
+                   title=f'Spearman rho = {rho:.2f}')
+            if failed.any():
+                ax.legend()
+        fig.tight_layout()
+        out.append(os.path.join(output, 'max_error_against.png'))
+        fig.savefig(out[-1], dpi=110)
+        plt.close(fig)
+    return out
+
+
+def rerun_worst(campaign, summary: dict, output: str) -> list[str]:
+    """Write each worst trial as an experiment file and run it alone (run.mcap)."""
+    from adaptive_ros.batch.campaign import draw
+    from adaptive_ros.batch.campaign import overrides
+    from adaptive_ros.config import load_experiment
+    from adaptive_ros.tools.sim import simulate
+    exp = load_experiment(campaign.experiment_path)
+    values = draw(campaign)
+    paths = []
+    for entry in summary['worst']:
+        i = entry['trial']
+        d = os.path.join(output, 'worst', f'trial_{i:06d}')
+        os.makedirs(d, exist_ok=True)
+        tree = yaml.safe_load(campaign.experiment_text)
+        for node, params in overrides(campaign, exp, values, i).items():
+            section = {}
+            for key, value in params.items():
+                *path, last = key.split('.')
+                target = section
+                for part in path:
+                    target = target.setdefault(part, {})
+                target[last] = value
+            tree[f'/{node}'] = {'ros__parameters': section}     # later sections win
+        config = os.path.join(d, 'experiment.yaml')
+        with open(config, 'w', encoding='utf-8') as fh:
+            base = os.path.basename(campaign.experiment_path)
+            fh.write(f'# trial {i} of {campaign.path}: {base} with its drawn values (the last '
+                     'sections)\n')
+            yaml.safe_dump(tree, fh, sort_keys=False)
+        result = simulate(config, campaign.duration, d)
+        entry['mcap'] = result['mcap']
+        paths.append(result['mcap'])
+    return paths
+
+
+def main(argv=None) -> int:
+    ap = Parser(prog='adaptive-ros-campaign', description=__doc__.splitlines()[1])
+    ap.add_argument('campaign', type=as_type('campaign', input_file), help='campaign file (YAML)')
+    ap.add_argument('--output', required=True, type=as_type('--output', output_dir),
+                    help='directory for trials.parquet, summary.json, figures, worst/')
+    ap.add_argument('--scheduler', default=os.environ.get('DASK_SCHEDULER_ADDRESS'),
+                    help='Dask scheduler (tcp://HOST:PORT); local processes if not given')
+    ap.add_argument('--workers', type=int, default=os.cpu_count() or 1,
+                    help='local worker processes (default: one per core)')
+    args = ap.parse_args(argv)
+    try:
+        campaign = load_campaign(args.campaign)
+    except (ConfigurationError, BadInput) as exc:
+        return ap.fail(exc)
+    os.makedirs(args.output, exist_ok=True)
+    table = OrderedTable(os.path.join(args.output, 'trials.parquet'))
+    progress = Progress(campaign.total)
+    start, interrupted = time.perf_counter(), False
+    try:
+        if args.scheduler:
+            run_dask(campaign, table, progress, args.scheduler)
+        else:
+            run_local(campaign, table, progress, max(1, args.workers))
+    except KeyboardInterrupt:
+        interrupted = True
+    finally:
+        table.close()
+        progress.close()
+    wall = time.perf_counter() - start
+    summary = summarise(campaign, table.rows, wall, interrupted)
+    if not interrupted and table.rows:
+        summary['figures'] = plot(campaign, table.rows, summary, args.output)
+        summary['worst_runs'] = rerun_worst(campaign, summary, args.output)
+    with open(os.path.join(args.output, 'summary.json'), 'w', encoding='utf-8') as fh:
+        json.dump(summary, fh, indent=2)
+    p50, p95 = (summary['max_error'].get(k, float('nan')) for k in ('p50', 'p95'))
+    print(f'{len(table.rows)} of {campaign.total} trials in {wall:.1f} s '
+          f"({summary['trials_per_s'] or 0:,.0f} trials/s), {summary['failed']} failed; "
+          f'max error p50 {p50:.3g}, p95 {p95:.3g} -> {args.output}')
+    return 130 if interrupted else 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

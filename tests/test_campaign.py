@@ -1,0 +1,147 @@
+"""
+adaptive-ros-campaign: a campaign's table, its reproducibility, its worst trials, Ctrl-C, Dask.
+
+Small campaigns on the one-link example (0.2 s, 40 trials in chunks of 10). The table of a
+seed is the same with one local worker, two, or a Dask cluster on loopback; each row is what
+the single-run runner gives for its drawn values; the worst trials' experiment files re-run
+to the same figures; an interrupted campaign leaves a valid table of the chunks finished.
+"""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pyarrow.parquet as pq
+import pytest
+import yaml
+
+from adaptive_ros.batch import build_trials
+from adaptive_ros.batch.campaign import draw
+from adaptive_ros.batch.campaign import load_campaign
+from adaptive_ros.batch.campaign import overrides
+from adaptive_ros.config import load_experiment
+from adaptive_ros.loop import run_closed_loop
+from adaptive_ros.recording.run_file import read_trajectory
+from adaptive_ros.tools import campaign as cli
+from conftest import CONFIG
+
+SPEC = {'experiment': f'{CONFIG}/one_link.yaml', 'trials': 40, 'seed': 11, 'chunk': 10,
+        'duration': 0.2, 'worst': 2,
+        'draw': {'plant_simulator.parameters.m': {'uniform': [0.7, 1.3]},
+                 'adaptive_controller.Y': {'scale': {'log_uniform': [0.3, 3.0]}}}}
+
+
+def write(tmp_path, **changes) -> str:
+    path = tmp_path / 'campaign.yaml'
+    path.write_text(yaml.safe_dump({**SPEC, **changes}))
+    return str(path)
+
+
+def table(directory) -> dict:
+    return pq.read_table(os.path.join(directory, 'trials.parquet')).to_pydict()
+
+
+def assert_same(a: dict, b: dict) -> None:
+    assert list(a) == list(b)
+    for key in a:                  # NaN (did not diverge, no fault) equals NaN here
+        np.testing.assert_array_equal(np.array(a[key]), np.array(b[key]), err_msg=key)
+
+
+@pytest.fixture(scope='module')
+def local(tmp_path_factory):
+    d = tmp_path_factory.mktemp('campaign')
+    spec = write(d)
+    assert cli.main([spec, '--output', str(d / 'out'), '--workers', '2']) == 0
+    return spec, d / 'out'
+
+
+def test_one_row_per_trial_with_the_drawn_values_and_figures(local):
+    spec, out = local
+    rows = table(out)
+    assert rows['trial'] == list(range(40))
+    values = draw(load_campaign(spec))
+    assert rows['plant_simulator.parameters.m'] == list(values['plant_simulator.parameters.m'])
+    for key in ('max_error', 'final_error', 'max_effort', 'max_abs_x0', 'max_abs_u0',
+                'saturated_samples', 'diverged_at_s', 'fault_at_s', 'failed'):
+        assert len(rows[key]) == 40, key
+    summary = json.loads((out / 'summary.json').read_text())
+    assert summary['trials_done'] == 40 and not summary['interrupted']
+    assert summary['failed'] == sum(rows['failed'])
+    assert set(summary['spearman_max_error']) == set(SPEC['draw'])
+    for name in summary['figures']:
+        assert os.path.getsize(name) > 0
+
+
+def test_a_row_is_the_single_run_of_its_drawn_values(local):
+    spec, out = local
+    rows = table(out)
+    campaign = load_campaign(spec)
+    exp, values = load_experiment(campaign.experiment_path), draw(campaign)
+    for i in (0, 17, 39):
+        plant, reference, controller, supervisor = build_trials(
+            exp, [overrides(campaign, exp, values, i)])[0]
+        tr = run_closed_loop(plant, reference, controller, exp.sample_period_ns, 2000,
+                             supervisor)
+        ok = ~tr.fault
+        assert rows['failed'][i] == bool(tr.fault.any())
+        assert rows['max_error'][i] == pytest.approx(np.abs(tr.x[ok, 0]).max(), rel=1e-9)
+        assert rows['max_effort'][i] == pytest.approx(np.abs(tr.u).max(), rel=1e-9)
+
+
+def test_the_worst_trials_rerun_alone_to_the_same_figures(local):
+    _, out = local
+    summary = json.loads((out / 'summary.json').read_text())
+    rows = table(out)
+    assert len(summary['worst']) == 2
+    for entry in summary['worst']:
+        i = entry['trial']
+        tr = read_trajectory(entry['mcap'])              # the recording opens
+        ok = ~tr.fault
+        assert entry['max_error'] == rows['max_error'][i]
+        assert np.abs(tr.x[ok, 0]).max() == pytest.approx(rows['max_error'][i], rel=1e-9)
+    errors = [e for e, f in zip(rows['max_error'], rows['failed']) if not f]
+    if not any(e['failed'] for e in summary['worst']):
+        assert summary['worst'][0]['max_error'] == max(errors)
+
+
+def test_the_same_seed_gives_the_same_table_with_any_number_of_workers(local, tmp_path):
+    spec, out = local
+    assert cli.main([spec, '--output', str(tmp_path / 'one'), '--workers', '1']) == 0
+    assert_same(table(tmp_path / 'one'), table(out))
+
+
+def test_a_dask_cluster_on_loopback_gives_the_same_table(local, tmp_path):
+    from dask.distributed import LocalCluster
+    spec, out = local
+    with LocalCluster(n_workers=1, threads_per_worker=1, host='127.0.0.1',
+                      dashboard_address=None, processes=True) as cluster:
+        assert cluster.scheduler_address.startswith('tcp://127.0.0.1:')
+        assert cli.main([spec, '--output', str(tmp_path / 'dask'), '--scheduler',
+                         cluster.scheduler_address]) == 0
+    assert_same(table(tmp_path / 'dask'), table(out))
+
+
+def test_ctrl_c_leaves_a_valid_table_of_the_chunks_finished(tmp_path):
+    spec = write(tmp_path, trials=400, chunk=10, duration=0.5)
+    out = tmp_path / 'out'
+    proc = subprocess.Popen([sys.executable, '-m', 'adaptive_ros.tools.campaign', spec,
+                             '--output', str(out), '--workers', '1'],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while not (out / 'trials.parquet').exists():       # the first chunk is in
+        assert time.monotonic() < deadline and proc.poll() is None
+        time.sleep(0.05)
+    time.sleep(0.5)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    rows = table(out)
+    done = len(rows['trial'])
+    assert 0 < done < 400 and done % 10 == 0
+    assert rows['trial'] == list(range(done))             # the chunks in order
+    summary = json.loads((out / 'summary.json').read_text())
+    assert summary['interrupted'] and summary['trials_done'] == done
