@@ -17,6 +17,7 @@ setup(
         (os.path.join('share', package_name, 'config', 'models'), glob('config/models/*.xml')),
         (os.path.join('share', package_name, 'config', 'campaigns'),
          glob('config/campaigns/*.yaml')),
+        (os.path.join('share', package_name, 'config', 'tuning'), glob('config/tuning/*.yaml')),
     ],
     install_requires=['setuptools', 'numpy', 'scipy', 'PyYAML', 'mcap', 'mcap-ros2-support',
                       'rosbags', 'matplotlib'],
@@ -42,6 +43,7 @@ setup(
             'adaptive-ros-recover = adaptive_ros.tools.recover:main',
             'adaptive-ros-experiment = adaptive_ros.tools.experiment:main',
             'adaptive-ros-campaign = adaptive_ros.tools.campaign:main',
+            'adaptive-ros-tune = adaptive_ros.tools.tune:main',
         ],
     },
 )

@@ -26,7 +26,8 @@ TIERS = {
     'processes': ('test_bad_input', 'test_campaign', 'test_extension', 'test_faults',
                   'test_foxglove', 'test_lifecycle',
                   'test_live_parameters', 'test_namespaces', 'test_node_cli', 'test_nodes',
-                  'test_recipe', 'test_recording_ros', 'test_robot_driver', 'test_stress'),
+                  'test_recipe', 'test_recording_ros', 'test_robot_driver', 'test_stress',
+                  'test_tune'),
 }
 TIER_OF = {module: tier for tier, modules in TIERS.items() for module in modules}
 

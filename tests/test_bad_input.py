@@ -64,6 +64,13 @@ def files(tmp_path_factory):
                                                {'uniform': [0.8, 1.2]}}}),
                          ('c_trials', {'trials': 0})):
         (d / f'{name}.yaml').write_text(yaml.safe_dump({**good, **change}))
+    # tune files: an unknown key, an unknown sampler, a search on what is not a gain, bounds
+    tune = {'experiment': f'{CONFIG}/one_link.yaml', 'campaign': {'trials': 2},
+            'search': {'adaptive_controller.Y': [0.5, 2.0]}}
+    for name, change in (('t_key', {'budget': 3}), ('t_sampler', {'sampler': 'grid'}),
+                         ('t_gain', {'search': {'adaptive_controller.structure': [0.5, 2.0]}}),
+                         ('t_bounds', {'search': {'adaptive_controller.Y': [2.0, 0.5]}})):
+        (d / f'{name}.yaml').write_text(yaml.safe_dump({**tune, **change}))
     from adaptive_ros.tools import sim
     assert sim.main([f'{CONFIG}/one_link.yaml', '--output', str(d / 'run'),
                      '--duration', '0.05']) == 0
@@ -104,6 +111,16 @@ def rows():
     add(camp, ['{d}/c_param.yaml', '--output', '{d}/c'], 'plant_simulator.parameters.mass')
     add(camp, ['{d}/c_trials.yaml', '--output', '{d}/c'], 'campaign.trials', 'an integer >= 1')
     add(camp, ['{d}/c_key.yaml', '--output', '{d}/notes.txt'], '--output', 'a directory')
+    add('adaptive-ros-tune', ['{d}/missing.yaml', '--output', '{d}/t'], 'tune', 'an existing file')
+    add('adaptive-ros-tune', ['{d}/t_key.yaml', '--output', '{d}/t'], 'tune.budget', 'one of')
+    add('adaptive-ros-tune', ['{d}/t_sampler.yaml', '--output', '{d}/t'], 'tune.sampler',
+        "one of ['tpe', 'cmaes']")
+    add('adaptive-ros-tune', ['{d}/t_gain.yaml', '--output', '{d}/t'],
+        'tune.search.adaptive_controller.structure', 'a gain the experiment sets')
+    add('adaptive-ros-tune', ['{d}/t_bounds.yaml', '--output', '{d}/t'],
+        'tune.search.adaptive_controller.Y', '0 < low < high')
+    add('adaptive-ros-tune', ['{d}/t_key.yaml', '--output', '{d}/notes.txt'], '--output',
+        'a directory')
     add('adaptive-ros-experiment', [one, '--domain-id', '300'], '--domain-id', 'an integer 0-232')
     add('adaptive-ros-experiment', [one, '--thread-priority', '150'], '--thread-priority',
         'an integer 0-99')

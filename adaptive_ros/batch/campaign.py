@@ -111,14 +111,24 @@ def _quantity(name: str, spec, grid=None) -> Quantity:
     return Quantity(name, node, param, scale, dist, (low, high))
 
 
-def load_campaign(path: str) -> Campaign:
-    """Read and check a campaign file; ConfigurationError names what is wrong."""
+def read_yaml(path: str):
+    """Return the YAML tree of ``path``; ConfigurationError if it is not well-formed."""
     try:
         with open(path, encoding='utf-8') as fh:
-            tree = yaml.safe_load(fh)
+            return yaml.safe_load(fh)
     except (yaml.YAMLError, UnicodeDecodeError) as exc:
         raise ConfigurationError(path, 'a well-formed YAML file',
                                  str(exc).splitlines()[0]) from None
+
+
+def load_campaign(path: str, tree: dict | None = None) -> Campaign:
+    """
+    Read and check a campaign file; ConfigurationError names what is wrong.
+
+    ``tree``: the campaign's mapping when it is part of another file at ``path`` (a tuner's).
+    """
+    if tree is None:
+        tree = read_yaml(path)
     if not isinstance(tree, dict):
         raise ConfigurationError(path, 'a mapping (experiment, trials, draw, ...)',
                                  type(tree).__name__)
@@ -228,11 +238,12 @@ def figures(result, m: int, start: int) -> dict:
     return cols
 
 
-def run_chunk(campaign: Campaign, start: int, stop: int) -> dict:
+def run_chunk(campaign: Campaign, start: int, stop: int, extra: dict | None = None) -> dict:
     """
     Run trials [start, stop) and return their columns (drawn values, then outcomes).
 
-    Self-contained (the experiment travels as text), so any worker can run it.
+    Self-contained (the experiment travels as text), so any worker can run it. ``extra``
+    ({node: {parameter: value}}) is set on every trial after its draws (a tuner's candidate).
     """
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, os.path.basename(campaign.experiment_path))
@@ -240,7 +251,11 @@ def run_chunk(campaign: Campaign, start: int, stop: int) -> dict:
             fh.write(campaign.experiment_text)
         exp = load_experiment(path)
     values = draw(campaign)
-    trials = build_trials(exp, [overrides(campaign, exp, values, i) for i in range(start, stop)])
+    over = [overrides(campaign, exp, values, i) for i in range(start, stop)]
+    for node, params in (extra or {}).items():
+        for o in over:
+            o.setdefault(node, {}).update(params)
+    trials = build_trials(exp, over)
     periods = [t[3].dt_ns for t in trials]
     columns: dict = {}
     for period in sorted(set(periods)):
@@ -258,3 +273,29 @@ def run_chunk(campaign: Campaign, start: int, stop: int) -> dict:
            else values[q.name][start:stop] for q in campaign.quantities}
     out.update({k: v[order] for k, v in merged.items()})
     return out
+
+
+def write_experiment(text: str, over: dict, path: str, header: str) -> None:
+    """
+    Write the experiment ``text`` with ``over`` ({node: {parameter: value}}) to ``path``.
+
+    The values go into sections of their own after the file's ('/plant_simulator', ...):
+    rcl and the loader apply later sections over earlier ones, so the file runs as is with
+    ``adaptive-ros-sim`` or ``ros2 run``.
+    """
+    tree = yaml.safe_load(text)
+    for node, params in over.items():
+        section: dict = {}
+        for key, value in params.items():
+            *parents, last = key.split('.')
+            target = section
+            for part in parents:
+                target = target.setdefault(part, {})
+            target[last] = value
+        if f'/{node}' in tree:
+            raise ConfigurationError(f'/{node}', 'a section name the experiment does not use',
+                                     f'/{node}')
+        tree[f'/{node}'] = {'ros__parameters': section}
+    with open(path, 'w', encoding='utf-8') as fh:
+        fh.write(''.join(f'# {line}\n' for line in header.splitlines()))
+        yaml.safe_dump(tree, fh, sort_keys=False)

@@ -20,7 +20,6 @@ import sys
 import time
 
 import numpy as np
-import yaml
 
 from adaptive_ros.batch.campaign import load_campaign
 from adaptive_ros.batch.campaign import run_chunk
@@ -217,6 +216,7 @@ def rerun_worst(campaign, summary: dict, output: str) -> list[str]:
     """Write each worst trial as an experiment file and run it alone (run.mcap)."""
     from adaptive_ros.batch.campaign import draw
     from adaptive_ros.batch.campaign import overrides
+    from adaptive_ros.batch.campaign import write_experiment
     from adaptive_ros.config import load_experiment
     from adaptive_ros.tools.sim import simulate
     exp = load_experiment(campaign.experiment_path)
@@ -226,22 +226,11 @@ def rerun_worst(campaign, summary: dict, output: str) -> list[str]:
         i = entry['trial']
         d = os.path.join(output, 'worst', f'trial_{i:06d}')
         os.makedirs(d, exist_ok=True)
-        tree = yaml.safe_load(campaign.experiment_text)
-        for node, params in overrides(campaign, exp, values, i).items():
-            section = {}
-            for key, value in params.items():
-                *path, last = key.split('.')
-                target = section
-                for part in path:
-                    target = target.setdefault(part, {})
-                target[last] = value
-            tree[f'/{node}'] = {'ros__parameters': section}     # later sections win
         config = os.path.join(d, 'experiment.yaml')
-        with open(config, 'w', encoding='utf-8') as fh:
-            base = os.path.basename(campaign.experiment_path)
-            fh.write(f'# trial {i} of {campaign.path}: {base} with its drawn values (the last '
-                     'sections)\n')
-            yaml.safe_dump(tree, fh, sort_keys=False)
+        base = os.path.basename(campaign.experiment_path)
+        write_experiment(campaign.experiment_text, overrides(campaign, exp, values, i), config,
+                         f'trial {i} of {campaign.path}: {base} with its drawn values\n'
+                         '(the last sections)')
         result = simulate(config, campaign.duration, d)
         entry['mcap'] = result['mcap']
         paths.append(result['mcap'])

@@ -1,0 +1,167 @@
+"""
+adaptive-ros-tune: search gains against a specification on a Monte-Carlo set (Optuna).
+
+Writes DIR/best.yaml (the experiment with the best gains found, ready for adaptive-ros-sim
+or ros2 run), DIR/report.json (the best candidates, the cost of each), DIR/cost.png (the
+cost over the search) and DIR/study.db (Optuna's storage: the same command again resumes
+the study up to ``candidates``). The set's chunks run on this machine's cores or, with
+--scheduler (or DASK_SCHEDULER_ADDRESS), on a Dask cluster. The same seed gives the same
+study.
+"""
+
+from __future__ import annotations
+
+from concurrent.futures import ProcessPoolExecutor
+import json
+import os
+import sys
+
+import numpy as np
+
+from adaptive_ros.batch.campaign import run_chunk
+from adaptive_ros.batch.campaign import write_experiment
+from adaptive_ros.batch.tune import candidate
+from adaptive_ros.batch.tune import cost
+from adaptive_ros.batch.tune import load_tune
+from adaptive_ros.batch.tune import settings
+from adaptive_ros.core.matrices import ConfigurationError
+from adaptive_ros.inputs import BadInput
+from adaptive_ros.inputs import input_file
+from adaptive_ros.inputs import output_dir
+from adaptive_ros.tools.campaign import _ignore_sigint
+from adaptive_ros.tools.campaign import chunks
+from adaptive_ros.tools.cli import as_type
+from adaptive_ros.tools.cli import Parser
+
+
+class Runner:
+    """Runs a candidate's set in chunks: local processes, or a Dask cluster."""
+
+    def __init__(self, campaign, workers: int, scheduler: str | None):
+        self.campaign, self.spans = campaign, chunks(campaign.total, campaign.chunk)
+        if scheduler:
+            from dask.distributed import Client
+            self.client, self.pool = Client(scheduler, timeout='10s'), None
+        else:
+            self.client = None
+            self.pool = ProcessPoolExecutor(max_workers=workers, initializer=_ignore_sigint)
+
+    def columns(self, extra: dict) -> dict:
+        args = [(self.campaign, a, b, extra) for a, b in self.spans]
+        if self.client is not None:
+            parts = self.client.gather([self.client.submit(run_chunk, *a, pure=False)
+                                        for a in args])
+        else:
+            parts = [f.result() for f in [self.pool.submit(run_chunk, *a) for a in args]]
+        return {k: np.concatenate([np.asarray(p[k]) for p in parts]) for k in parts[0]}
+
+    def close(self) -> None:
+        if self.client is not None:
+            self.client.close()
+        if self.pool is not None:
+            self.pool.shutdown(cancel_futures=True)
+
+
+def make_sampler(spec):
+    import optuna
+    if spec.sampler == 'cmaes':
+        return optuna.samplers.CmaEsSampler(seed=spec.seed)
+    return optuna.samplers.TPESampler(seed=spec.seed)
+
+
+def report(spec, study, output: str) -> dict:
+    done = [t for t in study.trials if t.value is not None]
+    ranked = sorted(done, key=lambda t: t.value)
+    return {'tune': spec.path, 'experiment': spec.campaign.experiment_path,
+            'sampler': spec.sampler, 'seed': spec.seed, 'candidates': len(done),
+            'set_trials': spec.campaign.total, 'percentile': spec.percentile,
+            'effort_limit': spec.effort_limit,
+            'best': {'cost': ranked[0].value, 'factors': ranked[0].params,
+                     **ranked[0].user_attrs} if ranked else None,
+            'top': [{'number': t.number, 'cost': t.value, 'factors': t.params, **t.user_attrs}
+                    for t in ranked[:5]],
+            'history': [{'number': t.number, 'cost': t.value} for t in done],
+            'best_yaml': os.path.join(output, 'best.yaml')}
+
+
+def plot(summary: dict, output: str) -> str:
+    import matplotlib
+    import matplotlib.pyplot as plt
+    matplotlib.use('Agg')
+    costs = np.array([h['cost'] for h in summary['history']])
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.semilogy(costs, '.', label='candidate')
+    ax.semilogy(np.minimum.accumulate(costs), '-', label='best so far')
+    ax.axhline(1.0, color='r', lw=0.8, ls=':', label='infeasible above')
+    ax.set(xlabel='candidate', ylabel=f"cost (p{summary['percentile']:g} of the max error)",
+           title=f"{summary['sampler']}: {summary['candidates']} candidates on "
+                 f"{summary['set_trials']} trials each")
+    ax.legend()
+    fig.tight_layout()
+    path = os.path.join(output, 'cost.png')
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def main(argv=None) -> int:
+    ap = Parser(prog='adaptive-ros-tune', description=__doc__.splitlines()[1])
+    ap.add_argument('tune', type=as_type('tune', input_file), help='tune file (YAML)')
+    ap.add_argument('--output', required=True, type=as_type('--output', output_dir),
+                    help='directory for best.yaml, report.json, cost.png, study.db')
+    ap.add_argument('--scheduler', default=os.environ.get('DASK_SCHEDULER_ADDRESS'),
+                    help='Dask scheduler (tcp://HOST:PORT); local processes if not given')
+    ap.add_argument('--workers', type=int, default=os.cpu_count() or 1,
+                    help='local worker processes (default: one per core)')
+    args = ap.parse_args(argv)
+    try:
+        spec = load_tune(args.tune)
+    except (ConfigurationError, BadInput) as exc:
+        return ap.fail(exc)
+    import optuna
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    os.makedirs(args.output, exist_ok=True)
+    storage = f"sqlite:///{os.path.join(os.path.abspath(args.output), 'study.db')}"
+    study = optuna.create_study(study_name='adaptive_ros', storage=storage,
+                                sampler=make_sampler(spec), direction='minimize',
+                                load_if_exists=True)
+    runner = Runner(spec.campaign, max(1, args.workers), args.scheduler)
+
+    def objective(trial):
+        factors = {g.name: trial.suggest_float(g.name, g.low, g.high, log=True)
+                   for g in spec.gains}
+        value, figures = cost(spec, runner.columns(candidate(spec, factors)))
+        for key, v in figures.items():
+            trial.set_user_attr(key, v)
+        print(f'candidate {trial.number}: cost {value:.4g} {figures}', file=sys.stderr)
+        return value
+
+    done = len([t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE])
+    try:
+        if spec.candidates > done:
+            study.optimize(objective, n_trials=spec.candidates - done)
+    except KeyboardInterrupt:
+        pass                                 # the storage holds what finished: run again
+    finally:
+        runner.close()
+    summary = report(spec, study, args.output)
+    if summary['best'] is not None:
+        best = candidate(spec, summary['best']['factors'])
+        for node, params in settings(spec).items():        # the rate it was tuned for
+            best.setdefault(node, {}).update(params)
+        write_experiment(spec.campaign.experiment_text, best,
+                         summary['best_yaml'],
+                         f'best gains of {spec.path} ({spec.sampler}, seed {spec.seed}):\n'
+                         f"cost {summary['best']['cost']:.6g}, factors "
+                         f"{summary['best']['factors']}")
+        summary['figure'] = plot(summary, args.output)
+    with open(os.path.join(args.output, 'report.json'), 'w', encoding='utf-8') as fh:
+        json.dump(summary, fh, indent=2)
+    best = summary['best']
+    print(f"{summary['candidates']} candidates; best cost {best['cost']:.4g} with "
+          f"{best['factors']} -> {summary['best_yaml']}" if best else 'no candidate finished')
+    return 0 if best else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())
