@@ -62,14 +62,18 @@ def files(tmp_path_factory):
                          ('c_dist', {'draw': {'plant_simulator.parameters.m': {'beta': [1, 2]}}}),
                          ('c_param', {'draw': {'plant_simulator.parameters.mass':
                                                {'uniform': [0.8, 1.2]}}}),
-                         ('c_trials', {'trials': 0})):
+                         ('c_trials', {'trials': 0}),
+                         ('c_spd', {'draw': {'adaptive_controller.Y':
+                                             {'scale': {'normal': [-1.0, 0.1]}}}}),
+                         ('c_ok', {})):
         (d / f'{name}.yaml').write_text(yaml.safe_dump({**good, **change}))
     # tune files: an unknown key, an unknown sampler, a search on what is not a gain, bounds
     tune = {'experiment': f'{CONFIG}/one_link.yaml', 'campaign': {'trials': 2},
             'search': {'adaptive_controller.Y': [0.5, 2.0]}}
     for name, change in (('t_key', {'budget': 3}), ('t_sampler', {'sampler': 'grid'}),
                          ('t_gain', {'search': {'adaptive_controller.structure': [0.5, 2.0]}}),
-                         ('t_bounds', {'search': {'adaptive_controller.Y': [2.0, 0.5]}})):
+                         ('t_bounds', {'search': {'adaptive_controller.Y': [2.0, 0.5]}}),
+                         ('t_ok', {})):
         (d / f'{name}.yaml').write_text(yaml.safe_dump({**tune, **change}))
     from adaptive_ros.tools import sim
     assert sim.main([f'{CONFIG}/one_link.yaml', '--output', str(d / 'run'),
@@ -111,6 +115,12 @@ def rows():
     add(camp, ['{d}/c_param.yaml', '--output', '{d}/c'], 'plant_simulator.parameters.mass')
     add(camp, ['{d}/c_trials.yaml', '--output', '{d}/c'], 'campaign.trials', 'an integer >= 1')
     add(camp, ['{d}/c_key.yaml', '--output', '{d}/notes.txt'], '--output', 'a directory')
+    add(camp, ['{d}/c_spd.yaml', '--output', '{d}/c'], 'campaign.draw.adaptive_controller.Y',
+        'factors > 0')
+    add(camp, ['{d}/c_ok.yaml', '--output', '{d}/c', '--scheduler', 'tcp://127.0.0.1:9'],
+        '--scheduler', 'a reachable Dask scheduler')
+    add('adaptive-ros-tune', ['{d}/t_ok.yaml', '--output', '{d}/t', '--scheduler',
+                              'tcp://127.0.0.1:9'], '--scheduler', 'a reachable Dask scheduler')
     add('adaptive-ros-tune', ['{d}/missing.yaml', '--output', '{d}/t'], 'tune', 'an existing file')
     add('adaptive-ros-tune', ['{d}/t_key.yaml', '--output', '{d}/t'], 'tune.budget', 'one of')
     add('adaptive-ros-tune', ['{d}/t_sampler.yaml', '--output', '{d}/t'], 'tune.sampler',

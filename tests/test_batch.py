@@ -149,3 +149,31 @@ def test_batched_structures_are_the_one_run_forms(name):
     else:
         for i in range(50):
             np.testing.assert_array_equal(gain[i], structure.input_gain(q[i]))
+
+
+def test_trials_done_leave_the_arrays_without_changing_any_figure():
+    # Without a record, trials that diverged or faulted are dropped once a quarter of them
+    # are: the figures of every trial are those of the run that keeps them all (a faulted
+    # trial is not followed further, so whether its plant overflows later is not reported).
+    exp = load_experiment(f'{CONFIG}/flexible_joint.yaml')
+    K = exp.nodes['plant_simulator']['parameters.K']
+    overrides = [{'plant_simulator': {'parameters.K': K * f}}
+                 for f in (1.0, 0.8, 1.2, 0.9, 1.1, 1.0, 0.95, 1.05)]
+    overrides[5] = {'plant_simulator': {'parameters.J': 0.007}}
+    trials = build_trials(exp, overrides)
+    kept = run_batch(trials, exp.sample_period_ns, 15000, record=True)
+    dropped = run_batch(build_trials(exp, overrides), exp.sample_period_ns, 15000)
+    running = np.isnan(kept.fault_at_s)
+    assert (~running).sum() == 6                                     # six of eight fault
+    np.testing.assert_array_equal(np.isnan(dropped.fault_at_s), running)
+    # the running trials' figures to the batch's own rounding (BLAS may round a row by
+    # where it sits in the arrays, which dropping trials changes; measured equal here), the
+    # faulted ones' fault within a sample (their error had grown without bound by then)
+    for name in ('max_abs_x', 'final_abs_x', 'max_abs_u'):
+        np.testing.assert_allclose(getattr(dropped, name)[running],
+                                   getattr(kept, name)[running], rtol=1e-9, err_msg=name)
+    np.testing.assert_allclose(dropped.fault_at_s[~running], kept.fault_at_s[~running],
+                               atol=1.01e-4)
+    np.testing.assert_array_equal(dropped.saturated_samples, kept.saturated_samples)
+    np.testing.assert_array_equal(dropped.samples[running], kept.samples[running])
+    assert dropped.wall_time < kept.wall_time

@@ -114,14 +114,65 @@ def test_the_same_seed_gives_the_same_table_with_any_number_of_workers(local, tm
     assert_same(table(tmp_path / 'one'), table(out))
 
 
-def test_a_dask_cluster_on_loopback_gives_the_same_table(local, tmp_path):
-    from dask.distributed import LocalCluster
+def listening(procs) -> list[str]:
+    """Return the addresses the processes (and their children) listen on."""
+    import psutil
+    out = []
+    for proc in procs:
+        p = psutil.Process(proc.pid)
+        for q in [p, *p.children(recursive=True)]:
+            out += [c.laddr.ip for c in q.net_connections(kind='inet')
+                    if c.status == psutil.CONN_LISTEN]
+    return out
+
+
+@pytest.fixture
+def dask_cluster(tmp_path):
+    """Return the address of a Dask scheduler and two workers, each a process, on loopback."""
+    from dask.distributed import Client
+    bin_dir = os.path.dirname(sys.executable)
+    info = tmp_path / 'scheduler.json'
+    # --dashboard-address too: without it the HTTP server (health, metrics) binds every
+    # interface even with --no-dashboard
+    procs = [subprocess.Popen([os.path.join(bin_dir, 'dask'), 'scheduler', '--host',
+                               '127.0.0.1', '--port', '0', '--dashboard-address', '127.0.0.1:0',
+                               '--scheduler-file', str(info)],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+    try:
+        deadline = time.monotonic() + 60
+        while not info.exists() or not info.read_text().strip():
+            assert time.monotonic() < deadline and procs[0].poll() is None
+            time.sleep(0.1)
+        time.sleep(0.2)
+        for _ in range(2):
+            procs.append(subprocess.Popen(
+                [os.path.join(bin_dir, 'dask'), 'worker', '--scheduler-file', str(info),
+                 '--host', '127.0.0.1', '--nworkers', '1', '--nthreads', '1',
+                 '--dashboard-address', '127.0.0.1:0'],
+                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        address = json.loads(info.read_text())['address']
+        with Client(address, timeout='10s') as client:
+            client.wait_for_workers(2, timeout=60)
+            workers = client.scheduler_info()['workers']
+            hosts = {w.split('://')[1].rsplit(':', 1)[0] for w in workers}
+        assert address.startswith('tcp://127.0.0.1:') and hosts == {'127.0.0.1'}
+        assert listening(procs) and all(ip == '127.0.0.1' for ip in listening(procs))
+        yield address
+    finally:
+        for proc in reversed(procs):
+            proc.send_signal(signal.SIGINT)
+        for proc in procs:
+            try:
+                proc.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+
+
+def test_a_dask_cluster_on_loopback_gives_the_same_table(local, dask_cluster, tmp_path):
+    # a scheduler and two workers as separate processes, bound to 127.0.0.1
     spec, out = local
-    with LocalCluster(n_workers=1, threads_per_worker=1, host='127.0.0.1',
-                      dashboard_address=None, processes=True) as cluster:
-        assert cluster.scheduler_address.startswith('tcp://127.0.0.1:')
-        assert cli.main([spec, '--output', str(tmp_path / 'dask'), '--scheduler',
-                         cluster.scheduler_address]) == 0
+    assert cli.main([spec, '--output', str(tmp_path / 'dask'), '--scheduler',
+                     dask_cluster]) == 0
     assert_same(table(tmp_path / 'dask'), table(out))
 
 

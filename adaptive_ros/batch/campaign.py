@@ -40,6 +40,7 @@ from adaptive_ros.core.matrices import ConfigurationError
 
 DISTRIBUTIONS = ('uniform', 'normal', 'log_uniform')
 KEYS = {'experiment', 'trials', 'seed', 'chunk', 'duration', 'worst', 'draw', 'grid'}
+SPD_GAINS = ('R', 'Y', 'Z', 'P1', 'P2')
 
 
 @dataclass(frozen=True)
@@ -160,6 +161,11 @@ def load_campaign(path: str, tree: dict | None = None) -> Campaign:
                         integer('seed', 0, 0), integer('chunk', 250, 1), float(duration),
                         integer('worst', 3, 0), quantities)
     values = draw(campaign)                  # the first trial is built as a check
+    for q in quantities:                     # a positive factor keeps an SPD gain SPD
+        if q.scale and q.param in SPD_GAINS and not (values[q.name] > 0.0).all():
+            raise ConfigurationError(f'campaign.draw.{q.name}', f'factors > 0 (that keep '
+                                     f'{q.param} positive definite)',
+                                     f'{float(values[q.name].min()):.4g} among the draws')
     build_trials(exp, [overrides(campaign, exp, values, 0)])
     return campaign
 

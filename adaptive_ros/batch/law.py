@@ -14,7 +14,14 @@ import numpy as np
 
 
 def _stack(values) -> np.ndarray:
-    return np.array([np.asarray(v, dtype=float) for v in values])
+    """Return the trials' matrices (N, r, c), or one (r, c) if every trial has the same."""
+    out = np.array([np.asarray(v, dtype=float) for v in values])
+    return out[0].copy() if (out == out[0]).all() else out
+
+
+def _times(M: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Return M_t v_t for every trial t, (N, r): one product when M is shared (r, c)."""
+    return v @ M.T if M.ndim == 2 else np.einsum('tij,tj->ti', M, v)
 
 
 class BatchLaw:
@@ -44,13 +51,27 @@ class BatchLaw:
         self.e_modification = np.array([r.e_modification for r in rb])
         self.projection_bound = np.array([r.projection_bound for r in rb])
         self.dead_zone = np.array([r.dead_zone for r in rb])
-        self.initial = _stack(lw.initial_state.vector for lw in laws)    # (N, P)
+        self._dead_zone = bool((self.dead_zone > 0.0).any())
+        self._leak = bool((self.sigma > 0.0).any() or (self.e_modification > 0.0).any())
+        self._projection = bool((self.projection_bound > 0.0).any())
+        self.initial = np.array([lw.initial_state.vector for lw in laws])   # (N, P)
         self.vector = self.initial.copy()
         m, s, d, p = self.m, self.s, self.d, self.p
         ms, md = m * s, m * d
         self._slices = {'K': (0, ms, (m, s)), 'Phi': (ms, ms + md, (m, d)),
                         'theta1_hat': (ms + md, ms + md + p, (p,)),
                         'theta2_hat': (ms + md + p, ms + md + p + d, (d,))}
+
+    def keep(self, idx: np.ndarray) -> None:
+        """Keep only the trials ``idx`` (a batch dropping the trials it is done with)."""
+        for name in ('P', 'BD0tP', 'Y', 'Z', 'P1_inv', 'P2_inv', 'G_hat'):
+            value = getattr(self, name)
+            if value.ndim == 3:
+                setattr(self, name, value[idx])
+        for name in ('sigma', 'e_modification', 'projection_bound', 'dead_zone', 'initial',
+                     'vector'):
+            setattr(self, name, getattr(self, name)[idx])
+        self.N = len(idx)
 
     def group(self, name: str, vector: np.ndarray | None = None) -> np.ndarray:
         """Return the view of parameter group ``name`` of every trial, (N, ...shape)."""
@@ -67,46 +88,47 @@ class BatchLaw:
         """Return (5): u = G_hat (K F + Phi w_hat), (N, m)."""
         inner = np.einsum('tms,ts->tm', self.group('K'), F) \
             + np.einsum('tmd,td->tm', self.group('Phi'), w_hat)
-        return np.einsum('tij,tj->ti', self.G_hat, inner)
+        return _times(self.G_hat, inner)
 
     def V_s(self, x: np.ndarray) -> np.ndarray:
         """Return x^T P x per trial, (N,)."""
-        return np.einsum('ti,ti->t', x, np.einsum('tij,tj->ti', self.P, x))
+        return np.einsum('ti,ti->t', x, _times(self.P, x))
 
     def advance(self, x, F, w_bar, w_hat, dt: float, adapt: np.ndarray) -> None:
         """Advance the trials where ``adapt`` (N,) bool: forward Euler on (6)-(9)."""
-        adapt = adapt & ~((self.dead_zone > 0.0)
-                          & (np.linalg.norm(x, axis=1) <= self.dead_zone))
+        if self._dead_zone:
+            adapt = adapt & ~((self.dead_zone > 0.0)
+                              & (np.linalg.norm(x, axis=1) <= self.dead_zone))
         if not adapt.any():
             return
         m = self.m
-        bg = np.einsum('tij,tj->ti', self.BD0tP, x)                  # [B0^T P x; D0^T P x]
+        bg = _times(self.BD0tP, x)                                   # [B0^T P x; D0^T P x]
         g = bg[:, m:]
-        leak = self.sigma + np.where(self.e_modification > 0.0,
-                                     self.e_modification * 2.0 * np.linalg.norm(bg[:, :m], axis=1),
-                                     0.0)
-        new = self.vector.copy()
-        leaking = leak > 0.0
-        if leaking.any():
+        everyone = adapt.all()
+        new = self.vector if everyone else self.vector.copy()    # in place when all adapt
+        if self._leak:
+            leak = self.sigma + np.where(
+                self.e_modification > 0.0,
+                self.e_modification * 2.0 * np.linalg.norm(bg[:, :m], axis=1), 0.0)
+            leaking = leak > 0.0
             new[leaking] *= (1.0 - dt * leak[leaking])[:, None]
         b = dt * bg[:, :m]
         K, Phi = self.group('K', new), self.group('Phi', new)
-        K -= b[:, :, None] * np.einsum('tij,tj->ti', self.Y, F)[:, None, :]        # (6)
-        Phi -= b[:, :, None] * np.einsum('tij,tj->ti', self.Z, w_hat)[:, None, :]  # (7)
+        K -= b[:, :, None] * _times(self.Y, F)[:, None, :]                      # (6)
+        Phi -= b[:, :, None] * _times(self.Z, w_hat)[:, None, :]                # (7)
         th1 = self.group('theta1_hat', new)
-        th1 += np.einsum('tij,tj->ti', self.P1_inv,
-                         np.einsum('tdp,td->tp', w_bar, dt * g))                   # (8)
+        th1 += _times(self.P1_inv, np.einsum('tdp,td->tp', w_bar, dt * g))      # (8)
         if self.use_theta2:
-            self.group('theta2_hat', new)[...] += np.einsum('tij,tj->ti', self.P2_inv,
-                                                            dt * g)                # (9)
+            self.group('theta2_hat', new)[...] += _times(self.P2_inv, dt * g)   # (9)
         bound = self.projection_bound
-        if (bound > 0.0).any():
+        if self._projection:
             for name in self._slices:
                 v = self.group(name, new).reshape(self.N, -1)
                 norm = np.linalg.norm(v, axis=1)
                 over = (bound > 0.0) & (norm > bound)
                 v[over] *= (bound[over] / norm[over])[:, None]
-        self.vector[adapt] = new[adapt]
+        if not everyone:
+            self.vector[adapt] = new[adapt]
 
 
 class BatchController:
@@ -129,13 +151,23 @@ class BatchController:
         limits = [c.effort_limit for c in controllers]
         self.limit = np.array([np.broadcast_to(np.inf if lim is None else lim, (m,))
                                for lim in limits], dtype=float)
+        self._limited = bool(np.isfinite(self.limit).any())
         self.anti_windup = np.array([c.anti_windup for c in controllers])
         self.adapting = np.array([c.adapting for c in controllers])
         self.fault_error_bound = np.array([s.fault_error_bound for s in supervisors])
+        self._bounded = bool((self.fault_error_bound > 0.0).any())
         self.dt = np.array([s.dt_ns for s in supervisors])
         if len(set(self.dt.tolist())) != 1:
             raise ValueError('trials with different sample periods run in separate batches')
         self.fault = np.zeros(self.N, dtype=bool)
+
+    def keep(self, idx: np.ndarray) -> None:
+        """Keep only the trials ``idx``."""
+        self.law.keep(idx)
+        self.structures = [self.structures[i] for i in idx]
+        for name in ('limit', 'anti_windup', 'adapting', 'fault_error_bound', 'dt', 'fault'):
+            setattr(self, name, getattr(self, name)[idx])
+        self.N = len(idx)
 
     def evaluate(self, t, positions, velocities, reference):
         if self.structure is not None:
@@ -169,22 +201,27 @@ class BatchController:
         if gain is not None:
             u = np.einsum('tij,tj->ti', gain, u)
         used = law.vector.copy()
-        clipped = np.clip(u, -self.limit, self.limit)
-        saturated = np.any(clipped != u, axis=1)            # NaN counts, as in the clip
-        u = clipped
+        if self._limited:
+            clipped = np.clip(u, -self.limit, self.limit)
+            saturated = np.any(clipped != u, axis=1)        # NaN counts, as in the clip
+            u = clipped
+        else:
+            saturated = np.zeros(self.N, dtype=bool)
         running = live & ~self.fault
         adapt = running & self.adapting & ~(self.anti_windup & saturated)
         law.advance(x, F, w_bar, w_hat, dt, adapt)
-        finite = np.isfinite(u).all(axis=1) & np.isfinite(law.vector).all(axis=1)
+        # one sum each, as the supervisor checks (an overflowing sum is a divergence too)
+        finite = np.isfinite(u.sum(axis=1)) & np.isfinite(law.vector.sum(axis=1))
         bound = self.fault_error_bound
-        over = (bound > 0.0) & (np.linalg.norm(x, axis=1) > bound)
-        latched = running & (~finite | over)
+        latched = running & ~finite
+        if self._bounded:
+            latched |= running & (bound > 0.0) & (np.linalg.norm(x, axis=1) > bound)
         self.fault |= latched
         faulted = self.fault & live
-        u[faulted] = 0.0
-        x = x.copy()
-        x[faulted] = np.nan
-        V = law.V_s(x)
-        params = np.where(faulted[:, None], law.vector, used)
-        saturated = saturated & ~faulted
-        return u, x, V, params, saturated, faulted
+        if faulted.any():
+            u[faulted] = 0.0
+            x = x.copy()
+            x[faulted] = np.nan
+            used[faulted] = law.vector[faulted]
+            saturated = saturated & ~faulted
+        return u, x, law.V_s(x), used, saturated, faulted

@@ -87,6 +87,22 @@ class BatchPlant:
         self._rngs = [p._rng for p in plants]
         self._draws, self._drawn = None, self.BLOCK
 
+    def keep(self, idx: np.ndarray) -> None:
+        """Keep only the trials ``idx``."""
+        self.plants = [self.plants[i] for i in idx]
+        self.N = len(idx)
+        self.X = self.X[:, idx]
+        if self.vectorised:
+            self.params = {k: v[idx] for k, v in self.params.items()}
+            self._p = self.cls.derived(self.params)
+            self.events = [(t, name, values[idx]) for t, name, values in self.events]
+            if self.disturbance is not None:
+                self.disturbance = tuple(v[idx] for v in self.disturbance)
+        self.noisy, self.std = self.noisy[idx], self.std[idx]
+        self._rngs = [self._rngs[i] for i in idx]
+        if self._draws is not None:
+            self._draws = self._draws[idx]
+
     def true_joints(self) -> tuple[np.ndarray, np.ndarray]:
         """Return positions and velocities (N, joints), before noise."""
         pos, vel = self.cls.joints(self.plants[0], self.X)
@@ -172,6 +188,9 @@ def run_batch(trials: list[tuple], dt_ns: int, steps: int, record: bool = False)
     Run ``steps`` lock-step periods of every trial of ``trials`` (:func:`build_trials`).
 
     The trials share the reference (the first trial's is sampled) and the sample period.
+    Without ``record``, a trial that diverged or latched a fault leaves the arrays once a
+    quarter of them are such (its figures are final: a faulted trial only commands zero from
+    then on), so a campaign whose trials fail early costs what its running trials cost.
     """
     plants = BatchPlant([t[0] for t in trials])
     reference = trials[0][1]
@@ -185,11 +204,18 @@ def run_batch(trials: list[tuple], dt_ns: int, steps: int, record: bool = False)
     r_idx = index_map(st.reference_signals, reference.signals, 'reference signals')
     u_to_plant = index_map(plants.input_joints, st.command_joints, 'command joints')
     n, m = ctl.law.n, ctl.law.m
-    live = np.ones(N, dtype=bool)
-    samples = np.full(N, Ns)
-    max_x, final_x = np.zeros((N, n)), np.full((N, n), np.nan)
-    max_u, sat = np.zeros((N, m)), np.zeros(N, dtype=int)
-    diverged, fault_at = np.full(N, np.nan), np.full(N, np.nan)
+    # the figures of the trials still in the arrays (rows: their indices among all trials)
+    cur = {'max_x': np.zeros((N, n)), 'final_x': np.full((N, n), np.nan),
+           'max_u': np.zeros((N, m)), 'sat': np.zeros(N, dtype=int),
+           'diverged': np.full(N, np.nan), 'fault_at': np.full(N, np.nan),
+           'samples': np.full(N, Ns)}
+    out = {k: v.copy() for k, v in cur.items()}
+    rows, live = np.arange(N), np.ones(N, dtype=bool)
+
+    def flush(which: np.ndarray) -> None:
+        for key, value in cur.items():
+            out[key][rows[which]] = value[which]
+
     rec = None
     if record:
         nj, P = len(plants.joint_names), ctl.law.vector.shape[1]
@@ -208,23 +234,43 @@ def run_batch(trials: list[tuple], dt_ns: int, steps: int, record: bool = False)
             u, x, V, params, saturated, faulted = ctl.sample(
                 t_ns, pos[:, j_idx], vel[:, j_idx], ref, live)
         ok = live & ~faulted
-        np.maximum(max_x, np.where(ok[:, None], np.abs(x), 0.0), out=max_x)
-        np.maximum(max_u, np.where(live[:, None], np.abs(u), 0.0), out=max_u)
-        final_x[ok] = np.abs(x[ok])
-        sat += saturated & live
-        fresh = faulted & np.isnan(fault_at) & live
-        fault_at[fresh] = t_ns * 1e-9
+        ax = np.abs(x)
+        if ok.all():                          # the common case: no masks to apply
+            np.maximum(cur['max_x'], ax, out=cur['max_x'])
+            np.maximum(cur['max_u'], np.abs(u), out=cur['max_u'])
+            cur['final_x'] = ax
+        else:
+            np.maximum(cur['max_x'], np.where(ok[:, None], ax, 0.0), out=cur['max_x'])
+            np.maximum(cur['max_u'], np.where(live[:, None], np.abs(u), 0.0), out=cur['max_u'])
+            cur['final_x'] = cur['final_x'].copy()
+            cur['final_x'][ok] = ax[ok]
+            fresh = faulted & np.isnan(cur['fault_at']) & live
+            cur['fault_at'][fresh] = t_ns * 1e-9
+        if saturated.any():
+            cur['sat'] += saturated & live
         if record:
             for key, value in (('positions', pos), ('velocities', vel), ('u', u), ('x', x),
                                ('V_s', V), ('adaptive', params), ('saturated', saturated),
                                ('fault', faulted)):
-                rec[key][live, k] = value[live]
+                rec[key][rows[live], k] = value[live]
         if k == Ns - 1:
             break
         finite = plants.step(u[:, u_to_plant], dt_ns, live)
         gone = live & ~finite
-        diverged[gone] = (k + 1) * int(dt_ns) * 1e-9
-        samples[gone] = k + 1
+        cur['diverged'][gone] = (k + 1) * int(dt_ns) * 1e-9
+        cur['samples'][gone] = k + 1
         live &= finite
-    return BatchResult(max_x, final_x, max_u, sat, diverged, fault_at, samples,
+        done = ~live | faulted
+        if not record and done.sum() > len(rows) // 4:
+            flush(done)
+            keep = np.flatnonzero(~done)
+            if not len(keep):
+                break
+            plants.keep(keep)
+            ctl.keep(keep)
+            cur = {key: value[keep] for key, value in cur.items()}
+            rows, live = rows[keep], live[keep]
+    flush(np.ones(len(rows), dtype=bool))
+    return BatchResult(out['max_x'], out['final_x'], out['max_u'], out['sat'],
+                       out['diverged'], out['fault_at'], out['samples'],
                        time.perf_counter() - start, rec)

@@ -99,6 +99,8 @@ class Structure:
 
     def input_gain_batch(self, positions: np.ndarray) -> np.ndarray | None:
         """Return :meth:`input_gain` for N trials, (N, m, m), or None."""
+        if type(self).input_gain is Structure.input_gain:
+            return None
         gains = [self.input_gain(q) for q in positions]
         return None if gains[0] is None else np.array(gains)
 

@@ -104,7 +104,12 @@ def run_dask(campaign, table, progress, address: str) -> None:
     from dask.distributed import as_completed
     from dask.distributed import Client
     spans = chunks(campaign.total, campaign.chunk)
-    with Client(address, timeout='10s') as client:
+    try:
+        client = Client(address, timeout='5s')
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise BadInput('argument --scheduler',
+                       f'a reachable Dask scheduler ({type(exc).__name__})', address) from None
+    with client:
         futures = [client.submit(run_chunk, campaign, a, b, pure=False) for a, b in spans]
         index = {f.key: i for i, f in enumerate(futures)}
         try:
@@ -262,6 +267,9 @@ def main(argv=None) -> int:
             run_local(campaign, table, progress, max(1, args.workers))
     except KeyboardInterrupt:
         interrupted = True
+    except BadInput as exc:
+        table.close()
+        return ap.fail(exc)
     finally:
         table.close()
         progress.close()

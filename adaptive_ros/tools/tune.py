@@ -41,7 +41,12 @@ class Runner:
         self.campaign, self.spans = campaign, chunks(campaign.total, campaign.chunk)
         if scheduler:
             from dask.distributed import Client
-            self.client, self.pool = Client(scheduler, timeout='10s'), None
+            try:
+                self.client, self.pool = Client(scheduler, timeout='5s'), None
+            except (OSError, TimeoutError, ValueError) as exc:
+                raise BadInput('argument --scheduler',
+                               f'a reachable Dask scheduler ({type(exc).__name__})',
+                               scheduler) from None
         else:
             self.client = None
             self.pool = ProcessPoolExecutor(max_workers=workers, initializer=_ignore_sigint)
@@ -122,10 +127,13 @@ def main(argv=None) -> int:
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     os.makedirs(args.output, exist_ok=True)
     storage = f"sqlite:///{os.path.join(os.path.abspath(args.output), 'study.db')}"
+    try:
+        runner = Runner(spec.campaign, max(1, args.workers), args.scheduler)
+    except BadInput as exc:          # before the study is made: nothing written
+        return ap.fail(exc)
     study = optuna.create_study(study_name='adaptive_ros', storage=storage,
                                 sampler=make_sampler(spec), direction='minimize',
                                 load_if_exists=True)
-    runner = Runner(spec.campaign, max(1, args.workers), args.scheduler)
 
     def objective(trial):
         factors = {g.name: trial.suggest_float(g.name, g.low, g.high, log=True)
