@@ -31,6 +31,7 @@ from adaptive_ros.core.matrices import square_from_flat
 from adaptive_ros.core.registry import resolve
 from adaptive_ros.core.supervisor import STALE_POLICIES
 from adaptive_ros.core.supervisor import Supervisor
+from adaptive_ros.core.supervisor import TIME_ORIGINS
 from adaptive_ros.models import InputDisturbance
 from adaptive_ros.models import MeasurementNoise
 from adaptive_ros.models import ParameterEvent
@@ -153,6 +154,9 @@ NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
                                  'effort is commanded, s (0: off)', False),
         'fault_error_bound': Spec('double', 0.0, '|x| above which the controller latches a '
                                   'fault (zero effort until ~/reset; 0: off)', False),
+        'time_origin': Spec('string', 'first_state', "the structure's time t: from the first "
+                            "state answered ('first_state': epoch stamps work) or from stamp 0 "
+                            "('stamp')"),
     },
 }
 
@@ -414,10 +418,14 @@ def build_supervisor(params: dict, controller: AdaptiveController,
     p = validate_node('adaptive_controller', params)
     for key in LIVE_CONTROLLER_PARAMETERS:
         check_live(key, p[key])
+    if p['time_origin'] not in TIME_ORIGINS:
+        raise ConfigurationError('adaptive_controller.time_origin', f'one of {list(TIME_ORIGINS)}',
+                                 p['time_origin'])
     return Supervisor(controller, p['sample_period_ns'],
                       p['mode'] == 'lock_step' if lock_step is None else lock_step,
                       p['stale_policy'], p['max_input_age'], p['watchdog_timeout'],
-                      p['fault_error_bound'], int(round(p['duration'] * 1e9)), log)
+                      p['fault_error_bound'], int(round(p['duration'] * 1e9)), log,
+                      p['time_origin'])
 
 
 def _robustness(p: dict, prefix: str) -> Robustness:

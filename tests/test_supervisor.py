@@ -127,3 +127,26 @@ def test_watchdog_commands_zero_after_its_timeout(complete):
     assert sup.counts['watchdog'] == (0 if complete else 1)
     sup.state(2 * DT, read(0.01, 0.0), now=0.6)            # a state re-arms it
     assert not sup.watchdog_tripped and sup.watchdog(0.7) is None
+
+
+@pytest.mark.parametrize('origin', ['first_state', 'stamp'])
+def test_the_structures_time_starts_at_the_first_state_or_at_stamp_zero(origin):
+    # van der Pol's structure reads t (cos(omega t)): a robot that stamps its states with
+    # epoch time gets the commands of stamps from zero with 'first_state', not with 'stamp'.
+    exp = load_experiment(f'{CONFIG}/van_der_pol.yaml')
+    epoch, dt = 1_765_000_000_123_456_789, 1_000_000
+    runs = []
+    for offset in (0, epoch):
+        controller = exp.build()[2]
+        sup = Supervisor(controller, dt, time_origin=origin)
+        x = np.array([1.0, 1.0])
+        us = []
+        for k in range(200):
+            cmd = sup.sample(offset + k * dt, x[:1], x[1:], np.zeros(0))
+            us.append(cmd.u[0])
+            x = x + dt * 1e-9 * np.array([x[1], -x[0] + cmd.u[0]])
+        runs.append(us)
+    same = runs[0] == runs[1]
+    assert same == (origin == 'first_state')
+    with pytest.raises(ValueError, match='time_origin'):
+        Supervisor(exp.build()[2], dt, time_origin='boot')

@@ -31,6 +31,9 @@ from adaptive_ros.core.controller import AdaptiveController
 from adaptive_ros.core.controller import sample_period
 
 STALE_POLICIES = ('hold', 'zero')
+#: Where the structure's time t starts: at the first state answered ('first_state': a robot's
+#: epoch stamps and a simulator's stamps from zero give the same t), or at stamp 0 ('stamp').
+TIME_ORIGINS = ('first_state', 'stamp')
 #: the flags at the end of the ~/state vector
 STATE_FLAGS = ('saturated', 'fault')
 _CACHE = 64   # stamps remembered for pending states, references and answers
@@ -102,6 +105,9 @@ class Supervisor:
     stale_policy, max_input_age, watchdog_timeout, fault_error_bound : as the
         node's parameters of these names (seconds; 0 switches the last two off).
     duration_ns : the run's length; states that stop after it are a clean end.
+    time_origin : 'first_state' (default) or 'stamp' (:data:`TIME_ORIGINS`): the structure
+        evaluates at t = (stamp - origin) seconds, the origin the stamp of the first sample
+        the law steps at, or 0. Kept through ~/reset (the robot's clock goes on).
     log : ``log(level, message, key)`` with level debug/info/warning/error and key the
         event (rejected, stale, saturated, jump, fault, watchdog); Python's logging if
         not given. Repeated messages are the caller's to throttle, by key.
@@ -112,8 +118,13 @@ class Supervisor:
                  lock_step: bool = True, stale_policy: str = 'hold',
                  max_input_age: float = 0.1, watchdog_timeout: float = 0.0,
                  fault_error_bound: float = 0.0, duration_ns: int = 0,
-                 log: Callable[[str, str, str], None] | None = None):
+                 log: Callable[[str, str, str], None] | None = None,
+                 time_origin: str = 'first_state'):
+        if time_origin not in TIME_ORIGINS:
+            raise ValueError(f'time_origin: one of {TIME_ORIGINS}, not {time_origin!r}')
         self.controller = controller
+        self.time_origin = time_origin
+        self.origin_ns: int | None = None if time_origin == 'first_state' else 0
         self.dt_ns = int(sample_period_ns)
         self.lock_step = lock_step
         self.stale_policy = stale_policy
@@ -186,7 +197,10 @@ class Supervisor:
         if jumped:
             self.log('warning', f'state stamps jumped by {(t_ns - last) * 1e-9:.6f} s: sample '
                      'timing reset to the nominal period', 'jump')
-        out = self.controller.step(t_ns * 1e-9, positions, velocities, reference, dt)
+        if self.origin_ns is None:
+            self.origin_ns = t_ns
+        out = self.controller.step((t_ns - self.origin_ns) * 1e-9, positions, velocities,
+                                   reference, dt)
         # one sum tells whether all are finite (an overflowing sum is a divergence too)
         if not (isfinite(float(out.u.sum()))
                 and isfinite(float(self.controller.law.state.vector.sum()))):
