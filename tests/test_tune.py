@@ -86,3 +86,27 @@ def test_cma_es_searches_too(tmp_path):
     report = run(tmp_path, 'c', sampler='cmaes')
     assert report['sampler'] == 'cmaes' and report['candidates'] == 6
     assert report['best']['cost'] < 1.0          # a feasible candidate was found
+
+
+@pytest.mark.parametrize('name', ['van_der_pol', 'one_link', 'flexible_joint', 'two_link'])
+def test_a_factor_on_A_c_scales_its_poles_in_its_form(name):
+    from adaptive_ros.batch.tune import derivative_orders
+    from adaptive_ros.batch.tune import scaled_poles
+    p = load_experiment(f'{CONFIG}/{name}.yaml').nodes['adaptive_controller']
+    n = int(round(len(p['A_c']) ** 0.5))
+    A_c, B0 = np.array(p['A_c']).reshape(n, n), np.array(p['B0']).reshape(n, -1)
+    K0 = None if p['K0'] is None else np.array(p['K0']).reshape(B0.shape[1], -1)
+    new, K0_new = scaled_poles(A_c, 1.5, B0, K0)
+    # poles times 1.5: the characteristic polynomial's k-th coefficient times 1.5^k (its
+    # repeated roots, the flexible joint's fourfold -80, are too ill-conditioned to compare)
+    np.testing.assert_allclose(np.poly(new), np.poly(A_c) * 1.5 ** np.arange(n + 1),
+                               rtol=1e-12)
+    order = derivative_orders(A_c)
+    chain = [(i, j) for i in range(n) for j in range(n) if A_c[i, j] == 1.0
+             and np.count_nonzero(A_c[i]) == 1]
+    assert all(new[i, j] == 1.0 for i, j in chain)                  # the chains stay
+    if K0 is not None:                   # the arm: A = [[0, I], [0, 0]], so A_c' = A + B0 K0'
+        A = np.zeros((n, n))
+        A[:2, 2:] = np.eye(2)
+        np.testing.assert_allclose(A + B0 @ K0_new, new, rtol=1e-15)
+        assert list(order) == [0, 0, 1, 1]

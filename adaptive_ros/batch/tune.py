@@ -12,6 +12,7 @@ A tune file (YAML)::
     search:                            # a log-uniform factor on the file's value, [low, high]
       adaptive_controller.Y: [0.1, 10.0]
       adaptive_controller.Z: [0.1, 10.0]
+      adaptive_controller.A_c: [0.5, 2.0]   # on A_c: its poles (and K0, if set, with them)
     cost: {percentile: 95, effort_limit: 150.0}
     sampler: tpe                       # Optuna's TPE, or cmaes (CMA-ES)
     candidates: 40
@@ -84,6 +85,14 @@ def load_tune(path: str) -> TuneSpec:
     exp = load_experiment(campaign.experiment_path)
     gains = []
     for name, bounds in (tree['search'] or {}).items():
+        if name == 'adaptive_controller.A_c':
+            p = exp.nodes['adaptive_controller']
+            n = int(round(len(p['A_c']) ** 0.5))
+            try:
+                derivative_orders(np.array(p['A_c']).reshape(n, n))
+            except ValueError as exc:
+                raise ConfigurationError(f'tune.search.{name}', 'an A_c whose poles can be '
+                                         f'scaled in its form ({exc})', p['A_c']) from None
         node, _, param = name.partition('.')
         where = f'tune.search.{name}'
         if node not in NODES or param not in exp.nodes[node]:
@@ -131,12 +140,76 @@ def settings(spec: TuneSpec) -> dict:
     return out
 
 
+def derivative_orders(A_c: np.ndarray) -> np.ndarray:
+    """
+    Return each state's derivative order in A_c's chains of integrators, (n,) ints.
+
+    A row with a single nonzero entry, 1 in column j, says x_i' = x_j: x_j is one order above
+    x_i (x = [e; e'] gives 0, 0, 1, 1; a companion form 0, 1, ..., n - 1). ValueError if the
+    chains do not order every state.
+    """
+    n = len(A_c)
+    above = {}
+    for i, row in enumerate(A_c):
+        nz = np.flatnonzero(row)
+        if len(nz) == 1 and row[nz[0]] == 1.0:
+            above[i] = int(nz[0])
+    order = np.zeros(n, dtype=int)
+    for i in range(n):
+        if i in above.values():
+            continue                          # a chain starts at a state nothing integrates to
+        seen, k = {i}, i
+        while k in above:
+            nxt = above[k]
+            if nxt in seen:
+                raise ValueError('A_c: a cycle of integrators')
+            order[nxt], k = order[k] + 1, nxt
+            seen.add(k)
+    starts = [i for i in range(n) if i not in above.values()]
+    if not starts:
+        raise ValueError('A_c: no chain of integrators to order its states')
+    return order
+
+
+def scaled_poles(A_c: np.ndarray, c: float, B0: np.ndarray, K0: np.ndarray | None):
+    """
+    Return A_c with every pole times ``c`` in the same form, and K0 to match, or None.
+
+    A_c' = c S A_c S^-1, S = diag(c^order): the chains' ones stay ones, the last rows'
+    coefficients scale as a polynomial's whose roots scale by c. K0 (K_g, A + B0 K_g = A_c)
+    follows as c^(1 + o) K0 S^-1, o the order of the states B0 drives: exact when the plant's
+    A is zero in those rows (the two-link arm's double integrators).
+    """
+    order = derivative_orders(A_c)
+    S = np.diag(float(c) ** order)
+    S_inv = np.diag(float(c) ** -order)
+    new = c * S @ A_c @ S_inv
+    if K0 is None:
+        return new, None
+    driven = order[np.flatnonzero(np.abs(B0).sum(axis=1))]
+    return new, float(c) ** (1 + int(driven.max())) * K0 @ S_inv
+
+
 def candidate(spec: TuneSpec, factors: dict) -> dict:
-    """Return {node: {parameter: value}}: the file's gains times ``factors`` ({name: f})."""
+    """
+    Return {node: {parameter: value}}: the file's gains times ``factors`` ({name: f}).
+
+    A factor on A_c scales its poles (:func:`scaled_poles`), with K0 if the file sets it.
+    """
     exp = load_experiment(spec.campaign.experiment_path)
     out: dict = {}
     for g in spec.gains:
         base, f = exp.nodes[g.node][g.param], float(factors[g.name])
+        if g.param == 'A_c':
+            p = exp.nodes[g.node]
+            n = int(round(len(base) ** 0.5))
+            B0 = np.array(p['B0']).reshape(n, -1)
+            K0 = None if p['K0'] is None else np.array(p['K0']).reshape(B0.shape[1], -1)
+            A_c, K0 = scaled_poles(np.array(base).reshape(n, n), f, B0, K0)
+            out.setdefault(g.node, {})['A_c'] = A_c.ravel().tolist()
+            if K0 is not None:
+                out[g.node]['K0'] = K0.ravel().tolist()
+            continue
         out.setdefault(g.node, {})[g.param] = ([v * f for v in base] if isinstance(base, list)
                                                else base * f)
     return out
