@@ -112,6 +112,9 @@ NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
         'preview': Spec('bool', True, "lock-step: on each /clock tick publish the next tick's "
                         'sample too, so the controller holds it before the state comes (off: '
                         "a real-time controller's latest reference is the tick's own)"),
+        'wait_for_start': Spec('bool', False, "real time: publish the reference's t = 0 sample "
+                               'until ~/start is called, then run from the call (a trajectory '
+                               'begun when the robot is ready); false: from the node start'),
     },
     'adaptive_controller': {
         **_COMMON,

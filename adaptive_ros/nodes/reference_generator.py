@@ -14,7 +14,10 @@ it and the loop waits on one chain of messages per step (the simulator's), not
 two. A tick the previous one did not announce (the first, one after a lost tick,
 a retry, a clock that jumped) brings its own sample first. Without the preview,
 each tick brings its own sample only.
-real_time: one message per sample period on a wall-clock timer, stamped now.
+real_time: one message per sample period on a wall-clock timer, stamped now (the
+robot's ROS time). The reference's time t counts from the node's start, or, with
+``wait_for_start``, from the call of ``~/start`` (std_srvs/Trigger; until then the
+sample of t = 0 is published, and a second call starts the trajectory again).
 """
 
 from __future__ import annotations
@@ -26,6 +29,7 @@ from rclpy.clock import ClockType
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
+from std_srvs.srv import Trigger
 
 from adaptive_ros.config import build_reference
 from adaptive_ros.nodes.cdr import JointStateWriter
@@ -56,7 +60,8 @@ class ReferenceGenerator(Node):
             self.sub_clock = self.create_subscription(ClockMsg, '/clock', self.on_clock, QOS,
                                                       raw=True)
         else:
-            self.t0_ns = self.get_clock().now().nanoseconds
+            self.t0_ns = None if p['wait_for_start'] else self.get_clock().now().nanoseconds
+            self.srv_start = self.create_service(Trigger, '~/start', self.on_start)
             self.timer = self.create_timer(p['sample_period_ns'] * 1e-9, self.on_timer,
                                            clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(f'{type(self.reference).__name__} publishing '
@@ -82,7 +87,14 @@ class ReferenceGenerator(Node):
 
     def on_timer(self) -> None:
         now = self.get_clock().now().nanoseconds
-        self.publish(now, (now - self.t0_ns) * 1e-9)
+        self.publish(now, 0.0 if self.t0_ns is None else (now - self.t0_ns) * 1e-9)
+
+    def on_start(self, request, response):
+        """~/start: the reference's t = 0 is now (real time)."""
+        self.t0_ns = self.get_clock().now().nanoseconds
+        self.get_logger().info(f'reference started at {self.t0_ns * 1e-9:.6f} s')
+        response.success, response.message = True, f'started at {self.t0_ns} ns'
+        return response
 
 
 def main(args=None) -> int:
