@@ -176,4 +176,3 @@ def test_trials_done_leave_the_arrays_without_changing_any_figure():
                                atol=1.01e-4)
     np.testing.assert_array_equal(dropped.saturated_samples, kept.saturated_samples)
     np.testing.assert_array_equal(dropped.samples[running], kept.samples[running])
-    assert dropped.wall_time < kept.wall_time

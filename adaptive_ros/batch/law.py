@@ -182,7 +182,7 @@ class BatchController:
         gains = [st.input_gain(q) for st, q in zip(self.structures, positions)]
         return None if gains[0] is None else np.array(gains)
 
-    def sample(self, t_ns: int, positions, velocities, reference, live):
+    def sample(self, t_ns: int, positions, velocities, reference, live, params: bool = True):
         """
         Return u (N, m), x (N, n), V_s (N,), the parameters (N, P), saturated, fault (N,).
 
@@ -190,7 +190,8 @@ class BatchController:
         laws advanced (not while faulted, frozen or, with anti-windup, saturated); a fault
         (non-finite effort or parameters, |x| above fault_error_bound) latches zero effort,
         x NaN and the parameters held from that sample on. ``live`` (N,) bool: the trials
-        still running (a diverged one is left alone).
+        still running (a diverged one is left alone); ``params`` False: None for the
+        parameters (a batch that keeps no record need not copy them).
         """
         law = self.law
         dt = float(self.dt[0]) * 1e-9
@@ -200,7 +201,7 @@ class BatchController:
         gain = self.input_gain(positions)
         if gain is not None:
             u = np.einsum('tij,tj->ti', gain, u)
-        used = law.vector.copy()
+        used = law.vector.copy() if params else None
         if self._limited:
             clipped = np.clip(u, -self.limit, self.limit)
             saturated = np.any(clipped != u, axis=1)        # NaN counts, as in the clip
@@ -222,6 +223,7 @@ class BatchController:
             u[faulted] = 0.0
             x = x.copy()
             x[faulted] = np.nan
-            used[faulted] = law.vector[faulted]
+            if used is not None:
+                used[faulted] = law.vector[faulted]
             saturated = saturated & ~faulted
         return u, x, law.V_s(x), used, saturated, faulted

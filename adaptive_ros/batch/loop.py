@@ -232,7 +232,7 @@ def run_batch(trials: list[tuple], dt_ns: int, steps: int, record: bool = False)
         ref = np.asarray(reference.sample(t_ns * 1e-9))[r_idx]
         with np.errstate(all='ignore'):
             u, x, V, params, saturated, faulted = ctl.sample(
-                t_ns, pos[:, j_idx], vel[:, j_idx], ref, live)
+                t_ns, pos[:, j_idx], vel[:, j_idx], ref, live, record)
         ok = live & ~faulted
         ax = np.abs(x)
         if ok.all():                          # the common case: no masks to apply

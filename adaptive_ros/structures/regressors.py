@@ -232,6 +232,10 @@ class FlexibleJointStructure(Structure):
         r = reference.tolist()
         e = [th1 - r[0], w1 - r[1], x3 - r[2], x4 - r[3]]
         F = np.array(e + [s1, x3 * c1, w1 * c1, w1 * w1 * s1])
+        return np.array(e), F, self._w_bar(r)
+
+    def _w_bar(self, r: list) -> np.ndarray:
+        """Return w_bar (d, p) of the reference r = [r_d, r_d', ..., r_d''''] (floats)."""
         if self._kind == 'linear':
             w_bar = np.zeros((4, 4))
             w_bar[3] = r[1:5]
@@ -244,7 +248,7 @@ class FlexibleJointStructure(Structure):
             sr, cr = math.sin(r[0]), math.cos(r[0])
             w_bar = np.zeros((4, 5))
             w_bar[3] = [-sr, r[1] * cr, -r[2] * cr, r[1] * r[1] * sr, sr]
-        return np.array(e), F, w_bar
+        return w_bar
 
     def evaluate_batch(self, t, positions, velocities, reference):
         p = self.params
@@ -256,10 +260,8 @@ class FlexibleJointStructure(Structure):
         r = reference.tolist()
         e = np.stack([th1 - r[0], w1 - r[1], x3 - r[2], x4 - r[3]], axis=1)
         F = np.concatenate([e, np.stack([s1, x3 * c1, w1 * c1, w1 * w1 * s1], axis=1)], axis=1)
-        N = len(e)
-        # the reference's rows are the trials' common ones: formed once, broadcast
-        w_bar = self.evaluate(t, positions[0], velocities[0], reference)[2]
-        return e, F, np.broadcast_to(w_bar, (N,) + w_bar.shape)
+        w_bar = self._w_bar(r)          # the trials' common reference: formed once, broadcast
+        return e, F, np.broadcast_to(w_bar, (len(e),) + w_bar.shape)
 
 
 class TwoLinkStructure(Structure):
