@@ -115,6 +115,8 @@ def rows():
     add(camp, ['{d}/c_param.yaml', '--output', '{d}/c'], 'plant_simulator.parameters.mass')
     add(camp, ['{d}/c_trials.yaml', '--output', '{d}/c'], 'campaign.trials', 'an integer >= 1')
     add(camp, ['{d}/c_key.yaml', '--output', '{d}/notes.txt'], '--output', 'a directory')
+    add(camp, ['{d}/c_ok.yaml', '--output', '{d}/c', '--workers', '0'], '--workers',
+        'an integer 1-1024')
     add(camp, ['{d}/c_spd.yaml', '--output', '{d}/c'], 'campaign.draw.adaptive_controller.Y',
         'factors > 0')
     add(camp, ['{d}/c_ok.yaml', '--output', '{d}/c', '--scheduler', 'tcp://127.0.0.1:9'],

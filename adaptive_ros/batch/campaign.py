@@ -122,6 +122,18 @@ def read_yaml(path: str):
                                  str(exc).splitlines()[0]) from None
 
 
+def check_keys(tree, path: str, kind: str, keys: set, required: tuple) -> None:
+    """Raise ConfigurationError unless ``tree`` maps only ``keys`` and has ``required``."""
+    if not isinstance(tree, dict):
+        raise ConfigurationError(path, f'a mapping of {sorted(keys)}', type(tree).__name__)
+    unknown = sorted(set(tree) - keys)
+    if unknown:
+        raise ConfigurationError(f'{kind}.{unknown[0]}', f'one of {sorted(keys)}', unknown[0])
+    for key in required:
+        if key not in tree:
+            raise ConfigurationError(f'{kind}.{key}', 'a value', None)
+
+
 def load_campaign(path: str, tree: dict | None = None) -> Campaign:
     """
     Read and check a campaign file; ConfigurationError names what is wrong.
@@ -130,14 +142,7 @@ def load_campaign(path: str, tree: dict | None = None) -> Campaign:
     """
     if tree is None:
         tree = read_yaml(path)
-    if not isinstance(tree, dict):
-        raise ConfigurationError(path, 'a mapping (experiment, trials, draw, ...)',
-                                 type(tree).__name__)
-    unknown = sorted(set(tree) - KEYS)
-    if unknown:
-        raise ConfigurationError(f'campaign.{unknown[0]}', f'one of {sorted(KEYS)}', unknown[0])
-    if 'experiment' not in tree:
-        raise ConfigurationError('campaign.experiment', 'the base experiment file', None)
+    check_keys(tree, path, 'campaign', KEYS, ('experiment',))
     exp_path = os.path.join(os.path.dirname(os.path.abspath(path)), str(tree['experiment']))
     exp = load_experiment(exp_path)           # checked here, once, with its own messages
 

@@ -33,6 +33,7 @@ import os
 import numpy as np
 
 from adaptive_ros.batch.campaign import Campaign
+from adaptive_ros.batch.campaign import check_keys
 from adaptive_ros.batch.campaign import load_campaign
 from adaptive_ros.batch.campaign import read_yaml
 from adaptive_ros.config import load_experiment
@@ -71,15 +72,7 @@ class TuneSpec:
 def load_tune(path: str) -> TuneSpec:
     """Read and check a tune file; ConfigurationError names what is wrong."""
     tree = read_yaml(path)
-    if not isinstance(tree, dict):
-        raise ConfigurationError(path, 'a mapping (experiment, campaign, search, ...)',
-                                 type(tree).__name__)
-    unknown = sorted(set(tree) - KEYS)
-    if unknown:
-        raise ConfigurationError(f'tune.{unknown[0]}', f'one of {sorted(KEYS)}', unknown[0])
-    for key in ('experiment', 'search'):
-        if key not in tree:
-            raise ConfigurationError(f'tune.{key}', 'a value', None)
+    check_keys(tree, path, 'tune', KEYS, ('experiment', 'search'))
     campaign = load_campaign(path, {'experiment': tree['experiment'],
                                     **(tree.get('campaign') or {})})
     exp = load_experiment(campaign.experiment_path)

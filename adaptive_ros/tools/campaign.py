@@ -247,10 +247,7 @@ def main(argv=None) -> int:
     ap.add_argument('campaign', type=as_type('campaign', input_file), help='campaign file (YAML)')
     ap.add_argument('--output', required=True, type=as_type('--output', output_dir),
                     help='directory for trials.parquet, summary.json, figures, worst/')
-    ap.add_argument('--scheduler', default=os.environ.get('DASK_SCHEDULER_ADDRESS'),
-                    help='Dask scheduler (tcp://HOST:PORT); local processes if not given')
-    ap.add_argument('--workers', type=int, default=os.cpu_count() or 1,
-                    help='local worker processes (default: one per core)')
+    ap.add_cluster()
     args = ap.parse_args(argv)
     try:
         campaign = load_campaign(args.campaign)
@@ -264,7 +261,7 @@ def main(argv=None) -> int:
         if args.scheduler:
             run_dask(campaign, table, progress, args.scheduler)
         else:
-            run_local(campaign, table, progress, max(1, args.workers))
+            run_local(campaign, table, progress, args.workers)
     except KeyboardInterrupt:
         interrupted = True
     except BadInput as exc:

@@ -9,6 +9,7 @@ prints one line naming the argument, what was expected and what was received, an
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 from adaptive_ros.inputs import BadInput
@@ -25,6 +26,15 @@ class Parser(argparse.ArgumentParser):
                       'namespaced run') -> None:
         """Add ``--namespace NS`` ('/robot1'; the root if not given)."""
         self.add_argument('--namespace', default='', metavar='NS', help=text)
+
+    def add_cluster(self) -> None:
+        """Add ``--scheduler ADDRESS`` (a Dask scheduler) and ``--workers N`` (local)."""
+        self.add_argument('--scheduler', default=os.environ.get('DASK_SCHEDULER_ADDRESS'),
+                          help='Dask scheduler (tcp://HOST:PORT; DASK_SCHEDULER_ADDRESS if not '
+                               'given); local processes if neither')
+        self.add_argument('--workers', type=integer_in('--workers', 1, 1024),
+                          default=os.cpu_count() or 1,
+                          help='local worker processes (default: one per core)')
 
     def fail(self, exc: Exception) -> int:
         """Print ``exc`` as the command's one error line; returns 2 (for ``return``)."""

@@ -114,10 +114,7 @@ def main(argv=None) -> int:
     ap.add_argument('tune', type=as_type('tune', input_file), help='tune file (YAML)')
     ap.add_argument('--output', required=True, type=as_type('--output', output_dir),
                     help='directory for best.yaml, report.json, cost.png, study.db')
-    ap.add_argument('--scheduler', default=os.environ.get('DASK_SCHEDULER_ADDRESS'),
-                    help='Dask scheduler (tcp://HOST:PORT); local processes if not given')
-    ap.add_argument('--workers', type=int, default=os.cpu_count() or 1,
-                    help='local worker processes (default: one per core)')
+    ap.add_cluster()
     args = ap.parse_args(argv)
     try:
         spec = load_tune(args.tune)
@@ -128,7 +125,7 @@ def main(argv=None) -> int:
     os.makedirs(args.output, exist_ok=True)
     storage = f"sqlite:///{os.path.join(os.path.abspath(args.output), 'study.db')}"
     try:
-        runner = Runner(spec.campaign, max(1, args.workers), args.scheduler)
+        runner = Runner(spec.campaign, args.workers, args.scheduler)
     except BadInput as exc:          # before the study is made: nothing written
         return ap.fail(exc)
     study = optuna.create_study(study_name='adaptive_ros', storage=storage,
