@@ -229,10 +229,10 @@ def overrides(campaign: Campaign, exp, values: dict, i: int) -> dict:
     return out
 
 
-def figures(result, m: int, start: int) -> dict:
-    """Return the per-trial outcome columns of one batch result, trial index from ``start``."""
-    N, n = result.max_abs_x.shape
-    cols = {'trial': np.arange(start, start + N)}
+def figures(result, m: int) -> dict:
+    """Return the per-trial outcome columns of one batch result (m: its inputs)."""
+    n = result.max_abs_x.shape[1]
+    cols = {}
     with np.errstate(all='ignore'):
         cols['max_error'] = result.max_abs_x[:, :m].max(axis=1)
         cols['final_error'] = np.nanmax(result.final_abs_x[:, :m], axis=1)
@@ -273,8 +273,8 @@ def run_chunk(campaign: Campaign, start: int, stop: int, extra: dict | None = No
         idx = [k for k, p in enumerate(periods) if p == period]
         steps = int(round(campaign.duration * 1e9 / period))
         result = run_batch([trials[k] for k in idx], period, steps)
-        cols = figures(result, trials[idx[0]][2].law.m, 0)
-        cols['trial'] = np.array([start + k for k in idx])
+        cols = {'trial': np.array([start + k for k in idx]),
+                **figures(result, trials[idx[0]][2].law.m)}
         for key, value in cols.items():
             columns.setdefault(key, []).append(value)
     merged = {k: np.concatenate(v) for k, v in columns.items()}

@@ -176,7 +176,7 @@ class MujocoPlant(Plant):
     def _apply_events(self) -> None:
         applied = self._next_event
         super()._apply_events()
-        if applied != self._next_event and hasattr(self, 'data') and self.t_ns > 0:
+        if applied != self._next_event and self.t_ns > 0:      # reset() pushes its own
             self._push_params()
             self._set_state(self.x)            # mj_setConst uses the data as its scratch
 

@@ -86,40 +86,51 @@ def _ignore_sigint() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-def run_local(campaign, table, progress, workers: int) -> None:
-    spans = chunks(campaign.total, campaign.chunk)
-    with ProcessPoolExecutor(max_workers=workers, initializer=_ignore_sigint) as pool:
-        futures = {pool.submit(run_chunk, campaign, a, b): i for i, (a, b) in enumerate(spans)}
-        try:
-            for future in local_completed(futures):
-                cols = future.result()
-                table.add(futures[future], cols)
-                progress.add(len(cols['trial']))
-        except KeyboardInterrupt:
-            pool.shutdown(wait=False, cancel_futures=True)
-            raise
+class ChunkRunner:
+    """
+    Runs a campaign's chunks on this machine's processes, or on a Dask cluster.
 
+    Connecting to ``scheduler`` (when given) happens here, so an unreachable one is a
+    BadInput before any trial runs. :meth:`completed` yields the chunks as they finish;
+    :meth:`close` cancels what has not started and waits for what has.
+    """
 
-def run_dask(campaign, table, progress, address: str) -> None:
-    from dask.distributed import as_completed
-    from dask.distributed import Client
-    spans = chunks(campaign.total, campaign.chunk)
-    try:
-        client = Client(address, timeout='5s')
-    except (OSError, TimeoutError, ValueError) as exc:
-        raise BadInput('argument --scheduler',
-                       f'a reachable Dask scheduler ({type(exc).__name__})', address) from None
-    with client:
-        futures = [client.submit(run_chunk, campaign, a, b, pure=False) for a, b in spans]
-        index = {f.key: i for i, f in enumerate(futures)}
-        try:
-            for future in as_completed(futures):
-                cols = future.result()
-                table.add(index[future.key], cols)
-                progress.add(len(cols['trial']))
-        except KeyboardInterrupt:
-            client.cancel(futures)
-            raise
+    def __init__(self, campaign, workers: int, scheduler: str | None = None):
+        self.campaign, self.spans = campaign, chunks(campaign.total, campaign.chunk)
+        self.client = self.pool = None
+        self.futures: list = []
+        if scheduler:
+            from dask.distributed import Client
+            try:
+                self.client = Client(scheduler, timeout='5s')
+            except (OSError, TimeoutError, ValueError) as exc:
+                raise BadInput('argument --scheduler',
+                               f'a reachable Dask scheduler ({type(exc).__name__})',
+                               scheduler) from None
+        else:
+            self.pool = ProcessPoolExecutor(max_workers=workers, initializer=_ignore_sigint)
+
+    def completed(self, extra: dict | None = None):
+        """Yield (chunk index, columns) of every chunk as it finishes, in any order."""
+        args = [(self.campaign, a, b, extra) for a, b in self.spans]
+        if self.client is not None:
+            from dask.distributed import as_completed
+            self.futures = [self.client.submit(run_chunk, *a, pure=False) for a in args]
+            index = {f.key: i for i, f in enumerate(self.futures)}
+            for future in as_completed(self.futures):
+                yield index[future.key], future.result()
+        else:
+            self.futures = [self.pool.submit(run_chunk, *a) for a in args]
+            index = {f: i for i, f in enumerate(self.futures)}
+            for future in local_completed(self.futures):
+                yield index[future], future.result()
+
+    def close(self) -> None:
+        if self.client is not None:
+            self.client.cancel(self.futures)
+            self.client.close()
+        else:
+            self.pool.shutdown(wait=True, cancel_futures=True)
 
 
 def _numeric(values) -> np.ndarray | None:
@@ -253,21 +264,22 @@ def main(argv=None) -> int:
         campaign = load_campaign(args.campaign)
     except (ConfigurationError, BadInput) as exc:
         return ap.fail(exc)
+    try:
+        runner = ChunkRunner(campaign, args.workers, args.scheduler)
+    except BadInput as exc:          # before the table is made: nothing written
+        return ap.fail(exc)
     os.makedirs(args.output, exist_ok=True)
     table = OrderedTable(os.path.join(args.output, 'trials.parquet'))
     progress = Progress(campaign.total)
     start, interrupted = time.perf_counter(), False
     try:
-        if args.scheduler:
-            run_dask(campaign, table, progress, args.scheduler)
-        else:
-            run_local(campaign, table, progress, args.workers)
+        for index, cols in runner.completed():
+            table.add(index, cols)
+            progress.add(len(cols['trial']))
     except KeyboardInterrupt:
         interrupted = True
-    except BadInput as exc:
-        table.close()
-        return ap.fail(exc)
     finally:
+        runner.close()
         table.close()
         progress.close()
     wall = time.perf_counter() - start

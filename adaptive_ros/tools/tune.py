@@ -11,14 +11,12 @@ study.
 
 from __future__ import annotations
 
-from concurrent.futures import ProcessPoolExecutor
 import json
 import os
 import sys
 
 import numpy as np
 
-from adaptive_ros.batch.campaign import run_chunk
 from adaptive_ros.batch.campaign import write_experiment
 from adaptive_ros.batch.tune import candidate
 from adaptive_ros.batch.tune import cost
@@ -28,43 +26,16 @@ from adaptive_ros.core.matrices import ConfigurationError
 from adaptive_ros.inputs import BadInput
 from adaptive_ros.inputs import input_file
 from adaptive_ros.inputs import output_dir
-from adaptive_ros.tools.campaign import _ignore_sigint
-from adaptive_ros.tools.campaign import chunks
+from adaptive_ros.tools.campaign import ChunkRunner
 from adaptive_ros.tools.cli import as_type
 from adaptive_ros.tools.cli import Parser
 
 
-class Runner:
-    """Runs a candidate's set in chunks: local processes, or a Dask cluster."""
-
-    def __init__(self, campaign, workers: int, scheduler: str | None):
-        self.campaign, self.spans = campaign, chunks(campaign.total, campaign.chunk)
-        if scheduler:
-            from dask.distributed import Client
-            try:
-                self.client, self.pool = Client(scheduler, timeout='5s'), None
-            except (OSError, TimeoutError, ValueError) as exc:
-                raise BadInput('argument --scheduler',
-                               f'a reachable Dask scheduler ({type(exc).__name__})',
-                               scheduler) from None
-        else:
-            self.client = None
-            self.pool = ProcessPoolExecutor(max_workers=workers, initializer=_ignore_sigint)
-
-    def columns(self, extra: dict) -> dict:
-        args = [(self.campaign, a, b, extra) for a, b in self.spans]
-        if self.client is not None:
-            parts = self.client.gather([self.client.submit(run_chunk, *a, pure=False)
-                                        for a in args])
-        else:
-            parts = [f.result() for f in [self.pool.submit(run_chunk, *a) for a in args]]
-        return {k: np.concatenate([np.asarray(p[k]) for p in parts]) for k in parts[0]}
-
-    def close(self) -> None:
-        if self.client is not None:
-            self.client.close()
-        if self.pool is not None:
-            self.pool.shutdown(cancel_futures=True)
+def columns(runner: ChunkRunner, extra: dict) -> dict:
+    """Return the columns of the whole set with ``extra`` (a candidate), in trial order."""
+    parts = dict(runner.completed(extra))
+    return {k: np.concatenate([np.asarray(parts[i][k]) for i in range(len(parts))])
+            for k in parts[0]}
 
 
 def make_sampler(spec):
@@ -125,7 +96,7 @@ def main(argv=None) -> int:
     os.makedirs(args.output, exist_ok=True)
     storage = f"sqlite:///{os.path.join(os.path.abspath(args.output), 'study.db')}"
     try:
-        runner = Runner(spec.campaign, args.workers, args.scheduler)
+        runner = ChunkRunner(spec.campaign, args.workers, args.scheduler)
     except BadInput as exc:          # before the study is made: nothing written
         return ap.fail(exc)
     study = optuna.create_study(study_name='adaptive_ros', storage=storage,
@@ -135,7 +106,7 @@ def main(argv=None) -> int:
     def objective(trial):
         factors = {g.name: trial.suggest_float(g.name, g.low, g.high, log=True)
                    for g in spec.gains}
-        value, figures = cost(spec, runner.columns(candidate(spec, factors)))
+        value, figures = cost(spec, columns(runner, candidate(spec, factors)))
         for key, v in figures.items():
             trial.set_user_attr(key, v)
         print(f'candidate {trial.number}: cost {value:.4g} {figures}', file=sys.stderr)
