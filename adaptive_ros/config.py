@@ -83,6 +83,9 @@ NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
                       "'module:Class' (required)"),
         'initial_state': Spec('double_array', None, 'x(0) of the plant (zeros if not set)'),
         'substeps': Spec('integer', 4, 'RK4 substeps per sample (zero-order-hold effort)'),
+        'input_delay': Spec('integer', 0, 'periods from a state to the one its command is '
+                            'applied in, zero effort before (1: a robot loop whose controller '
+                            'runs in another process; 0: the same period, as the paper)'),
         'joint_names': Spec('string_array', None, "names of the published joints (the plant's "
                             'own if not set)'),
         'events.time': Spec('double_array', None, 'times of scheduled parameter changes, s'),
@@ -149,6 +152,9 @@ NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
                              'not set)', False),
         'anti_windup': Spec('bool', False, 'hold the adaptive parameters while the effort '
                             'saturates'),
+        'start_frozen': Spec('bool', False, 'start with the adaptive laws held at their initial '
+                             'values (the fixed-gain controller they start from, to compare); '
+                             '~/freeze false lets them adapt'),
         'sigma': Spec('double', 0.0, 'sigma-modification leakage (0: off)'),
         'e_modification': Spec('double', 0.0, 'e-modification gain nu (0: off)'),
         'projection_bound': Spec('double', 0.0, 'norm bound of each adaptive parameter (0: off)'),
@@ -306,6 +312,9 @@ def build_plant(params: dict):
     with node_names('plant_simulator'):
         plant = cls(_class_parameters(p), p['initial_state'], p['substeps'], events, noise,
                     disturbance)
+    with node_names('plant_simulator'):
+        if p['input_delay']:
+            plant.set_input_delay(p['input_delay'])
     if p['joint_names'] is not None:
         if len(p['joint_names']) != len(plant.joint_names):
             raise ConfigurationError('plant_simulator.joint_names',
@@ -365,7 +374,9 @@ def build_controller(params: dict) -> AdaptiveController:
                                  p['effort_limit'])
     for key in LIVE_CONTROLLER_PARAMETERS:
         check_live(key, p[key])
-    return AdaptiveController(structure, law, p['effort_limit'], p['anti_windup'])
+    controller = AdaptiveController(structure, law, p['effort_limit'], p['anti_windup'])
+    controller.adapting = not p['start_frozen']
+    return controller
 
 
 #: The controller's parameters that may change while it runs (``ros2 param set``): checked by

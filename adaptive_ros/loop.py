@@ -153,7 +153,7 @@ def run_closed_loop(plant, reference, controller, dt_ns: int, steps: int,
                 rec.truncate(k + 1)          # diverged: the record ends at the last good sample
                 rec.diverged_at_ns = (k + 1) * int(dt_ns)
                 break
-            applied[in_idx] = u_plant
+            applied[in_idx] = plant.last_applied if plant.input_delay else u_plant
     rec.wall_time = time.perf_counter() - start
     return rec
 

@@ -100,7 +100,9 @@ def test_the_tuned_flexible_joint_amplifies_one_ulp():
     a = one_run(exp, {}, 15000)
     b = one_run(exp, {'plant_simulator': {'parameters.K': float(np.nextafter(K, 10.0))}},
                 15000)
-    for field, at_least in (('x', 5e-6), ('u', 4e-6)):
+    # measured 7.7e-6 and 5.7e-6 on one machine, 3.85e-6 and 2.86e-6 on another (the
+    # rounding a BLAS kernel does is the machine's): the bounds sit below both
+    for field, at_least in (('x', 3e-6), ('u', 2e-6)):
         moved = np.abs(getattr(a, field) - getattr(b, field)).max()
         assert moved / np.abs(getattr(a, field)).max() > at_least
 
@@ -176,3 +178,16 @@ def test_trials_done_leave_the_arrays_without_changing_any_figure():
                                atol=1.01e-4)
     np.testing.assert_array_equal(dropped.saturated_samples, kept.saturated_samples)
     np.testing.assert_array_equal(dropped.samples[running], kept.samples[running])
+
+
+@pytest.mark.parametrize('delay', [0, 1, 3])
+def test_an_input_delay_applies_each_command_that_many_periods_late(delay):
+    # applied_effort[k] acted over [t_k-1, t_k): the command of t_k-1-delay, zero before it;
+    # the batch holds the same trajectory
+    exp = load_experiment(f'{CONFIG}/one_link_1khz.yaml')
+    over = {'plant_simulator': {'input_delay': delay}}
+    rec = one_run(exp, over, 300)
+    np.testing.assert_array_equal(rec.applied_effort[1 + delay:, 0], rec.u[:-1 - delay, 0])
+    assert not rec.applied_effort[:1 + delay].any()
+    batch = run_batch(build_trials(exp, [over, over]), exp.sample_period_ns, 300, record=True)
+    assert max(differences(batch, 1, rec).values()) <= REL

@@ -196,3 +196,20 @@ def test_ctrl_c_leaves_a_valid_table_of_the_chunks_finished(tmp_path):
     assert rows['trial'] == list(range(done))             # the chunks in order
     summary = json.loads((out / 'summary.json').read_text())
     assert summary['interrupted'] and summary['trials_done'] == done
+
+
+def test_grid_points_compare_on_the_same_plants_frozen_or_adapting(tmp_path):
+    # a switch and a list as grid values; every grid point gets the same draws, so the
+    # frozen laws are compared with the adapting ones plant by plant
+    spec = write(tmp_path, trials=6, chunk=12, worst=1, grid={
+        'adaptive_controller.start_frozen': [False, True],
+        'adaptive_controller.Z': [[8000.0]]})
+    assert cli.main([spec, '--output', str(tmp_path / 'out'), '--workers', '1']) == 0
+    rows = table(tmp_path / 'out')
+    frozen = np.array(rows['adaptive_controller.start_frozen'])
+    assert frozen.tolist() == [False] * 6 + [True] * 6
+    m = np.array(rows['plant_simulator.parameters.m'])
+    np.testing.assert_array_equal(m[:6], m[6:])
+    assert rows['adaptive_controller.Z'] == [[8000.0]] * 12
+    err = np.array(rows['max_error'])
+    assert (err[6:] != err[:6]).all()          # the switch reached the controller

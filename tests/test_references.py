@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from adaptive_ros.core.integrate import rk4_zoh
+from adaptive_ros.core.matrices import ConfigurationError
 from adaptive_ros.references import FlexibleJointTrajectory
 from adaptive_ros.references import ReferenceModel
 from adaptive_ros.references import Sine
@@ -102,3 +103,23 @@ def test_constant_and_step_references():
     s = Step({'initial': -0.2, 'final': 1.3, 'time': 0.5})
     assert s.sample(0.0).tolist() == s.sample(0.4999).tolist() == [-0.2, 0.0, 0.0, 0.0, 0.0]
     assert s.sample(0.5).tolist() == s.sample(9.0).tolist() == [1.3, 0.0, 0.0, 0.0, 0.0]
+
+
+def test_a_repeated_flexible_joint_move_goes_back_and_forth_then_rests():
+    # cycles = 2, hold 0.5 s: the move, a rest at its end, the move back, a rest at 0, twice
+    once = FlexibleJointTrajectory()
+    rep = FlexibleJointTrajectory({'cycles': 2, 'hold_time': 0.5})
+    end = once.sample(5.0)
+    leg = 0.999 + 0.5
+    for t in np.linspace(0.0, 2 * leg - 1e-9, 301):
+        expected = once.sample(t) if t < leg else end - once.sample(t - leg)
+        np.testing.assert_array_equal(rep.sample(t), expected)
+        # the 2nd cycle: t + 2 leg rounds t's last bits away (1e-11 relative here)
+        np.testing.assert_allclose(rep.sample(t + 2 * leg), expected, rtol=1e-9, atol=1e-9)
+    assert not rep.sample(4 * leg).any() and not rep.sample(100.0).any()    # at rest at 0
+    # r_d, r_d', r_d'' continuous where the legs meet (the move starts and ends at rest)
+    for t_s in (leg, 2 * leg, 3 * leg, 4 * leg):
+        jump = rep.sample(t_s - 1e-9)[:3] - rep.sample(t_s)[:3]
+        assert np.abs(jump).max() < 1e-6
+    with pytest.raises(ConfigurationError):
+        FlexibleJointTrajectory({'cycles': -1})

@@ -87,6 +87,19 @@ def test_real_time_reference_older_than_max_input_age_is_stale():
     assert sup.counts['stale'] == 1 and ('warning', 'stale') in log
 
 
+def test_real_time_commands_nothing_before_its_first_reference():
+    # a robot's driver keeps its own hold until the controller can control; after that, a
+    # missing reference is stale (stale_policy), not silence
+    sup, _, log = one_link(lock_step=False, max_input_age=0.01, stale_policy='zero')
+    assert sup.state(0, read(0.01, 0.0), now=0.0) == []
+    assert ('warning', 'waiting') in log and sup.counts['stale'] == 0
+    sup.reference(DT, REF)
+    (first,) = sup.state(DT, read(0.01, 0.0), now=0.0)
+    assert first.kind == 'control'
+    (stale,) = sup.state(DT + 20_000_000, read(0.01, 0.0), now=0.0)
+    assert stale.kind == 'stale' and stale.u.tolist() == [0.0]
+
+
 def test_fault_latches_on_the_error_bound_until_reset():
     sup, controller, log = one_link(fault_error_bound=0.5)
     sup.reference(0, REF)

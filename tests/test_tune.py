@@ -96,10 +96,11 @@ def test_a_factor_on_A_c_scales_its_poles_in_its_form(name):
     n = int(round(len(p['A_c']) ** 0.5))
     A_c, B0 = np.array(p['A_c']).reshape(n, n), np.array(p['B0']).reshape(n, -1)
     K0 = None if p['K0'] is None else np.array(p['K0']).reshape(B0.shape[1], -1)
-    new, K0_new = scaled_poles(A_c, 1.5, B0, K0)
-    # poles times 1.5: the characteristic polynomial's k-th coefficient times 1.5^k (its
+    c = 1.490809838317501                # a factor a tuner drew (1.5 hid a rounding)
+    new, K0_new = scaled_poles(A_c, c, B0, K0)
+    # poles times the factor: the characteristic polynomial's k-th coefficient times 1.5^k (its
     # repeated roots, the flexible joint's fourfold -80, are too ill-conditioned to compare)
-    np.testing.assert_allclose(np.poly(new), np.poly(A_c) * 1.5 ** np.arange(n + 1),
+    np.testing.assert_allclose(np.poly(new), np.poly(A_c) * c ** np.arange(n + 1),
                                rtol=1e-12)
     order = derivative_orders(A_c)
     chain = [(i, j) for i in range(n) for j in range(n) if A_c[i, j] == 1.0

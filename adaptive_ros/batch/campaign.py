@@ -17,7 +17,9 @@ A campaign file (YAML)::
       sample_period_ns: [100000, 200000]
 
 Draws are made up front from ``seed``, in the file's order, so the same file gives the same
-trials wherever the chunks run. ``sample_period_ns`` is set on every node; trials of
+trials wherever the chunks run. Every grid point gets the same ``trials`` draws (common
+random numbers: grid points, say ``adaptive_controller.start_frozen: [false, true]``, are
+compared on the same plants). ``sample_period_ns`` is set on every node; trials of
 different periods run in separate batches.
 """
 
@@ -180,22 +182,26 @@ def draw(campaign: Campaign) -> dict:
     rng = np.random.default_rng(campaign.seed)
     grids = [q for q in campaign.quantities if q.grid]
     points = list(itertools.product(*(q.grid for q in grids))) or [()]
-    n, total = campaign.trials, campaign.total
+    n = campaign.trials
     values = {}
     for q in campaign.quantities:
         if q.grid:
             continue
         low, high = q.args
         if q.distribution == 'uniform':
-            values[q.name] = rng.uniform(low, high, total)
+            drawn = rng.uniform(low, high, n)
         elif q.distribution == 'normal':
-            values[q.name] = rng.normal(low, high, total)
+            drawn = rng.normal(low, high, n)
         else:
-            values[q.name] = np.exp(rng.uniform(math.log(low), math.log(high), total))
+            drawn = np.exp(rng.uniform(math.log(low), math.log(high), n))
+        values[q.name] = np.tile(drawn, len(points))       # the same plants at every point
     for j, q in enumerate(grids):
         column = [point[j] for point in points for _ in range(n)]
-        values[q.name] = np.array(column, dtype=object if isinstance(column[0], tuple)
-                                  else None)
+        if isinstance(column[0], tuple):         # lists stay one value each (not a 2-D array)
+            values[q.name] = np.empty(len(column), dtype=object)
+            values[q.name][:] = column
+        else:
+            values[q.name] = np.array(column)
     return values
 
 
@@ -221,6 +227,8 @@ def overrides(campaign: Campaign, exp, values: dict, i: int) -> dict:
                                              'set in the experiment (to scale)', base)
             elif isinstance(v, tuple):
                 v_node = list(v)
+            elif isinstance(base, bool):
+                v_node = bool(v)
             elif isinstance(base, int) and not isinstance(base, bool):
                 v_node = int(round(float(v)))
             else:

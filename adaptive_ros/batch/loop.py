@@ -63,6 +63,7 @@ class BatchPlant:
         self.vectorised = (cls.equations is not None and cls.rhs is Plant.rhs
                            and cls.f is Plant.f and cls.step is Plant.step
                            and all(type(p) is cls and p.substeps == first.substeps
+                                   and p.input_delay == first.input_delay
                                    and [(e.t_ns, e.name) for e in p.events]
                                    == [(e.t_ns, e.name) for e in first.events]
                                    for p in plants))
@@ -76,6 +77,9 @@ class BatchPlant:
             self.events = [(e.t_ns, e.name, np.array([p.events[i].value for p in plants]))
                            for i, e in enumerate(first.events)]
             self._next_event = sum(1 for e in first.events if e.t_ns <= 0)
+            # the commands on their way (Plant.input_delay), oldest first: (N, m) each
+            self.pending = [np.zeros((self.N, first.input_size))
+                            for _ in range(first.input_delay)]
             dist = [p.disturbance for p in plants]
             self.disturbance = None if all(d is None for d in dist) else tuple(
                 np.array([0.0 if d is None else getattr(d, k) for d in dist])
@@ -98,6 +102,7 @@ class BatchPlant:
             self.events = [(t, name, values[idx]) for t, name, values in self.events]
             if self.disturbance is not None:
                 self.disturbance = tuple(v[idx] for v in self.disturbance)
+            self.pending = [u[idx] for u in self.pending]
         self.noisy, self.std = self.noisy[idx], self.std[idx]
         self._rngs = [self._rngs[i] for i in idx]
         if self._draws is not None:
@@ -136,6 +141,9 @@ class BatchPlant:
     def step(self, U: np.ndarray, dt_ns: int, live: np.ndarray) -> np.ndarray:
         """Hold U (N, m) over one period; return the trials whose state stayed finite."""
         if self.vectorised:
+            if self.pending:
+                self.pending.append(U)
+                U = self.pending.pop(0)
             with np.errstate(all='ignore'):
                 new = rk4_zoh_floats(self._rhs, self.t_ns * 1e-9, tuple(self.X),
                                      tuple(U.T), dt_ns * 1e-9, self.substeps)

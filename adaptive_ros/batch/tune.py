@@ -169,18 +169,27 @@ def scaled_poles(A_c: np.ndarray, c: float, B0: np.ndarray, K0: np.ndarray | Non
     Return A_c with every pole times ``c`` in the same form, and K0 to match, or None.
 
     A_c' = c S A_c S^-1, S = diag(c^order): the chains' ones stay ones, the last rows'
-    coefficients scale as a polynomial's whose roots scale by c. K0 (K_g, A + B0 K_g = A_c)
-    follows as c^(1 + o) K0 S^-1, o the order of the states B0 drives: exact when the plant's
-    A is zero in those rows (the two-link arm's double integrators).
+    coefficients scale as a polynomial's whose roots scale by c. K0 (a nominal K_g with
+    A + B0 G K_g = A_c on F's first n entries, which are x in every structure that starts
+    from one) follows as K0 + B0^+ (A_c' - A_c) on those columns: what K_g cancels of the
+    plant stays, only the closed loop's part moves. A_c (n, n), B0 (n, m), K0 (m, s >= n).
     """
     order = derivative_orders(A_c)
     S = np.diag(float(c) ** order)
     S_inv = np.diag(float(c) ** -order)
     new = c * S @ A_c @ S_inv
+    chain = [(i, int(np.flatnonzero(row)[0])) for i, row in enumerate(A_c)
+             if np.count_nonzero(row) == 1 and row[np.flatnonzero(row)[0]] == 1.0]
+    for i, j in chain:
+        new[i, j] = 1.0                  # c^(o_i + 1 - o_j) = 1 exactly, not to rounding
     if K0 is None:
         return new, None
-    driven = order[np.flatnonzero(np.abs(B0).sum(axis=1))]
-    return new, float(c) ** (1 + int(driven.max())) * K0 @ S_inv
+    n = len(A_c)
+    if K0.shape[1] < n:
+        raise ValueError(f'K0 of {K0.shape[1]} columns: F must begin with the {n} of x')
+    K0_new = K0.copy()
+    K0_new[:, :n] += np.linalg.pinv(B0) @ (new - A_c)
+    return new, K0_new
 
 
 def candidate(spec: TuneSpec, factors: dict) -> dict:

@@ -251,6 +251,11 @@ class Supervisor:
             _remember(self.pending, t_ns, (pos, vel))
             return []
         ref = self.latest_reference
+        if ref is None and not self.counts['answered']:
+            # Nothing to command yet: a robot's driver keeps what it holds (its brakes, its
+            # hold), where a zero effort would drop an arm under gravity.
+            self.log('warning', 'no reference yet: no command until one comes', 'waiting')
+            return []
         if ref is None or abs(t_ns - ref[0]) > self._max_input_age_ns:
             self.counts['stale'] += 1
             self.log('warning', f'reference missing or older than {self.max_input_age} s: '

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections import deque
+
 from dataclasses import dataclass
 import math
 
@@ -108,6 +110,7 @@ class Plant:
         self.disturbance = disturbance if disturbance is not None and disturbance.active \
             else None
         self._initial = (dict(self.params), x0.copy())
+        self.input_delay = 0
         self.reset()
 
     def reset(self) -> None:
@@ -118,6 +121,28 @@ class Plant:
         self._next_event = 0
         self._p = self.derived(self.params)
         self._apply_events()
+        self._pending = deque(np.zeros(self.input_size) for _ in range(self.input_delay))
+        self.last_applied = np.zeros(self.input_size)
+
+    def set_input_delay(self, samples: int) -> None:
+        """
+        Apply each command ``samples`` periods after its state, zero effort until then.
+
+        1 is a robot's loop with its controller in another process: the command of the
+        state read at t_k lands during that period and is applied from t_k+1. Resets.
+        """
+        if not isinstance(samples, int) or samples < 0:
+            raise ConfigurationError('plant.input_delay', 'an integer >= 0', samples)
+        self.input_delay = samples
+        self.reset()
+
+    def delayed(self, u: np.ndarray) -> np.ndarray:
+        """Return the command to apply now, given the one just computed (:attr:`input_delay`)."""
+        if not self.input_delay:
+            return u
+        self._pending.append(u)
+        self.last_applied = self._pending.popleft()
+        return self.last_applied
 
     @staticmethod
     def derived(p: dict) -> dict:
@@ -170,7 +195,7 @@ class Plant:
 
     def step(self, u, dt_ns: int) -> None:
         """Hold u over [t, t + dt) and integrate; parameter events apply at sample times."""
-        u = np.asarray(u, dtype=float).reshape(self.input_size)
+        u = self.delayed(np.asarray(u, dtype=float).reshape(self.input_size))
         t, dt = self.t_ns * 1e-9, dt_ns * 1e-9
         if self.float_path:
             rhs = self.rhs if self.disturbance is None else self._disturbed_rhs

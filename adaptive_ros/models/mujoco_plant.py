@@ -187,7 +187,7 @@ class MujocoPlant(Plant):
     def step(self, u, dt_ns: int) -> None:
         """Hold u over [t, t + dt) for ``substeps`` model steps; events at sample times."""
         mj, m, d = self._mj, self.model, self.data
-        u = np.asarray(u, dtype=float).reshape(self.input_size)
+        u = self.delayed(np.asarray(u, dtype=float).reshape(self.input_size))
         h = dt_ns * 1e-9 / self.substeps
         m.opt.timestep = h
         for k in range(self.substeps):

@@ -146,7 +146,8 @@ class PlantSimulator(ManagedNode):
                                     f'(effort {self.u.tolist()}): stopping')
             self.finish(1)
             return
-        self.applied[self.input_index] = self.u
+        self.applied[self.input_index] = (self.plant.last_applied if self.plant.input_delay
+                                          else self.u)
         self.k += 1
         self.measured = self.plant.measure()
 

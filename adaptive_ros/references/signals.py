@@ -168,6 +168,8 @@ class FlexibleJointTrajectory(Reference):
           V_m (T_c + T_b - T_a)/2                                      t >= T_c
     with T_3 = T_c - T_b. Derivatives up to the fourth are analytic on each piece
     (r_d''' jumps at 0, T_a, T_b, T_c; the impulses of r_d'''' are not represented).
+    ``cycles`` > 0 repeats it as a robot repeats a task: the move, a rest of ``hold_time``,
+    the same move back (r_d(T_c) - r_d), a rest, ``cycles`` times, then at rest at 0.
     """
 
     signals = TRAJECTORY_SIGNALS
@@ -176,6 +178,9 @@ class FlexibleJointTrajectory(Reference):
         'T_a': Parameter(0.333, 'end of the acceleration, s'),
         'T_b': Parameter(0.666, 'start of the deceleration, s'),
         'T_c': Parameter(0.999, 'end of the move, s'),
+        'cycles': Parameter(0, "out-and-back cycles, then at rest at 0 (0: the paper's one "
+                            'move, then at rest at its end)'),
+        'hold_time': Parameter(0.5, 'with cycles > 0: rest after each move, s'),
     }
 
     def __init__(self, parameters=None):
@@ -184,8 +189,23 @@ class FlexibleJointTrajectory(Reference):
         if not 0.0 < p['T_a'] <= p['T_b'] < p['T_c']:
             raise ConfigurationError('reference.T_a/T_b/T_c', '0 < T_a <= T_b < T_c',
                                      (p['T_a'], p['T_b'], p['T_c']))
+        if p['cycles'] < 0 or p['hold_time'] < 0.0:
+            raise ConfigurationError('reference.cycles/hold_time', 'cycles >= 0, hold_time >= 0',
+                                     (p['cycles'], p['hold_time']))
+        self._end = self._move(p['T_c'])       # at rest at the move's end: [r_d(T_c), 0, ...]
 
     def sample(self, t):
+        p = self.params
+        if p['cycles'] == 0:
+            return self._move(t)
+        leg = p['T_c'] + p['hold_time']
+        if not 0.0 <= t < 2.0 * leg * p['cycles']:
+            return np.zeros(5)
+        c = math.fmod(t, 2.0 * leg)
+        return self._move(c) if c < leg else self._end - self._move(c - leg)
+
+    def _move(self, t):
+        """Return [r_d, r_d', r_d'', r_d''', r_d''''] of the single move (41)-(42) at t."""
         p = self.params
         vh, ta, tb, tc = 0.5 * p['V_m'], p['T_a'], p['T_b'], p['T_c']
         if t < 0.0:

@@ -177,6 +177,8 @@ def summarise(campaign, rows: list[dict], wall: float, interrupted: bool) -> dic
 
 
 def _plain(v):
+    if isinstance(v, (np.bool_, bool)):          # a grid of switches (start_frozen)
+        return bool(v)
     if isinstance(v, (np.floating, float)):
         return float(v)
     if isinstance(v, (np.integer, int)):

@@ -1,24 +1,29 @@
-# Gains for example B at 1 kHz (the paper's diverge there): R and the adaptation gains
-# Y, Z, P1 scaled, each candidate on 40 plants (m, d, phi off) over the first second.
+# Gains for example B at 1 kHz (the paper's diverge there), from the nominal start of
+# one_link_1khz.yaml: the poles of A_c (K0 follows), R and the adaptation gains Y, Z, P1,
+# each candidate on 60 plants with every physical parameter within +-20 % over the whole
+# 2 s run (the mass change included). The best went into config/one_link_1khz.yaml.
 # adaptive-ros-tune config/tuning/one_link_1khz.yaml --output runs/tune_one_link
-experiment: ../one_link.yaml
+experiment: ../one_link_1khz.yaml
 campaign:
-  trials: 40
+  trials: 60
   seed: 2
-  chunk: 20
-  duration: 1.0
+  chunk: 60
   grid:
     sample_period_ns: [1000000]
+    plant_simulator.input_delay: [2]   # a margin: the commands of a loaded machine land late
   draw:
-    plant_simulator.parameters.m: {uniform: [0.8, 1.2]}
-    plant_simulator.parameters.d: {uniform: [0.8, 1.2]}
-    plant_simulator.parameters.phi: {uniform: [0.42, 0.63]}
+    plant_simulator.parameters.m: {scale: {uniform: [0.8, 1.2]}}
+    plant_simulator.parameters.l: {scale: {uniform: [0.8, 1.2]}}
+    plant_simulator.parameters.d: {scale: {uniform: [0.8, 1.2]}}
+    plant_simulator.parameters.g: {scale: {uniform: [0.8, 1.2]}}
+    plant_simulator.parameters.phi: {scale: {uniform: [0.8, 1.2]}}
 search:
-  adaptive_controller.R: [0.001, 1.0]
-  adaptive_controller.Y: [0.001, 1.0]
-  adaptive_controller.Z: [0.001, 1.0]
-  adaptive_controller.P1: [0.1, 100.0]
-cost: {percentile: 95, effort_limit: 200.0}
+  adaptive_controller.A_c: [0.3, 2.0]
+  adaptive_controller.R: [0.01, 100.0]
+  adaptive_controller.Y: [0.01, 100.0]
+  adaptive_controller.Z: [0.01, 100.0]
+  adaptive_controller.P1: [0.01, 100.0]
+cost: {percentile: 95, effort_limit: 50.0}
 sampler: tpe
-candidates: 40
+candidates: 50
 seed: 0

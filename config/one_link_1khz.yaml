@@ -1,0 +1,67 @@
+# Example B at 1 kHz, a robot's rate: the one-link robot of one_link.yaml (mass 1 -> 0.8 at
+# t = 0.5 s), with a controller that starts from the nominal model (m = l = d = 1, g = 9.8,
+# phi = pi/6) and adapts from there. Gains from adaptive-ros-tune
+# (config/tuning/one_link_1khz.yaml: every physical parameter +-20 %); README, Results.
+/**:
+  ros__parameters:
+    sample_period_ns: 1000000     # 1 kHz
+    duration: 2.0
+
+/**/plant_simulator:
+  ros__parameters:
+    min_subscribers: 2
+    min_clock_subscribers: 2
+    plant: one_link
+    initial_state: [0.0, 0.0]
+    substeps: 4
+    input_delay: 1                # as on a robot: the command of t_k is applied from t_k+1
+    parameters:
+      m: 1.0
+      l: 1.0
+      d: 1.0
+      g: 9.8
+      phi: 0.5235987755982988     # pi/6
+    events:
+      time: [0.5]
+      parameter: [m]
+      value: [0.8]
+
+/**/reference_generator:
+  ros__parameters:
+    reference: reference_model    # (27): q_r'' = -16 q_r - 8 q_r' + r, r = sin(20 t)
+    parameters:
+      a0: 16.0
+      a1: 8.0
+      r_amplitude: 1.0
+      r_omega: 20.0
+
+/**/adaptive_controller:
+  ros__parameters:
+    structure: one_link           # F = e, w_bar = [q_r, q_r', cos q, sin q, r]
+    # A_c = [[0, 1], [-p^2, -2 p]], a double pole at -p: reachable, unlike the printed one
+    # (paper-notes section 3). p = 120.0 rad/s and the gains below are the tuner's best
+    # (config/tuning/one_link_1khz.yaml, the plants' commands two periods late, a margin
+    # over the one a robot loop gives), found in three searches from p = 50,
+    # R = diag(100, 500), Y = 60, Z = 80, P1 = diag(1000, 10, 2, 5, 2).
+    A_c: [0.0, 1.0, -14410.67, -240.0889]
+    R: [7.267, 36.34]
+    B0: [0.0, 1.0]
+    D0: [0.0, 1.0]
+    Y: [2127.3]
+    Z: [4922.1]
+    P1: [18272.0, 182.72, 36.54, 91.37, 36.54]
+    # The nominal start: with m l^2 = 1, e'' = u - d e' + w_bar theta1, so K_g = [-p^2,
+    # -2 p + d], Phi = -1 and theta1 = [16, 8 - d, -(g/l) cos phi, (g/l) sin phi, -1]
+    # (paper-notes section 3) make A + B0 K_g = A_c and cancel w exactly.
+    K0: [-14410.67, -239.0889]
+    Phi0: [-1.0]
+    theta1_0: [16.0, 7.0, -8.487048957087499, 4.9, -1.0]
+
+/**/mcap_recorder:
+  ros__parameters:
+    use_sim_time: true
+    topics: [joint_states, reference, effort_command, effort_controller/commands,
+             adaptive_controller/state]
+    ready_topics: [reference, effort_command, effort_controller/commands,
+                   adaptive_controller/state]
+    gate_topics: [joint_states]
