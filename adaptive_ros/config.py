@@ -159,6 +159,9 @@ NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
         'e_modification': Spec('double', 0.0, 'e-modification gain nu (0: off)'),
         'projection_bound': Spec('double', 0.0, 'norm bound of each adaptive parameter (0: off)'),
         'dead_zone': Spec('double', 0.0, 'no adaptation while |x| is at most this (0: off)'),
+        'normalisation': Spec('double', 0.0, 'mu of a normalised adaptation: each sample '
+                              'advances (6)-(9) by dt / (1 + mu (|F|^2 + |w_hat|^2 + '
+                              "|w_bar|^2)) (0: forward Euler, the paper's laws)"),
         'watchdog_timeout': Spec('double', 0.5, 'wall time without a state after which zero '
                                  'effort is commanded, s (0: off)', False),
         'fault_error_bound': Spec('double', 0.0, '|x| above which the controller latches a '
@@ -367,7 +370,7 @@ def build_controller(params: dict) -> AdaptiveController:
         K0=opt('K0', m, s), Phi0=opt('Phi0', m, d),
         theta1_0=opt('theta1_0', 1, pp), theta2_0=opt('theta2_0', 1, d),
         names=name,
-        robustness=_robustness(p, name))
+        robustness=_robustness(p, name), normalisation=p['normalisation'])
     if p['effort_limit'] is not None and (len(p['effort_limit']) != m
                                           or min(p['effort_limit']) <= 0.0):
         raise ConfigurationError(name + 'effort_limit', f'{m} positive numbers',

@@ -144,7 +144,7 @@ def test_a_deep_copy_is_a_law_of_its_own(name):
     assert not np.array_equal(law.state.as_vector(), law.initial_state.as_vector())
 
 
-def two_input_law():
+def two_input_law(**kw):
     """Return a law with m = 2, n = 4, s = 3, d = 2, p = 3, off-diagonal gains, G_hat not I."""
     A_c = np.array([[0.0, 1.0, 0.0, 0.0], [-4.0, -2.0, 0.5, 0.0],
                     [0.0, 0.0, 0.0, 1.0], [0.3, 0.0, -9.0, -3.0]])
@@ -154,7 +154,7 @@ def two_input_law():
                        Z=[[1.0, 0.2], [0.2, 0.5]], D0=B0, P1=spd(3.0, -0.4, 2.0),
                        P2=[[2.0, 0.1], [0.1, 1.0]], G_hat=[[1.5, 0.3], [0.0, 0.8]],
                        K0=np.arange(6.0).reshape(2, 3) / 10, Phi0=[[0.5, -0.2], [0.1, 0.7]],
-                       theta1_0=[0.3, -0.1, 0.2], theta2_0=[0.05, -0.4])
+                       theta1_0=[0.3, -0.1, 0.2], theta2_0=[0.05, -0.4], **kw)
 
 
 def test_two_input_effort_and_laws_by_hand():
@@ -181,3 +181,31 @@ def test_two_input_effort_and_laws_by_hand():
     u = law.step(x, F, w_bar, 1e-3)
     assert np.allclose(u, G @ (K @ F + Phi @ w_hat), rtol=1e-14)
     assert np.allclose(law.state.as_vector(), before + 1e-3 * der.as_vector(), rtol=1e-13)
+
+
+@pytest.mark.parametrize('inputs', [1, 2])
+def test_a_normalised_step_is_euler_with_dt_over_one_plus_mu_norms(inputs):
+    # the fused one-input step and the general step both advance (6)-(9) by
+    # dt / (1 + mu (|F|^2 + |w_hat|^2 + |w_bar|^2)); the effort is the unnormalised (5)
+    mu, dt = 0.7, 0.01
+    if inputs == 1:
+        kw = {'K0': [[1.0, -2.0]], 'Phi0': [[3.0]], 'theta1_0': [0.5], 'theta2_0': [0.25]}
+        plain, normed = small_law(**kw), small_law(normalisation=mu, **kw)
+        x, F, w_bar = np.array([0.3, -0.4]), np.array([0.3, 0.7]), np.array([[2.0]])
+    else:
+        plain, normed = two_input_law(), two_input_law(normalisation=mu)
+        x, F = np.array([0.3, -0.4, 0.2, 0.1]), np.array([0.3, -0.4, 0.2])
+        w_bar = np.array([[2.0, 0.5, 0.1], [-1.0, 0.25, 0.3]])
+    w_hat = plain.w_hat(w_bar)
+    size = F @ F + w_hat @ w_hat + np.sum(w_bar * w_bar)
+    expected_u = plain.effort(F, w_bar)
+    der = plain.derivatives(x, F, w_bar)
+    u = normed.step(x, F, w_bar, dt)
+    np.testing.assert_array_equal(u, expected_u)
+    step = dt / (1.0 + mu * size)
+    for name in ('K', 'Phi', 'theta1_hat', 'theta2_hat'):
+        np.testing.assert_allclose(getattr(normed.state, name),
+                                   getattr(plain.state, name) + step * getattr(der, name),
+                                   rtol=1e-14, atol=1e-16)
+    with pytest.raises(ConfigurationError, match='normalisation'):
+        small_law(normalisation=-1.0)

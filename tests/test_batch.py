@@ -191,3 +191,24 @@ def test_an_input_delay_applies_each_command_that_many_periods_late(delay):
     assert not rec.applied_effort[:1 + delay].any()
     batch = run_batch(build_trials(exp, [over, over]), exp.sample_period_ns, 300, record=True)
     assert max(differences(batch, 1, rec).values()) <= REL
+
+
+@pytest.mark.parametrize('name, period_ns, mu',
+                         [('one_link', 1_000_000, 10.0), ('two_link', 2_000_000, 0.01)])
+def test_normalised_trials_are_their_single_runs(name, period_ns, mu):
+    # the slow rates where forward Euler breaks and the normalised laws hold (README)
+    exp = load_experiment(f'{CONFIG}/{name}.yaml')
+    overs = [{node: {'sample_period_ns': period_ns} for node in
+              ('plant_simulator', 'reference_generator', 'adaptive_controller')}
+             for _ in range(3)]
+    for i, over in enumerate(overs):
+        over['adaptive_controller']['normalisation'] = mu
+        over['plant_simulator']['parameters.m' if name == 'one_link' else 'parameters.m2'] = \
+            1.0 + 0.1 * (i - 1)
+    steps = 1000
+    batch = run_batch(build_trials(exp, overs), period_ns, steps, record=True)
+    for i, over in enumerate(overs):
+        plant, reference, controller, supervisor = build_trials(exp, [over])[0]
+        single = run_closed_loop(plant, reference, controller, period_ns, steps, supervisor)
+        assert not single.fault.any()
+        assert max(differences(batch, i, single).values()) <= REL

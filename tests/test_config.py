@@ -103,6 +103,11 @@ MALFORMED = [
     ('NaN duration', _set(G + ('duration',), float('nan')), 'plant_simulator.duration'),
     ('reference model unstable', _set(F + ('parameters', 'a0'), -16.0),
      'reference_generator.parameters.a0/a1'),
+    ('negative input delay', _set(S + ('input_delay',), -1), 'plant_simulator.input_delay'),
+    ('negative normalisation', _set(C + ('normalisation',), -0.5),
+     'adaptive_controller.normalisation'),
+    ('start_frozen not a bool', _set(C + ('start_frozen',), 1),
+     'adaptive_controller.start_frozen'),
 ]
 
 

@@ -54,6 +54,8 @@ class BatchLaw:
         self._dead_zone = bool((self.dead_zone > 0.0).any())
         self._leak = bool((self.sigma > 0.0).any() or (self.e_modification > 0.0).any())
         self._projection = bool((self.projection_bound > 0.0).any())
+        self.normalisation = np.array([lw.normalisation for lw in laws])
+        self._normalised = bool((self.normalisation > 0.0).any())
         self.initial = np.array([lw.initial_state.vector for lw in laws])   # (N, P)
         self.vector = self.initial.copy()
         m, s, d, p = self.m, self.s, self.d, self.p
@@ -69,7 +71,7 @@ class BatchLaw:
             if value.ndim == 3:
                 setattr(self, name, value[idx])
         for name in ('sigma', 'e_modification', 'projection_bound', 'dead_zone', 'initial',
-                     'vector'):
+                     'vector', 'normalisation'):
             setattr(self, name, getattr(self, name)[idx])
         self.N = len(idx)
 
@@ -104,6 +106,10 @@ class BatchLaw:
         m = self.m
         bg = _times(self.BD0tP, x)                                   # [B0^T P x; D0^T P x]
         g = bg[:, m:]
+        if self._normalised:                 # AdaptiveLaw.normalised, per trial: (N, 1)
+            size = (np.einsum('ts,ts->t', F, F) + np.einsum('td,td->t', w_hat, w_hat)
+                    + np.einsum('tdp,tdp->t', w_bar, w_bar))
+            dt = (dt / (1.0 + self.normalisation * size))[:, None]
         everyone = adapt.all()
         new = self.vector if everyone else self.vector.copy()    # in place when all adapt
         if self._leak:
@@ -111,7 +117,8 @@ class BatchLaw:
                 self.e_modification > 0.0,
                 self.e_modification * 2.0 * np.linalg.norm(bg[:, :m], axis=1), 0.0)
             leaking = leak > 0.0
-            new[leaking] *= (1.0 - dt * leak[leaking])[:, None]
+            step = dt[leaking, 0] if self._normalised else dt
+            new[leaking] *= (1.0 - step * leak[leaking])[:, None]
         b = dt * bg[:, :m]
         K, Phi = self.group('K', new), self.group('Phi', new)
         K -= b[:, :, None] * _times(self.Y, F)[:, None, :]                      # (6)

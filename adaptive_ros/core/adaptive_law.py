@@ -134,12 +134,15 @@ class AdaptiveLaw:
     K0, Phi0, theta1_0, theta2_0 : initial adaptive parameters (zeros if None).
     names : prefix of the parameter names in error messages.
     robustness : drift protections (:class:`Robustness`); none by default.
+    normalisation : mu >= 0 of a normalised adaptation: each sample advances (6)-(9) by
+        dt / (1 + mu (|F|^2 + |w_hat|^2 + |w_bar|^2)) instead of dt, which bounds the step a
+        large regressor can take at a slow rate (0: forward Euler, the paper's laws).
 
     """
 
     def __init__(self, A_c, R, B0, Y, Z, D0, P1, P2=None, G_hat=None,
                  K0=None, Phi0=None, theta1_0=None, theta2_0=None, names: str = '',
-                 robustness: Robustness | None = None):
+                 robustness: Robustness | None = None, normalisation: float = 0.0):
         self.A_c = np.asarray(A_c, dtype=float)
         n = self.A_c.shape[0] if self.A_c.ndim == 2 else -1
         check_shape(names + 'A_c', self.A_c, (n, n))
@@ -197,6 +200,17 @@ class AdaptiveLaw:
         self.state = init
         self._K_Phi = init.vector[:m * (s + d)]     # [K, Phi] row-major: one row each if m = 1
         self.robustness = robustness or Robustness()
+        if not (np.isfinite(normalisation) and normalisation >= 0.0):
+            raise ConfigurationError(names + 'normalisation', 'a number >= 0 (0 switches it '
+                                     'off)', normalisation)
+        self.normalisation = float(normalisation)
+
+    def normalised(self, dt: float, F, w_hat, w_bar) -> float:
+        """Return the step the laws take: dt, or dt / (1 + mu (|F|^2 + |w_hat|^2 + |w_bar|^2))."""
+        if not self.normalisation:
+            return dt
+        size = float(F.dot(F)) + float(w_hat.dot(w_hat)) + float(np.sum(w_bar * w_bar))
+        return dt / (1.0 + self.normalisation * size)
 
     def _make_scratch(self) -> None:
         """Make the one-input step's scratch: z, then P x and b, as views into one buffer."""
@@ -337,6 +351,7 @@ class AdaptiveLaw:
         g = bg[m:]
         if w_hat is None:
             w_hat = self.w_hat(w_bar, st)
+        dt = self.normalised(dt, F, w_hat, w_bar)
         leak = rb.sigma + (rb.e_modification * 2.0 * np.linalg.norm(bg[:m])
                            if rb.e_modification > 0.0 else 0.0)
         if leak > 0.0:
@@ -390,7 +405,14 @@ class AdaptiveLaw:
         if adapt:                                               # advance(), m = 1
             if dt != self._dt:                                  # dt changes only in real time
                 self._G_dt, self._dt = dt * self._G, dt
-            self._z_top *= -float(self._gPb[-1])                # -b [F; w_hat]
-            np.dot(self._z_g, w_bar, out=self._z_t1)            # w_bar^T g
+            if self.normalisation:                              # the step dt / (1 + ...)
+                scale = self.normalised(1.0, F, w_hat, w_bar)
+                self._z_top *= -float(self._gPb[-1]) * scale
+                np.dot(self._z_g, w_bar, out=self._z_t1)
+                self._z_t1 *= scale
+                self._z_g *= scale
+            else:
+                self._z_top *= -float(self._gPb[-1])            # -b [F; w_hat]
+                np.dot(self._z_g, w_bar, out=self._z_t1)        # w_bar^T g
             st.vector += self._G_dt.dot(self._z)                # (6)-(9)
         return u, V_s
