@@ -29,6 +29,7 @@ from adaptive_ros.core.matrices import ConfigurationError
 from adaptive_ros.core.matrices import matrix_from_flat
 from adaptive_ros.core.matrices import square_from_flat
 from adaptive_ros.core.registry import resolve
+from adaptive_ros.core.supervisor import REFERENCE_TIMINGS
 from adaptive_ros.core.supervisor import STALE_POLICIES
 from adaptive_ros.core.supervisor import Supervisor
 from adaptive_ros.core.supervisor import TIME_ORIGINS
@@ -166,6 +167,9 @@ NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
                                  'effort is commanded, s (0: off)', False),
         'fault_error_bound': Spec('double', 0.0, '|x| above which the controller latches a '
                                   'fault (zero effort until ~/reset; 0: off)', False),
+        'reference_timing': Spec('string', 'latest', 'real time: the reference a state is '
+                                 "answered with, 'latest' (as received) or 'extrapolate' (the "
+                                 "last two samples' line carried to the state's stamp)"),
         'time_origin': Spec('string', 'first_state', "the structure's time t: from the first "
                             "state answered ('first_state': epoch stamps work) or from stamp 0 "
                             "('stamp')"),
@@ -375,8 +379,7 @@ def build_controller(params: dict) -> AdaptiveController:
                                           or min(p['effort_limit']) <= 0.0):
         raise ConfigurationError(name + 'effort_limit', f'{m} positive numbers',
                                  p['effort_limit'])
-    for key in LIVE_CONTROLLER_PARAMETERS:
-        check_live(key, p[key])
+    check_supervision(p)
     controller = AdaptiveController(structure, law, p['effort_limit'], p['anti_windup'])
     controller.adapting = not p['start_frozen']
     return controller
@@ -425,6 +428,16 @@ def check_live_gain(key: str, value, controller: AdaptiveController):
     return matrix
 
 
+def check_supervision(p: dict) -> None:
+    """Check the validated controller parameters ``p`` the supervisor takes, at load time too."""
+    for key in LIVE_CONTROLLER_PARAMETERS:
+        check_live(key, p[key])
+    for key, choices in (('time_origin', TIME_ORIGINS), ('reference_timing', REFERENCE_TIMINGS)):
+        if p[key] not in choices:
+            raise ConfigurationError(f'adaptive_controller.{key}', f'one of {list(choices)}',
+                                     p[key])
+
+
 def build_supervisor(params: dict, controller: AdaptiveController,
                      lock_step: bool | None = None, log=None) -> Supervisor:
     """
@@ -433,16 +446,12 @@ def build_supervisor(params: dict, controller: AdaptiveController,
     From ``adaptive_controller`` parameters; ``lock_step`` from ``mode`` if not given.
     """
     p = validate_node('adaptive_controller', params)
-    for key in LIVE_CONTROLLER_PARAMETERS:
-        check_live(key, p[key])
-    if p['time_origin'] not in TIME_ORIGINS:
-        raise ConfigurationError('adaptive_controller.time_origin', f'one of {list(TIME_ORIGINS)}',
-                                 p['time_origin'])
+    check_supervision(p)
     return Supervisor(controller, p['sample_period_ns'],
                       p['mode'] == 'lock_step' if lock_step is None else lock_step,
                       p['stale_policy'], p['max_input_age'], p['watchdog_timeout'],
                       p['fault_error_bound'], int(round(p['duration'] * 1e9)), log,
-                      p['time_origin'])
+                      p['time_origin'], p['reference_timing'])
 
 
 def _robustness(p: dict, prefix: str) -> Robustness:

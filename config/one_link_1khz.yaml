@@ -56,6 +56,11 @@
     K0: [-14410.67, -239.0889]
     Phi0: [-1.0]
     theta1_0: [16.0, 7.0, -8.487048957087499, 4.9, -1.0]
+    # real time: the reference carried to each state's stamp (a robot's reference samples
+    # are up to a period old when its state comes)
+    reference_timing: extrapolate
+    effort_limit: [30.0]          # above what the campaigns needed (18.6 N m at most)
+    anti_windup: true             # the laws hold while the effort is clipped (a restart)
 
 /**/mcap_recorder:
   ros__parameters:

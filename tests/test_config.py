@@ -106,6 +106,8 @@ MALFORMED = [
     ('negative input delay', _set(S + ('input_delay',), -1), 'plant_simulator.input_delay'),
     ('negative normalisation', _set(C + ('normalisation',), -0.5),
      'adaptive_controller.normalisation'),
+    ('unknown reference timing', _set(C + ('reference_timing',), 'preview'),
+     'adaptive_controller.reference_timing'),
     ('start_frozen not a bool', _set(C + ('start_frozen',), 1),
      'adaptive_controller.start_frozen'),
 ]

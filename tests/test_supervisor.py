@@ -100,6 +100,25 @@ def test_real_time_commands_nothing_before_its_first_reference():
     assert stale.kind == 'stale' and stale.u.tolist() == [0.0]
 
 
+@pytest.mark.parametrize('timing', ['latest', 'extrapolate'])
+def test_real_time_reference_timing(timing):
+    # samples at 0 and 1 ms, a state at 1.5 ms: 'latest' answers with the 1 ms sample,
+    # 'extrapolate' with their line at 1.5 ms (x = e = q - q_r shows which one was used)
+    sup, _, _ = one_link(lock_step=False, reference_timing=timing)
+    sup.reference(0, [0.0, 0.0, 0.0])
+    sup.reference(1_000_000, [0.2, 0.4, 0.1])
+    (cmd,) = sup.state(1_500_000, read(1.0, 1.0), now=0.0)
+    q_r, q_r_dot = (0.2, 0.4) if timing == 'latest' else (0.3, 0.6)
+    assert cmd.x.tolist() == pytest.approx([1.0 - q_r, 1.0 - q_r_dot], rel=1e-15)
+    # a repeated or older stamp is not a second point of the line
+    sup.reference(1_000_000, [0.2, 0.4, 0.1])
+    (again,) = sup.state(2_000_000, read(1.0, 1.0), now=0.0)
+    q_r = 0.2 if timing == 'latest' else 0.4
+    assert again.x[0] == pytest.approx(1.0 - q_r, rel=1e-15)
+    with pytest.raises(ValueError, match='reference_timing'):
+        one_link(lock_step=False, reference_timing='preview')
+
+
 def test_fault_latches_on_the_error_bound_until_reset():
     sup, controller, log = one_link(fault_error_bound=0.5)
     sup.reference(0, REF)

@@ -34,6 +34,8 @@ STALE_POLICIES = ('hold', 'zero')
 #: Where the structure's time t starts: at the first state answered ('first_state': a robot's
 #: epoch stamps and a simulator's stamps from zero give the same t), or at stamp 0 ('stamp').
 TIME_ORIGINS = ('first_state', 'stamp')
+#: Real time: the reference a state is answered with (Supervisor's ``reference_timing``).
+REFERENCE_TIMINGS = ('latest', 'extrapolate')
 #: the flags at the end of the ~/state vector
 STATE_FLAGS = ('saturated', 'fault')
 _CACHE = 64   # stamps remembered for pending states, references and answers
@@ -108,6 +110,10 @@ class Supervisor:
     time_origin : 'first_state' (default) or 'stamp' (:data:`TIME_ORIGINS`): the structure
         evaluates at t = (stamp - origin) seconds, the origin the stamp of the first sample
         the law steps at, or 0. Kept through ~/reset (the robot's clock goes on).
+    reference_timing : real time, :data:`REFERENCE_TIMINGS`: 'latest' answers a state with
+        the latest reference sample as it is; 'extrapolate' carries the last two samples'
+        line to the state's stamp, r(t) = r_k + (r_k - r_k-1) (t - t_k) / (t_k - t_k-1), so a
+        moving reference is not read up to a period (and the transport) old.
     log : ``log(level, message, key)`` with level debug/info/warning/error and key the
         event (rejected, stale, saturated, jump, fault, watchdog); Python's logging if
         not given. Repeated messages are the caller's to throttle, by key.
@@ -119,9 +125,14 @@ class Supervisor:
                  max_input_age: float = 0.1, watchdog_timeout: float = 0.0,
                  fault_error_bound: float = 0.0, duration_ns: int = 0,
                  log: Callable[[str, str, str], None] | None = None,
-                 time_origin: str = 'first_state'):
+                 time_origin: str = 'first_state', reference_timing: str = 'latest'):
         if time_origin not in TIME_ORIGINS:
             raise ValueError(f'time_origin: one of {TIME_ORIGINS}, not {time_origin!r}')
+        if reference_timing not in REFERENCE_TIMINGS:
+            raise ValueError(f'reference_timing: one of {REFERENCE_TIMINGS}, not '
+                             f'{reference_timing!r}')
+        self.extrapolate = reference_timing == 'extrapolate'
+        self.previous_reference: tuple[int, np.ndarray] | None = None
         self.controller = controller
         self.time_origin = time_origin
         self.origin_ns: int | None = None if time_origin == 'first_state' else 0
@@ -261,7 +272,11 @@ class Supervisor:
             self.log('warning', f'reference missing or older than {self.max_input_age} s: '
                      f'{self.stale_policy} effort', 'stale')
             return [self._held(t_ns, self.safe_effort(), 'stale')]
-        return [self._answer(t_ns, pos, vel, ref[1])]
+        values = ref[1]
+        prev = self.previous_reference
+        if self.extrapolate and prev is not None and prev[0] < ref[0]:
+            values = values + (values - prev[1]) * ((t_ns - ref[0]) / (ref[0] - prev[0]))
+        return [self._answer(t_ns, pos, vel, values)]
 
     def reference(self, t_ns: int, values) -> list[Command]:
         """Return a reference sample; in lock-step it answers the state waiting for its stamp."""
@@ -269,6 +284,8 @@ class Supervisor:
         if not all(map(isfinite, values.tolist())):
             self.reject(None, 'reference with a non-finite value')
             return []
+        if self.latest_reference is not None and t_ns > self.latest_reference[0]:
+            self.previous_reference = self.latest_reference
         self.latest_reference = (t_ns, values)
         if not self.lock_step:
             return []

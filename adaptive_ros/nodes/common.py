@@ -279,6 +279,8 @@ class CountingPublisher:
     def __init__(self, node: Node, msg_type, topic: str, qos=QOS):
         self.publisher = node.create_publisher(msg_type, topic, qos)
         self.count = 0
+        # kept: a managed node's cleanup destroys the publisher, its count still counts
+        self._topic_name = self.publisher.topic_name
         if not hasattr(node, 'counting_publishers'):
             node.counting_publishers = []
         node.counting_publishers.append(self)
@@ -292,11 +294,15 @@ class CountingPublisher:
 
     @property
     def topic_name(self) -> str:
-        return self.publisher.topic_name
+        return self._topic_name
 
 
 def published_counts(node: Node) -> dict:
-    return {p.topic_name: p.count for p in getattr(node, 'counting_publishers', [])}
+    """Return {topic: messages published}, summed over every configure of a managed node."""
+    counts: dict = {}
+    for p in getattr(node, 'counting_publishers', []):
+        counts[p.topic_name] = counts.get(p.topic_name, 0) + p.count
+    return counts
 
 
 def to_ns(stamp) -> int:

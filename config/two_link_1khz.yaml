@@ -1,0 +1,82 @@
+# Example D on a robot's 1 kHz loop: two_link.yaml's arm, move and payload (+0.5 kg at
+# t = 1 s), with each command applied one period after its state, as on a robot whose
+# controller runs in another process (input_delay: 1). The controller starts from the
+# nominal model and adapts; its gains from adaptive-ros-tune
+# (config/tuning/two_link_1khz.yaml: every physical parameter +-20 %). README, Results.
+/**:
+  ros__parameters:
+    sample_period_ns: 1000000     # 1 kHz
+    duration: 4.0
+
+/**/plant_simulator:
+  ros__parameters:
+    min_subscribers: 2
+    min_clock_subscribers: 2
+    plant: two_link
+    initial_state: [-1.0, 0.0, 1.0, 0.0]   # [q1, q1', q2, q2']: at the reference's start
+    substeps: 4
+    input_delay: 1                # the command of t_k is applied from t_k+1
+    parameters:                   # links of 1 m and 1 kg, centres of mass at mid-length
+      m1: 1.0
+      l1: 1.0
+      lc1: 0.5
+      I1: 0.08333333333333333     # m l^2 / 12
+      m2: 1.0
+      l2: 1.0
+      lc2: 0.5
+      I2: 0.08333333333333333
+      payload: 0.0
+      fv1: 0.5
+      fv2: 0.5
+      g: 9.81
+    events:
+      time: [1.0]
+      parameter: [payload]
+      value: [0.5]
+
+/**/reference_generator:
+  ros__parameters:
+    reference: point_to_point
+    parameters:
+      start_1: -1.0
+      goal_1: 1.0
+      start_2: 1.0
+      goal_2: -1.0
+      move_time: 1.5
+      hold_time: 0.5
+      cycles: 1
+
+/**/adaptive_controller:
+  ros__parameters:
+    structure: two_link           # x = [e; e'], F = x, w_bar = M_hat^-1 Y, gain M_hat(q)
+    # A_c = [[0, I], [-Kp I, -Kd I]], a double pole at -125.5 rad/s per joint, and the
+    # gains below: the tuner's best (factors 1.25 on the poles, 1.98 on R, 1.1e-4 on Y,
+    # 2.9e-4 on Z, 0.69 on P1 from two_link.yaml's): K and Phi all but held at the nominal
+    # K_g and -I, theta1_hat (the arm's base parameters) adapting
+    A_c: [0.0, 0.0, 1.0, 0.0,
+          0.0, 0.0, 0.0, 1.0,
+          -15745.88, 0.0, -250.9652, 0.0,
+          0.0, -15745.88, 0.0, -250.9652]
+    R: [19750.0, 19750.0, 1.975, 1.975]
+    B0: [0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0]
+    D0: [0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0]
+    Y: [0.3437]                   # times the identity
+    Z: [0.8810]
+    P1: [0.00022886]              # theta1's gain P1^-1 = 4370 I
+    K0: [-15745.88, 0.0, -250.9652, 0.0,
+         0.0, -15745.88, 0.0, -250.9652]      # K_g: A + B0 K_g = A_c
+    Phi0: [-1.0, 0.0, 0.0, -1.0]
+    theta1_0: [-1.6666666666666665, -0.5, -0.3333333333333333, -14.715, -4.905, -0.5, -0.5]
+    effort_limit: [80.0, 40.0]
+    # real time: the reference carried to each state's stamp (a robot's reference samples
+    # are up to a period old when its state comes)
+    reference_timing: extrapolate
+
+/**/mcap_recorder:
+  ros__parameters:
+    use_sim_time: true
+    topics: [joint_states, reference, effort_command, effort_controller/commands,
+             adaptive_controller/state]
+    ready_topics: [reference, effort_command, effort_controller/commands,
+                   adaptive_controller/state]
+    gate_topics: [joint_states]

@@ -1,0 +1,216 @@
+"""
+A stand-in robot in a process of its own: its physics on its own wall clock.
+
+Written apart from the package (no import of it): the textbook equations of the one-link
+arm under gravity and of the two-link arm in a vertical plane, stepped by RK4 once per
+period of a 1 kHz loop that keeps time whatever its controller does, as a ros2_control
+hardware loop does. Each period it applies the latest std_msgs/Float64MultiArray from
+``effort_controller/commands`` (as forward_command_controller does: the last one held when
+none came; the joints braked until the first), integrates one period and publishes
+``joint_states`` stamped with its ROS time (epoch), in its own joint order with an extra
+joint, as joint_state_broadcaster does. A period woken late is integrated all the same
+(the physics does not wait) and counted as missed.
+
+    python tests/stand_in_robot.py {one_link,two_link} --duration S --output LOG.json
+        [--event-time S]   the example's parameter change (one-link: m 1 -> 0.8; two-link:
+                           a 0.5 kg payload at the tip), seconds after the first command
+
+It prints ``first command`` and ``first reference`` when each first arrived, and at the end
+writes LOG.json: per state published its stamp, q, q', the effort held and whether a new one
+came since the state before; the reference samples; per command, the time since the latest
+state was published (its latency, or more when a command answers an older state).
+"""
+
+import argparse
+import json
+import math
+import sys
+import threading
+import time
+
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import QoSProfile
+from rclpy.qos import ReliabilityPolicy
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+
+PERIOD_NS = 1_000_000
+QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+
+
+class OneLink:
+    """m l^2 q'' + d q' + m g l cos(q + phi) = u (phi = pi/6); m: 1 -> 0.8 at the event."""
+
+    joints = ('link',)
+    q0 = [0.0]
+
+    def __init__(self):
+        self.m = 1.0
+
+    def event(self):
+        self.m = 0.8
+
+    def accel(self, q, qd, u):
+        m, l, d, g = self.m, 1.0, 1.0, 9.8
+        return [(u[0] - d * qd[0] - m * g * l * math.cos(q[0] + math.pi / 6)) / (m * l * l)]
+
+
+class TwoLink:
+    """Links of 1 m and 1 kg, centres at mid-length, friction 0.5; a tip payload at the event."""
+
+    joints = ('shoulder', 'elbow')
+    q0 = [-1.0, 1.0]
+
+    def __init__(self):
+        self.payload = 0.0
+
+    def event(self):
+        self.payload = 0.5
+
+    def accel(self, q, qd, u):
+        m1 = m2 = l1 = l2 = 1.0
+        lc1 = lc2 = 0.5
+        i1 = i2 = 1.0 / 12.0
+        g, fv = 9.81, 0.5
+        mp = self.payload
+        # link 2 with the payload: its mass, centre and inertia about that centre
+        m2p = m2 + mp
+        lc2p = (m2 * lc2 + mp * l2) / m2p
+        i2p = i2 + m2 * (lc2 - lc2p) ** 2 + mp * (l2 - lc2p) ** 2
+        c2, s2 = math.cos(q[1]), math.sin(q[1])
+        m11 = m1 * lc1 ** 2 + m2p * (l1 ** 2 + lc2p ** 2 + 2 * l1 * lc2p * c2) + i1 + i2p
+        m12 = m2p * (lc2p ** 2 + l1 * lc2p * c2) + i2p
+        m22 = m2p * lc2p ** 2 + i2p
+        h = m2p * l1 * lc2p * s2
+        g2 = m2p * lc2p * g * math.cos(q[0] + q[1])
+        g1 = (m1 * lc1 + m2p * l1) * g * math.cos(q[0]) + g2
+        b1 = u[0] + h * (2 * qd[0] * qd[1] + qd[1] ** 2) - g1 - fv * qd[0]
+        b2 = u[1] - h * qd[0] ** 2 - g2 - fv * qd[1]
+        det = m11 * m22 - m12 * m12
+        return [(m22 * b1 - m12 * b2) / det, (m11 * b2 - m12 * b1) / det]
+
+
+def rk4(model, q, qd, u, dt):
+    """One RK4 step of q'' = accel(q, q', u) over dt, u held."""
+    def f(x):
+        n = len(q)
+        return x[n:] + model.accel(x[:n], x[n:], u)
+    x = q + qd
+    k1 = f(x)
+    k2 = f([a + dt / 2 * b for a, b in zip(x, k1)])
+    k3 = f([a + dt / 2 * b for a, b in zip(x, k2)])
+    k4 = f([a + dt * b for a, b in zip(x, k3)])
+    x = [a + dt / 6 * (b1 + 2 * b2 + 2 * b3 + b4) for a, b1, b2, b3, b4 in zip(x, k1, k2, k3, k4)]
+    return x[:len(q)], x[len(q):]
+
+
+class StandInRobot(Node):
+    """The hardware loop, its joint_state_broadcaster and its forward_command_controller."""
+
+    def __init__(self, model, duration: float, event_time: float | None):
+        super().__init__('stand_in_robot')
+        self.model = model
+        self.q, self.qd = list(model.q0), [0.0] * len(model.q0)
+        self.command = None                  # the latest command, held
+        self.new_command = False
+        self.first_command_k = None
+        self.periods = int(round(duration * 1e9 / PERIOD_NS))
+        self.event_time = event_time
+        self.log = {'stamp': [], 'q': [], 'qd': [], 'u': [], 'new': [], 'missed': 0,
+                    'reference': [], 'latency_ms': [], 'joints': list(model.joints)}
+        self.pub = self.create_publisher(JointState, 'joint_states', QOS)
+        self.create_subscription(Float64MultiArray, 'effort_controller/commands',
+                                 self.on_command, QOS)
+        self.create_subscription(JointState, 'reference', self.on_reference, QOS)
+        self.last_sent = (None, None)           # stamp and wall time of the latest state
+        self.done = threading.Event()
+
+    def on_command(self, msg):
+        if len(msg.data) == len(self.model.joints):
+            self.command, self.new_command = list(msg.data), True
+            stamp, sent = self.last_sent
+            if stamp is not None:    # the latency of the answer to the latest state, at most
+                self.log['latency_ms'].append((time.monotonic_ns() - sent) * 1e-6)
+
+    def on_reference(self, msg):
+        stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        if not self.log['reference']:
+            print('first reference', flush=True)
+        self.log['reference'].append([stamp, list(msg.position)])
+
+    def loop(self):
+        """Step the physics once per wall-clock period; publish each period's state."""
+        t0 = time.monotonic_ns()
+        epoch0 = time.time_ns()
+        k = 0
+        while k < self.periods and rclpy.ok():
+            target = (time.monotonic_ns() - t0) // PERIOD_NS
+            if target <= k:
+                time.sleep(max(0, t0 + (k + 1) * PERIOD_NS - time.monotonic_ns()) * 1e-9)
+                continue
+            self.log['missed'] += int(target - k - 1)
+            fresh = False
+            while k < target:                # late periods: the physics runs on regardless
+                u, new = self.command, self.new_command
+                self.new_command = False
+                fresh |= new
+                if u is not None:
+                    if self.first_command_k is None:
+                        self.first_command_k = k
+                        print('first command', flush=True)
+                    if self.event_time is not None and \
+                            (k - self.first_command_k) * PERIOD_NS == int(self.event_time * 1e9):
+                        self.model.event()
+                    self.q, self.qd = rk4(self.model, self.q, self.qd, u, PERIOD_NS * 1e-9)
+                k += 1
+            stamp = epoch0 + k * PERIOD_NS
+            msg = JointState(name=['gripper', *self.model.joints],
+                             position=[0.0, *self.q], velocity=[0.0, *self.qd],
+                             effort=[0.0, *(self.command or [0.0] * len(self.q))])
+            msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(stamp, 1_000_000_000)
+            self.last_sent = (stamp, time.monotonic_ns())
+            self.pub.publish(msg)
+            self.log['stamp'].append(stamp)
+            self.log['q'].append(list(self.q))
+            self.log['qd'].append(list(self.qd))
+            self.log['u'].append(self.command)
+            self.log['new'].append(fresh)
+        self.done.set()
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
+    parser.add_argument('model', choices=('one_link', 'two_link'))
+    parser.add_argument('--duration', type=float, required=True)
+    parser.add_argument('--output', required=True)
+    parser.add_argument('--event-time', type=float, default=None)
+    args, ros_args = parser.parse_known_args(argv)
+    # the loop thread gets the interpreter within 0.2 ms of asking (5 ms by default: periods
+    # missed while the executor's thread runs callbacks)
+    sys.setswitchinterval(2e-4)
+    rclpy.init(args=ros_args)
+    model = OneLink() if args.model == 'one_link' else TwoLink()
+    node = StandInRobot(model, args.duration, args.event_time)
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    thread = threading.Thread(target=node.loop, daemon=True)
+    thread.start()
+    try:
+        while not node.done.is_set():
+            executor.spin_once(timeout_sec=0.05)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        thread.join(2)
+        with open(args.output, 'w', encoding='utf-8') as fh:
+            json.dump(node.log, fh)
+        executor.remove_node(node)
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

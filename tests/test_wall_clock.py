@@ -1,0 +1,247 @@
+"""
+The unchanged controller against a robot that keeps its own 1 kHz wall clock.
+
+The robot is ``stand_in_robot.py``, a process written apart from the package (its own
+physics, joint_state_broadcaster and forward_command_controller behaviour, epoch stamps).
+The controller and the reference generator run in real-time mode in processes of their
+own, with the 1 kHz configurations as shipped; the trajectory begins at ~/start, once the
+controller is answering. Tracking is judged as the robot sees it: its q at each period
+against the reference at the same epoch time (interpolated between the generator's samples).
+Missed periods and the command latency (a state's stamp to its command's arrival) are
+reported with the error.
+"""
+
+import json
+import os
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+import pytest
+from rclpy.node import Node
+from std_srvs.srv import Trigger
+
+from adaptive_ros.tools.lifecycle import LifecycleClient
+from conftest import CONFIG
+from ros_helpers import call_service
+from ros_helpers import InProcess
+from ros_helpers import new_domain_id
+from ros_helpers import node_process
+from ros_helpers import ros_env
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+RESTART_AT = 2.0                # s after ~/start
+# model, configuration, reference columns of each joint's q_r, the run after ~/start (s),
+# the parameter change (s after the first command), the reference generator's own settings
+CASES = {'one_link': ('one_link_1khz.yaml', (0,), 6.0, 3.0, ()),
+         'two_link': ('two_link_1khz.yaml', (0, 3), 6.0, 3.0, ('-p', 'parameters.cycles:=2'))}
+
+
+class Robot:
+    """The stand-in robot's process: started first, its stdout watched for its first command."""
+
+    def __init__(self, model, log, domain):
+        self.log = log
+        self.proc = subprocess.Popen(
+            [sys.executable, os.path.join(HERE, 'stand_in_robot.py'), model, '--duration',
+             '120', '--output', log, '--event-time', str(CASES[model][3])],
+            env=ros_env(domain), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+            stdin=subprocess.DEVNULL, text=True)
+        self.commanded = threading.Event()
+        self.referenced = threading.Event()
+        self.lines = []
+        threading.Thread(target=self._read, daemon=True).start()
+
+    def _read(self):
+        for line in self.proc.stdout:
+            self.lines.append(line)
+            if line.startswith('first command'):
+                self.commanded.set()
+            if line.startswith('first reference'):
+                self.referenced.set()
+
+    def stop(self) -> dict:
+        self.proc.send_signal(2)
+        self.proc.wait(20)
+        assert self.proc.returncode == 0, ''.join(self.lines)
+        with open(self.log, encoding='utf-8') as fh:
+            return json.load(fh)
+
+
+def controller(config, domain):
+    return node_process('adaptive_controller', '--params-file', config, '-p',
+                        'mode:=real_time', domain_id=domain)
+
+
+def stop(proc) -> str:
+    proc.send_signal(2)
+    out = proc.communicate(timeout=20)[0].decode()
+    assert proc.returncode == 0, out
+    return out
+
+
+def start_reference(domain) -> int:
+    """Call /reference_generator/start through the real service; return its t = 0 (ns)."""
+    ros = InProcess(domain)
+    node = ros.add(Node('starter', context=ros.context))
+    client = node.create_client(Trigger, '/reference_generator/start')
+    ros.start()
+    try:
+        assert client.wait_for_service(timeout_sec=20)
+        response = call_service(client, Trigger.Request())
+        assert response.success
+        return int(response.message.split()[2])
+    finally:
+        ros.close()
+
+
+def in_window(log, t0_ns, seconds):
+    """Return which states the robot published in [t0, t0 + seconds], (states,) bool."""
+    stamps = np.array(log['stamp'])
+    return (stamps >= t0_ns) & (stamps <= t0_ns + seconds * 1e9)
+
+
+def tracking(log, columns, t0_ns, seconds):
+    """Return the robot's |q - q_r| per period of [t0, t0 + seconds] (periods, joints)."""
+    stamps = np.array(log['stamp'])
+    q = np.array(log['q'])
+    ref_t = np.array([s for s, _ in log['reference']], dtype=float)
+    ref = np.array([v for _, v in log['reference']])
+    order = np.argsort(ref_t)
+    window = in_window(log, t0_ns, seconds)
+    assert ref_t.min() < t0_ns and ref_t.max() >= t0_ns + seconds * 1e9, \
+        'the reference does not cover the window'
+    err = [np.abs(q[window, j] - np.interp(stamps[window], ref_t[order], ref[order, c]))
+           for j, c in enumerate(columns)]
+    return np.array(err).T
+
+
+def latency_ms(log):
+    return np.array(log['latency_ms'])
+
+
+def run(tmp_path, model, restart=None, seconds=None):
+    """Robot first, then the reference (waiting) and the controller; ~/start once it answers."""
+    config_name, columns, own_seconds, _, reference_args = CASES[model]
+    seconds = seconds or own_seconds
+    config = f'{CONFIG}/{config_name}'
+    domain = new_domain_id()
+    robot = Robot(model, str(tmp_path / f'{model}.json'), domain)
+    time.sleep(1.0)                          # the robot runs, braked, before any controller
+    reference = node_process('reference_generator', '--params-file', config, '-p',
+                             'mode:=real_time', '-p', 'wait_for_start:=true', *reference_args,
+                             domain_id=domain)
+    ctrl = controller(config, domain)
+    outputs = {}
+    try:
+        assert robot.commanded.wait(30), 'no command reached the robot'
+        assert robot.referenced.wait(30), 'the robot does not see the reference'
+        t0_ns = start_reference(domain)
+        if restart == 'process':             # stopped (SIGINT) and started again at once
+            time.sleep(RESTART_AT)
+            outputs['stopped_ns'] = time.time_ns()
+            outputs['first'] = stop(ctrl)
+            ctrl = controller(config, domain)
+        elif restart == 'lifecycle':         # deactivated, rebuilt, activated: one process
+            time.sleep(RESTART_AT)
+            lifecycle = LifecycleClient(domain)
+            try:
+                outputs['stopped_ns'] = time.time_ns()
+                for transition in ('deactivate', 'cleanup', 'configure', 'activate'):
+                    assert lifecycle.change('/adaptive_controller', transition)
+            finally:
+                lifecycle.close()
+        while time.time_ns() < t0_ns + (seconds + 0.3) * 1e9:
+            time.sleep(0.1)
+    finally:
+        log = robot.stop()
+        outputs['controller'] = stop(ctrl)
+        outputs['reference'] = stop(reference)
+    return log, t0_ns, outputs
+
+
+def report(model, log, err, lat, new):
+    print(f'{model}: max |q - q_r| {err.max(axis=0)} over {len(err)} periods; missed periods '
+          f'{log["missed"]}; periods without a new command {np.count_nonzero(~new)}; command '
+          f'latency ms p50 {np.percentile(lat, 50):.3f} p99 {np.percentile(lat, 99):.3f} '
+          f'max {lat.max():.3f}')
+
+
+@pytest.mark.parametrize('model', sorted(CASES))
+def test_the_controller_tracks_a_wall_clock_robot(tmp_path, model):
+    log, t0_ns, _ = run(tmp_path, model)
+    seconds = CASES[model][2]
+    err = tracking(log, CASES[model][1], t0_ns, seconds)
+    lat = latency_ms(log)
+    window = in_window(log, t0_ns, seconds)
+    new = np.array(log['new'])[window]
+    report(model, log, err, lat, new)
+    stamps = np.array(log['stamp'])[window]
+    assert stamps[-1] - stamps[0] >= (seconds - 0.01) * 1e9     # the whole move was run
+    assert new.mean() >= 0.7    # most periods had a fresh command (measured 0.79-0.97)
+    assert err.max() <= 1e-3, err.max(axis=0)
+
+
+@pytest.mark.parametrize('model', ['one_link', 'two_link'])
+@pytest.mark.parametrize('changed', [False, True])
+def test_the_stand_in_is_the_packages_robot(model, changed):
+    # written apart, the same physics: its accelerations against the package's plant at
+    # random states and efforts, before and after the example's parameter change
+    sys.path.insert(0, HERE)
+    import stand_in_robot
+    from adaptive_ros.config import load_experiment
+    exp = load_experiment(f'{CONFIG}/{CASES[model][0]}')
+    stand_in = stand_in_robot.OneLink() if model == 'one_link' else stand_in_robot.TwoLink()
+    plant = exp.build()[0]
+    if changed:
+        stand_in.event()
+        for event in plant.events:
+            plant.params[event.name] = event.value
+        plant._p = plant.derived(plant.params)
+    rng = np.random.default_rng(3)
+    n = len(stand_in.joints)
+    for _ in range(50):
+        q, qd, u = rng.uniform(-2, 2, n), rng.uniform(-3, 3, n), rng.uniform(-20, 20, n)
+        x = np.ravel(np.column_stack([q, qd]))         # the package's [q1, q1', q2, q2']
+        ours = np.array(plant.rhs(0.0, x.tolist(), u.tolist()))[1::2]
+        np.testing.assert_allclose(stand_in.accel(list(q), list(qd), list(u)), ours,
+                                   rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize('restart', ['lifecycle', 'process'])
+def test_a_controller_stopped_and_restarted_while_the_robot_runs(tmp_path, restart):
+    # The robot holds the last effort while no controller answers (forward_command_controller;
+    # deactivate commands zero once, as the README says), so the arm sags under gravity for
+    # as long as the restart takes: rebuilt in its process through ~/change_state, some
+    # 20-30 periods; a new process, seconds (Python, discovery), and the link falls. The
+    # restarted controller commands nothing until it holds a reference, then takes the arm
+    # back from its nominal start within the effort limit, the laws held while clipped. From
+    # the sag the laws converge slowly: Phi drifts from -1 to about +3 and a few 1e-3 rad
+    # stay for seconds (the offline runner does the same: README, Results).
+    model, seconds = 'one_link', 8.0
+    log, t0_ns, out = run(tmp_path, model, restart=restart, seconds=seconds)
+    err = tracking(log, (0,), t0_ns, seconds)[:, 0]
+    window = in_window(log, t0_ns, seconds)
+    stamps, new = np.array(log['stamp'])[window], np.array(log['new'])[window]
+    u = np.array([np.nan if c is None else c[0] for c in log['u']])[window]
+    stopping = np.flatnonzero(stamps >= out['stopped_ns'])[0]      # SIGINT or deactivate
+    # the restart: from the last command of the old controller to the first of the new
+    # (the first five periods in a row without one)
+    runs = np.convolve(~new[stopping:], np.ones(5, dtype=int), 'valid')
+    start = stopping + np.flatnonzero(runs == 5)[0]
+    back = start + np.flatnonzero(new[start:])[0]
+    held = slice(start, back)
+    print(f'{restart} restart: {back - start} periods on the held effort {u[start]:.3f} N m, '
+          f'max |e| before {err[:stopping].max():.3e}, while held {err[held].max():.3e}, '
+          f'after {err[back:].max():.3e}, in the last second {err[-1000:].max():.3e}')
+    assert err[:stopping].max() <= 1e-3
+    assert (u[held] == u[start]).all()            # held, whatever it was
+    assert np.isfinite(u[back:]).all() and np.abs(u[back:]).max() <= 30.0   # the limit
+    if restart == 'lifecycle':
+        assert u[start] == 0.0                    # deactivate's zero, held
+        assert back - start < 100                 # measured 18-28 periods
+        assert err[back:].max() < 2e-2            # measured 7e-3 at most
+    else:
+        assert u[start] != 0.0                    # the last effort, not zero
