@@ -14,6 +14,8 @@ import pytest
 from adaptive_ros.batch import build_trials
 from adaptive_ros.config import load_experiment
 from adaptive_ros.loop import run_closed_loop
+from adaptive_ros.models.two_link import ARM_PARAMETERS
+from adaptive_ros.models.two_link import base_parameters
 from conftest import CONFIG
 
 # configuration: (measured max |e| per joint (rad), the bound, measured max |u| per joint,
@@ -21,7 +23,8 @@ from conftest import CONFIG
 CASES = {'one_link_1khz': ((4.512e-05,), 1e-3, (10.98,), None),
          'one_link_500hz': ((8.802e-05,), 1e-3, (13.28,), None),
          'flexible_joint_1khz': ((1.143e-05,), 1e-2, (0.5086,), 3.0),
-         'two_link_1khz': ((2.660e-04, 8.159e-04), 1e-3, (38.00, 16.26), None)}
+         'two_link_1khz': ((2.660e-04, 8.159e-04), 1e-3, (38.00, 16.26), None),
+         'two_link_500hz': ((2.109e-04, 6.150e-04), 1e-3, (38.00, 16.25), None)}
 
 
 def run(name, **controller):
@@ -52,3 +55,41 @@ def test_the_one_link_arm_adapts_past_its_nominal_start():
     assert (frozen.adaptive == frozen.adaptive[0]).all()          # held from the start
     assert np.abs(adapting.x[late, 0]).max() == pytest.approx(4.482e-05, rel=1e-3)
     assert np.abs(frozen.x[late, 0]).max() == pytest.approx(1.309e-04, rel=1e-3)
+
+
+def nominal_start(name):
+    """Return (K_g, Phi, theta1) the file's nominal plant and A_c imply (paper-notes 3, 4)."""
+    p = load_experiment(f'{CONFIG}/{name}.yaml').nodes
+    c = p['adaptive_controller']
+    n = int(round(len(c['A_c']) ** 0.5))
+    a = np.array(c['A_c']).reshape(n, n)[-1]          # the driven row: e_n' = a e
+    if name.startswith('two_link'):                  # A + B0 K_g = A_c, Phi = -I, theta1 = -a
+        arm = {k: p['plant_simulator'][f'parameters.{k}'] for k in ARM_PARAMETERS}
+        return (np.array(c['A_c']).reshape(n, n)[2:].ravel(), [-1.0, 0.0, 0.0, -1.0],
+                [-v for v in base_parameters(arm)])
+    if name.startswith('one_link'):
+        m, l, d, g, phi = (p['plant_simulator'][f'parameters.{k}']
+                           for k in ('m', 'l', 'd', 'g', 'phi'))
+        ml2 = m * l * l
+        assert ml2 == 1.0                             # G_hat = I: K_g in units of m l^2 = 1
+        return ([a[0], a[1] + d / ml2], [-1.0],
+                [16.0, 8.0 - d / ml2, -(g / l) * np.cos(phi), (g / l) * np.sin(phi), -1.0])
+    s = c  # the structure's nominal parameters
+    I, J, K, mgl = (s[f'parameters.{k}'] for k in ('I', 'J', 'K', 'mgl'))
+    beta = p['plant_simulator']['parameters.beta']
+    IJ = I * J
+    return ([a[0], a[1] + K * beta / IJ, a[2] + K / I + K / J, a[3] + beta / J, K * mgl / IJ,
+             mgl / I, beta * mgl / IJ, -mgl / I], [-1.0],
+            [-K * beta / IJ, -(K / I + K / J), -beta / J, -1.0])
+
+
+@pytest.mark.parametrize('name', ['one_link_1khz', 'one_link_500hz', 'flexible_joint_1khz',
+                                  'two_link_1khz', 'two_link_500hz'])
+def test_the_nominal_start_is_the_model_s(name):
+    # K0, Phi0 and theta1_0 as written in the file are the feedback linearisation the nominal
+    # plant implies with the file's A_c (to the digits the file gives them)
+    c = load_experiment(f'{CONFIG}/{name}.yaml').nodes['adaptive_controller']
+    K_g, Phi, theta1 = nominal_start(name)
+    np.testing.assert_allclose(c['K0'], K_g, rtol=1e-6)
+    np.testing.assert_allclose(c['Phi0'], Phi, rtol=0, atol=0)
+    np.testing.assert_allclose(c['theta1_0'], theta1, rtol=1e-12)
