@@ -1,7 +1,7 @@
 # Example D on a robot's 1 kHz loop: two_link.yaml's arm, move and payload (+0.5 kg at
 # t = 1 s), with each command applied one period after its state, as on a robot whose
 # controller runs in another process (input_delay: 1). The controller starts from the
-# nominal model and adapts; its gains from adaptive-ros-tune
+# nominal model and adapts, with the normalised laws; its gains from adaptive-ros-tune
 # (config/tuning/two_link_1khz.yaml: every physical parameter +-20 %). README, Results.
 /**:
   ros__parameters:
@@ -49,28 +49,31 @@
 /**/adaptive_controller:
   ros__parameters:
     structure: two_link           # x = [e; e'], F = x, w_bar = M_hat^-1 Y, gain M_hat(q)
-    # A_c = [[0, I], [-Kp I, -Kd I]], a double pole at -125.5 rad/s per joint, and the
-    # gains below: the tuner's best (factors 1.25 on the poles, 1.98 on R, 1.1e-4 on Y,
-    # 2.9e-4 on Z, 0.69 on P1 from two_link.yaml's): K and Phi all but held at the nominal
-    # K_g and -I, theta1_hat (the arm's base parameters) adapting
+    # A_c = [[0, I], [-Kp I, -Kd I]], a double pole at -185.5 rad/s per joint, and the
+    # gains below: the best of two searches (config/tuning/two_link_1khz.yaml), the first
+    # from two_link.yaml's gains with forward Euler (p95 1.16e-3 rad on its set, 1.8e-3 and
+    # 2.5e-3 rad on the wall-clock robot), the second from its best with the normalised laws
+    # and the commands two periods late as a margin (factors 1.48 on the poles, 19.6 on R,
+    # 12.3 on Y, 81.6 on Z, 1.19 on P1, 4.75 on mu = 0.001): p95 5.4e-4 on its set
     A_c: [0.0, 0.0, 1.0, 0.0,
           0.0, 0.0, 0.0, 1.0,
-          -15745.88, 0.0, -250.9652, 0.0,
-          0.0, -15745.88, 0.0, -250.9652]
-    R: [19750.0, 19750.0, 1.975, 1.975]
+          -34424.30, 0.0, -371.0757, 0.0,
+          0.0, -34424.30, 0.0, -371.0757]
+    R: [387980.0, 387980.0, 38.798, 38.798]
     B0: [0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0]
     D0: [0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0]
-    Y: [0.3437]                   # times the identity
-    Z: [0.8810]
-    P1: [0.00022886]              # theta1's gain P1^-1 = 4370 I
-    K0: [-15745.88, 0.0, -250.9652, 0.0,
-         0.0, -15745.88, 0.0, -250.9652]      # K_g: A + B0 K_g = A_c
+    Y: [4.2154]                   # times the identity
+    Z: [71.918]
+    P1: [0.00027166]              # theta1's gain P1^-1 = 3681 I
+    K0: [-34424.30, 0.0, -371.0757, 0.0,
+         0.0, -34424.30, 0.0, -371.0757]      # K_g: A + B0 K_g = A_c
     Phi0: [-1.0, 0.0, 0.0, -1.0]
     theta1_0: [-1.6666666666666665, -0.5, -0.3333333333333333, -14.715, -4.905, -0.5, -0.5]
     effort_limit: [80.0, 40.0]
     # real time: the reference carried to each state's stamp (a robot's reference samples
     # are up to a period old when its state comes)
     reference_timing: extrapolate
+    normalisation: 0.0047534      # each step dt / (1 + mu (|F|^2 + |w_hat|^2 + |w_bar|^2))
 
 /**/mcap_recorder:
   ros__parameters:

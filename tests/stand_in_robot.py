@@ -29,6 +29,7 @@ import threading
 import time
 
 import rclpy
+from rclpy.executors import ExternalShutdownException
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
@@ -200,7 +201,7 @@ def main(argv=None) -> int:
     try:
         while not node.done.is_set():
             executor.spin_once(timeout_sec=0.05)
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
         thread.join(2)

@@ -212,3 +212,24 @@ def test_normalised_trials_are_their_single_runs(name, period_ns, mu):
         single = run_closed_loop(plant, reference, controller, period_ns, steps, supervisor)
         assert not single.fault.any()
         assert max(differences(batch, i, single).values()) <= REL
+
+
+@pytest.mark.parametrize('name', ['van_der_pol', 'one_link', 'flexible_joint', 'two_link'])
+def test_the_batched_rk4_is_one_runs_column_by_column(name):
+    # rk4_zoh_rows on (n, N) arrays against rk4_zoh_floats on each column: bit for bit
+    import math
+    from adaptive_ros.core.integrate import rk4_zoh_floats
+    from adaptive_ros.core.integrate import rk4_zoh_rows
+    plant = load_experiment(f'{CONFIG}/{name}.yaml').build()[0]
+    cls, N = type(plant), 40
+    rng = np.random.default_rng(5)
+    X = rng.uniform(-1.0, 1.0, (plant.state_size, N))
+    U = rng.uniform(-2.0, 2.0, (plant.input_size, N))
+    params = {k: np.full(N, v) for k, v in plant.params.items()}
+    derived = cls.derived(params)
+    rows = rk4_zoh_rows(lambda t, x, u: cls.equations(t, x, u, derived, np), 0.3, X, U,
+                        1e-3, 3)
+    for j in range(N):
+        one = rk4_zoh_floats(lambda t, x, u: cls.equations(t, x, u, plant._p, math), 0.3,
+                             X[:, j].tolist(), U[:, j].tolist(), 1e-3, 3)
+        assert np.array(one).tolist() == rows[:, j].tolist()

@@ -23,7 +23,7 @@ from conftest import CONFIG
 CASES = {'one_link_1khz': ((4.512e-05,), 1e-3, (10.98,), None),
          'one_link_500hz': ((8.802e-05,), 1e-3, (13.28,), None),
          'flexible_joint_1khz': ((1.143e-05,), 1e-2, (0.5086,), 3.0),
-         'two_link_1khz': ((2.660e-04, 8.159e-04), 1e-3, (38.00, 16.26), None),
+         'two_link_1khz': ((6.800e-05, 3.266e-04), 1e-3, (37.99, 16.25), None),
          'two_link_500hz': ((2.109e-04, 6.150e-04), 1e-3, (38.00, 16.25), None)}
 
 

@@ -63,9 +63,15 @@ class Robot:
                 self.referenced.set()
 
     def stop(self) -> dict:
+        """SIGINT (SIGKILL after 20 s); return its log ({} if it wrote none)."""
         self.proc.send_signal(2)
-        self.proc.wait(20)
-        assert self.proc.returncode == 0, ''.join(self.lines)
+        try:
+            self.proc.wait(20)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            self.proc.wait()
+        if not os.path.exists(self.log):
+            return {}
         with open(self.log, encoding='utf-8') as fh:
             return json.load(fh)
 
@@ -76,9 +82,13 @@ def controller(config, domain):
 
 
 def stop(proc) -> str:
+    """SIGINT, then the output; SIGKILL if it does not end (nothing is left running)."""
     proc.send_signal(2)
-    out = proc.communicate(timeout=20)[0].decode()
-    assert proc.returncode == 0, out
+    try:
+        out = proc.communicate(timeout=20)[0].decode()
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        out = proc.communicate()[0].decode() + '\n(killed: no exit 20 s after SIGINT)'
     return out
 
 
@@ -142,23 +152,29 @@ def run(tmp_path, model, restart=None, seconds=None):
         if restart == 'process':             # stopped (SIGINT) and started again at once
             time.sleep(RESTART_AT)
             outputs['stopped_ns'] = time.time_ns()
-            outputs['first'] = stop(ctrl)
+            first = ctrl
+            outputs['first'] = stop(first)
+            assert first.returncode == 0, outputs['first']
             ctrl = controller(config, domain)
-        elif restart == 'lifecycle':         # deactivated, rebuilt, activated: one process
-            time.sleep(RESTART_AT)
+        elif restart == 'lifecycle':         # deactivated and activated in its process
             lifecycle = LifecycleClient(domain)
             try:
+                assert lifecycle.state('/adaptive_controller') == 'active'   # discovered
+                time.sleep(RESTART_AT)
                 outputs['stopped_ns'] = time.time_ns()
-                for transition in ('deactivate', 'cleanup', 'configure', 'activate'):
+                for transition in ('deactivate', 'activate'):
                     assert lifecycle.change('/adaptive_controller', transition)
             finally:
                 lifecycle.close()
         while time.time_ns() < t0_ns + (seconds + 0.3) * 1e9:
             time.sleep(0.1)
-    finally:
+    finally:                                 # every process stopped before any check
         log = robot.stop()
         outputs['controller'] = stop(ctrl)
         outputs['reference'] = stop(reference)
+    assert robot.proc.returncode == 0, ''.join(robot.lines)
+    assert ctrl.returncode == 0, outputs['controller']
+    assert reference.returncode == 0, outputs['reference']
     return log, t0_ns, outputs
 
 
@@ -227,21 +243,25 @@ def test_a_controller_stopped_and_restarted_while_the_robot_runs(tmp_path, resta
     stamps, new = np.array(log['stamp'])[window], np.array(log['new'])[window]
     u = np.array([np.nan if c is None else c[0] for c in log['u']])[window]
     stopping = np.flatnonzero(stamps >= out['stopped_ns'])[0]      # SIGINT or deactivate
-    # the restart: from the last command of the old controller to the first of the new
-    # (the first five periods in a row without one)
-    runs = np.convolve(~new[stopping:], np.ones(5, dtype=int), 'valid')
-    start = stopping + np.flatnonzero(runs == 5)[0]
-    back = start + np.flatnonzero(new[start:])[0]
+    # the restart: from the last command of the old controller (deactivate's zero; a
+    # process's first five periods in a row without one) to the first of the new
+    if restart == 'lifecycle':
+        start = stopping + np.flatnonzero(u[stopping:] == 0.0)[0]
+        back = start + 1 + np.flatnonzero(new[start + 1:] & (u[start + 1:] != 0.0))[0]
+    else:
+        runs = np.convolve(~new[stopping:], np.ones(5, dtype=int), 'valid')
+        start = stopping + np.flatnonzero(runs == 5)[0]
+        back = start + np.flatnonzero(new[start:])[0]
     held = slice(start, back)
     print(f'{restart} restart: {back - start} periods on the held effort {u[start]:.3f} N m, '
           f'max |e| before {err[:stopping].max():.3e}, while held {err[held].max():.3e}, '
           f'after {err[back:].max():.3e}, in the last second {err[-1000:].max():.3e}')
     assert err[:stopping].max() <= 1e-3
-    assert (u[held] == u[start]).all()            # held, whatever it was
-    assert np.isfinite(u[back:]).all() and np.abs(u[back:]).max() <= 30.0   # the limit
+    assert (u[held] == u[start]).all(), u[held]   # held, whatever it was
+    assert np.abs(u[back:]).max() <= 30.0, np.abs(u[back:]).max()          # the limit
     if restart == 'lifecycle':
         assert u[start] == 0.0                    # deactivate's zero, held
-        assert back - start < 100                 # measured 18-28 periods
-        assert err[back:].max() < 2e-2            # measured 7e-3 at most
+        assert back - start < 20                  # measured 1-3 periods
+        assert err[back:].max() <= 1e-3           # tracking on, the laws kept
     else:
         assert u[start] != 0.0                    # the last effort, not zero

@@ -19,6 +19,11 @@ def _stack(values) -> np.ndarray:
     return out[0].copy() if (out == out[0]).all() else out
 
 
+def _shared(w_bar: np.ndarray) -> bool:
+    """Return whether ``w_bar`` (N, d, p) is one matrix broadcast over the trials."""
+    return w_bar.strides[0] == 0
+
+
 def _times(M: np.ndarray, v: np.ndarray) -> np.ndarray:
     """Return M_t v_t for every trial t, (N, r): one product when M is shared (r, c)."""
     return v @ M.T if M.ndim == 2 else np.einsum('tij,tj->ti', M, v)
@@ -56,6 +61,7 @@ class BatchLaw:
         self._projection = bool((self.projection_bound > 0.0).any())
         self.normalisation = np.array([lw.normalisation for lw in laws])
         self._normalised = bool((self.normalisation > 0.0).any())
+        self._fuse()
         self.initial = np.array([lw.initial_state.vector for lw in laws])   # (N, P)
         self.vector = self.initial.copy()
         m, s, d, p = self.m, self.s, self.d, self.p
@@ -63,6 +69,23 @@ class BatchLaw:
         self._slices = {'K': (0, ms, (m, s)), 'Phi': (ms, ms + md, (m, d)),
                         'theta1_hat': (ms + md, ms + md + p, (p,)),
                         'theta2_hat': (ms + md + p, ms + md + p + d, (d,))}
+
+    def _fuse(self) -> None:
+        """
+        Form G = blockdiag(Y, Z, P1^-1, P2^-1) when one input and shared gains allow.
+
+        Then (6)-(9) are one product, theta += dt z G with z = [-b F, -b w_hat, w_bar^T g, g]
+        per trial (AdaptiveLaw's one-input step, row-wise); the P2^-1 block is zero with
+        theta2 off. None where the general path is needed (several inputs, per-trial gains,
+        leakage or projection).
+        """
+        self._G = None
+        gains = (self.Y, self.Z, self.P1_inv, self.P2_inv)
+        if self.m != 1 or self._leak or self._projection or any(g.ndim != 2 for g in gains):
+            return
+        from scipy.linalg import block_diag
+        self._G = block_diag(self.Y, self.Z, self.P1_inv,
+                             self.P2_inv if self.use_theta2 else np.zeros((self.d,) * 2))
 
     def keep(self, idx: np.ndarray) -> None:
         """Keep only the trials ``idx`` (a batch dropping the trials it is done with)."""
@@ -83,8 +106,10 @@ class BatchLaw:
 
     def w_hat(self, w_bar: np.ndarray) -> np.ndarray:
         """Return w_bar theta1_hat + theta2_hat, (N, d)."""
-        return np.einsum('tdp,tp->td', w_bar, self.group('theta1_hat')) \
-            + self.group('theta2_hat')
+        theta1 = self.group('theta1_hat')
+        if _shared(w_bar):                   # the trials' common w_bar (the reference's)
+            return theta1 @ w_bar[0].T + self.group('theta2_hat')
+        return np.einsum('tdp,tp->td', w_bar, theta1) + self.group('theta2_hat')
 
     def effort(self, F: np.ndarray, w_hat: np.ndarray) -> np.ndarray:
         """Return (5): u = G_hat (K F + Phi w_hat), (N, m)."""
@@ -111,6 +136,16 @@ class BatchLaw:
                     + np.einsum('tdp,tdp->t', w_bar, w_bar))
             dt = (dt / (1.0 + self.normalisation * size))[:, None]
         everyone = adapt.all()
+        if self._G is not None:              # one input: (6)-(9) as one product
+            b = bg[:, :1]
+            wg = g @ w_bar[0] if _shared(w_bar) else np.einsum('tdp,td->tp', w_bar, g)
+            z = np.concatenate([-b * F, -b * w_hat, wg, g], axis=1)
+            step = (dt * z) @ self._G
+            if everyone:
+                self.vector += step
+            else:
+                self.vector[adapt] += step[adapt]
+            return
         new = self.vector if everyone else self.vector.copy()    # in place when all adapt
         if self._leak:
             leak = self.sigma + np.where(

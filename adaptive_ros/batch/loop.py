@@ -6,9 +6,9 @@ reference and controller: the same sample times and step semantics (the effort h
 RK4 substeps, parameter events at sample times, seeded measurement noise and the input
 disturbance, the forward-Euler laws with their drift protections, the effort limit and
 anti-windup, the supervisor's fault latch), its arithmetic on arrays of N rows. A plant with
-:attr:`Plant.equations` is integrated for all trials at once by the same generated RK4 as
-one run's (:func:`rk4_zoh_floats`, on arrays); any other (MuJoCo, a user's own ``rhs``) steps
-trial by trial. A trial that diverges stops there (``diverged_at_s``); the others go on.
+:attr:`Plant.equations` is integrated for all trials at once, the states the columns of one
+array (:func:`rk4_zoh_rows`: one run's RK4, element for element); any other (MuJoCo, a
+user's own ``rhs``) steps trial by trial. A trial that diverges stops there (``diverged_at_s``); the others go on.
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ from adaptive_ros.config import build_plant
 from adaptive_ros.config import build_reference
 from adaptive_ros.config import build_supervisor
 from adaptive_ros.config import check_compatible
-from adaptive_ros.core.integrate import rk4_zoh_floats
+from adaptive_ros.core.integrate import rk4_zoh_rows
 from adaptive_ros.loop import index_map
 from adaptive_ros.loop import step_plant
 from adaptive_ros.models.base import Plant
@@ -145,9 +145,8 @@ class BatchPlant:
                 self.pending.append(U)
                 U = self.pending.pop(0)
             with np.errstate(all='ignore'):
-                new = rk4_zoh_floats(self._rhs, self.t_ns * 1e-9, tuple(self.X),
-                                     tuple(U.T), dt_ns * 1e-9, self.substeps)
-            self.X = np.array(new)
+                self.X = rk4_zoh_rows(self._rhs, self.t_ns * 1e-9, self.X, U.T, dt_ns * 1e-9,
+                                      self.substeps)
             self.t_ns += int(dt_ns)
             applied = self._next_event
             while self._next_event < len(self.events) and \

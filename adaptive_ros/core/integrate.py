@@ -39,6 +39,36 @@ def rk4_zoh_floats(rhs: Callable[[float, Sequence[float], Sequence[float]], Sequ
     return _unrolled_rk4(len(x))(rhs, t, x, u, dt, substeps)
 
 
+def rk4_zoh_rows(rhs: Callable, t: float, x: np.ndarray, u: np.ndarray, dt: float,
+                 substeps: int) -> np.ndarray:
+    """
+    :func:`rk4_zoh_floats` for N systems at once, their states the columns of x (n, N).
+
+    ``rhs(t, x, u)`` takes x (n, N) and u (m, N) and returns n rows (arrays (N,) or
+    numbers). Each stage is one operation on the whole (n, N) array instead of one per row:
+    per element the same operations in the same order as :func:`rk4_zoh_floats`, so every
+    column is what that function gives for that system, bit for bit.
+    """
+    n, N = x.shape
+    h = dt / substeps
+    hh, h6 = 0.5 * h, h / 6.0
+
+    def f(ti, xi):
+        out = np.empty((n, N))
+        for row, value in zip(out, rhs(ti, xi, u)):
+            row[...] = value
+        return out
+
+    for i in range(substeps):
+        ti = t + i * h
+        a = f(ti, x)
+        b = f(ti + hh, x + hh * a)
+        c = f(ti + hh, x + hh * b)
+        d = f(ti + h, x + h * c)
+        x = x + h6 * (a + 2.0 * b + 2.0 * c + d)
+    return x
+
+
 @functools.lru_cache(maxsize=None)
 def _unrolled_rk4(n: int) -> Callable:
     """

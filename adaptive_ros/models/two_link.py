@@ -94,12 +94,18 @@ def regressor(q1: float, q2: float, w1: float, w2: float, a1: float, a2: float) 
 def regressor_batch(q1, q2, w1, w2, a1, a2) -> np.ndarray:
     """Return :func:`regressor` for N trials, (N, 2, 7): q, q' (N,) arrays, a1, a2 floats."""
     s2, c2, c12 = np.sin(q2), np.cos(q2), np.cos(q1 + q2)
-    zero, one = np.zeros_like(q1), np.ones_like(q1)
-    return np.stack([
-        np.stack([a1 * one, c2 * (2.0 * a1 + a2) - s2 * w2 * (2.0 * w1 + w2), a2 * one,
-                  np.cos(q1), c12, w1, zero], axis=-1),
-        np.stack([zero, c2 * a1 + s2 * w1 * w1, (a1 + a2) * one, zero, c12, zero, w2], axis=-1),
-    ], axis=-2)
+    Y = np.zeros((len(q1), 2, 7))            # filled column by column, as regressor() reads
+    Y[:, 0, 0] = a1
+    Y[:, 0, 1] = c2 * (2.0 * a1 + a2) - s2 * w2 * (2.0 * w1 + w2)
+    Y[:, 0, 2] = a2
+    Y[:, 0, 3] = np.cos(q1)
+    Y[:, 0, 4] = c12
+    Y[:, 0, 5] = w1
+    Y[:, 1, 1] = c2 * a1 + s2 * w1 * w1
+    Y[:, 1, 2] = a1 + a2
+    Y[:, 1, 4] = c12
+    Y[:, 1, 6] = w2
+    return Y
 
 
 class TwoLinkArm(Plant):

@@ -311,13 +311,17 @@ class TwoLinkStructure(Structure):
         q1, q2 = positions[:, 0], positions[:, 1]
         w1, w2 = velocities[:, 0], velocities[:, 1]
         r = reference.tolist()
-        x = np.stack([q1 - r[0], q2 - r[3], w1 - r[1], w2 - r[4]], axis=1)
+        x = np.empty((len(q1), 4))
+        x[:, 0], x[:, 1], x[:, 2], x[:, 3] = q1 - r[0], q2 - r[3], w1 - r[1], w2 - r[4]
         m11, m12, m22 = inertia(self.a_hat, q2, np)
         det = m11 * m22 - m12 * m12
-        m22 = np.full_like(m11, m22)
-        M_inv = np.stack([np.stack([m22, -m12], -1), np.stack([-m12, m11], -1)], -2)
-        M_inv /= det[:, None, None]
-        return x, x.copy(), M_inv @ regressor_batch(q1, q2, w1, w2, r[2], r[5])
+        Y = regressor_batch(q1, q2, w1, w2, r[2], r[5])
+        # M_hat^-1 Y by hand, the 2 x 2 product's terms in evaluate's order
+        i11, i12, i22 = (m22 / det)[:, None], (-m12 / det)[:, None], (m11 / det)[:, None]
+        w_bar = np.empty_like(Y)
+        w_bar[:, 0] = i11 * Y[:, 0] + i12 * Y[:, 1]
+        w_bar[:, 1] = i12 * Y[:, 0] + i22 * Y[:, 1]
+        return x, x.copy(), w_bar
 
 
 STRUCTURES = {

@@ -1,7 +1,8 @@
-# Gains for the two-link arm on a robot's 1 kHz loop (two_link_1khz.yaml: each command a
-# period late) from its nominal start: the poles of A_c (K0 follows), R and the adaptation
-# gains, each candidate on 40 arms with every physical parameter within +-20 % over the
-# whole 4 s run (the payload included), within the effort limits.
+# Gains for the two-link arm on a robot's 1 kHz loop (two_link_1khz.yaml) from its nominal
+# start, the search's commands two periods late (a margin over the robot loop's one): the
+# poles of A_c (K0 follows), R, the adaptation gains and the normalisation mu, each
+# candidate on 40 arms with every physical parameter within +-20 % over the whole 4 s run
+# (the payload included), within the effort limits.
 # adaptive-ros-tune config/tuning/two_link_1khz.yaml --output runs/tune_two_link
 experiment: ../two_link_1khz.yaml
 campaign:
@@ -10,6 +11,7 @@ campaign:
   chunk: 40
   grid:
     sample_period_ns: [1000000]
+    plant_simulator.input_delay: [2]   # a margin: the commands of a loaded machine land late
   draw:
     plant_simulator.parameters.m1: {scale: {uniform: [0.8, 1.2]}}
     plant_simulator.parameters.l1: {scale: {uniform: [0.8, 1.2]}}
@@ -23,11 +25,12 @@ campaign:
     plant_simulator.parameters.fv2: {scale: {uniform: [0.8, 1.2]}}
     plant_simulator.parameters.g: {scale: {uniform: [0.8, 1.2]}}
 search:
-  adaptive_controller.A_c: [0.2, 1.5]
+  adaptive_controller.A_c: [0.5, 1.5]
   adaptive_controller.R: [0.01, 100.0]
-  adaptive_controller.Y: [0.0001, 10.0]
-  adaptive_controller.Z: [0.0001, 10.0]
-  adaptive_controller.P1: [0.1, 10000.0]
+  adaptive_controller.Y: [0.01, 100.0]
+  adaptive_controller.Z: [0.01, 100.0]
+  adaptive_controller.P1: [0.01, 100.0]
+  adaptive_controller.normalisation: [0.01, 100.0]
 cost: {percentile: 95, effort_limit: 80.0}
 sampler: tpe
 candidates: 40
