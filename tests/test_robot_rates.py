@@ -1,11 +1,11 @@
 """
-The configurations for a robot's 1 kHz loop, run offline on their nominal plants.
+The configurations for a robot's 1 kHz and 500 Hz loops, run offline on their nominal plants.
 
 Each starts from the nominal model (K0, Phi0, theta1_0) with gains from adaptive-ros-tune;
 the arms' plants apply each command a period late (input_delay 1), as a robot loop with its
-controller in another process does; at 500 Hz the laws are normalised. The runs are deterministic: each is held
-to its measured figure, and to the issue's bound. The campaigns of the README measure the
-same configurations over +-20 % plants, frozen against adapting.
+controller in another process does; at 500 Hz the laws are normalised. The runs are
+deterministic: each is held to its measured figure, and to the issue's bound. The campaigns
+of the README measure the same configurations over +-20 % plants, frozen against adapting.
 """
 
 import numpy as np

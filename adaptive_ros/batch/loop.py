@@ -8,7 +8,8 @@ disturbance, the forward-Euler laws with their drift protections, the effort lim
 anti-windup, the supervisor's fault latch), its arithmetic on arrays of N rows. A plant with
 :attr:`Plant.equations` is integrated for all trials at once, the states the columns of one
 array (:func:`rk4_zoh_rows`: one run's RK4, element for element); any other (MuJoCo, a
-user's own ``rhs``) steps trial by trial. A trial that diverges stops there (``diverged_at_s``); the others go on.
+user's own ``rhs``) steps trial by trial. A trial that diverges stops there
+(``diverged_at_s``); the others go on.
 """
 
 from __future__ import annotations
