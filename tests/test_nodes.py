@@ -105,9 +105,10 @@ def test_bounds_on_what_a_subscriber_received(experiment):
     samples = steps_of(CASES[name], load_experiment(f'{CONFIG}/{name}.yaml').sample_period_ns) + 1
     assert len(js) == samples
     stamps = sorted(set(js) & set(cmd) & (set(ref) if name != 'van_der_pol' else set(js)))
-    # (at 1 kHz the two-link run is 4 s of wall time, and discovery may take 2 of them: there
-    # at least a second of samples; the recording below holds every one of them)
-    assert len(stamps) > min(samples // 2, 1000) and stamps[-1] == max(js)
+    # (at 1 kHz the two-link run is 4 s of wall time, and discovery took up to 3.1 s of them
+    # on a slow machine: 889 of 4 001 samples held; there at least half a second of samples;
+    # the recording below holds every one of them)
+    assert len(stamps) > min(samples // 2, 500) and stamps[-1] == max(js)
     recorded = read_trajectory(summary['mcap'])
     u = np.array([cmd[t].effort[0] for t in stamps])
     # within the figures the offline runs are held to (test_examples.FIGURES): the same

@@ -51,6 +51,9 @@ PARAMETERS = {
 _BATCH = 500     # messages published per timer call at most
 
 
+ACK_TIMEOUT = 30        # s: how long the last messages wait for their subscribers at the end
+
+
 def qos_from_metadata(metadata: dict) -> QoSProfile:
     """
     Return the recorded offered reliability and durability (rosbag2's YAML), keep-all history.
@@ -154,14 +157,18 @@ class McapReplayer(Node):
             self._next = None
 
     def finish(self) -> None:
+        # a keep-all writer destroyed with samples unacknowledged loses them: wait for a slow
+        # subscriber (5 s was too little for 2 000 messages at rate 0 on a loaded machine)
         for pub in list(self.topic_publishers.values()) + [self.clock_pub]:
             if pub is not None:
-                pub.publisher.wait_for_all_acked(Duration(seconds=5))
+                if not pub.publisher.wait_for_all_acked(Duration(seconds=ACK_TIMEOUT)):
+                    self.get_logger().warning(f'{pub.topic_name}: not every subscriber '
+                                              f'acknowledged within {ACK_TIMEOUT} s')
         if self.clock_pub is not None and self._last_clock is not None:
             # once more, after the flood: rclpy's time source subscribes best effort with
             # depth 1 and may have dropped the last tick; the same time is no jump
             self.clock_pub.publish(ClockMsg(clock=to_stamp(self._last_clock)))
-            self.clock_pub.publisher.wait_for_all_acked(Duration(seconds=5))
+            self.clock_pub.publisher.wait_for_all_acked(Duration(seconds=ACK_TIMEOUT))
         self.get_logger().info('playback finished')
         self._fh.close()
         self.done.set_result(0)
