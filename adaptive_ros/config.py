@@ -319,7 +319,6 @@ def build_plant(params: dict):
     with node_names('plant_simulator'):
         plant = cls(_class_parameters(p), p['initial_state'], p['substeps'], events, noise,
                     disturbance)
-    with node_names('plant_simulator'):
         if p['input_delay']:
             plant.set_input_delay(p['input_delay'])
     if p['joint_names'] is not None:

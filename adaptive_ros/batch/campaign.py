@@ -229,7 +229,7 @@ def overrides(campaign: Campaign, exp, values: dict, i: int) -> dict:
                 v_node = list(v)
             elif isinstance(base, bool):
                 v_node = bool(v)
-            elif isinstance(base, int) and not isinstance(base, bool):
+            elif isinstance(base, int):
                 v_node = int(round(float(v)))
             else:
                 v_node = float(v)

@@ -133,6 +133,16 @@ def settings(spec: TuneSpec) -> dict:
     return out
 
 
+def integrator_chains(A_c: np.ndarray) -> dict:
+    """Return {i: j} for each row i of A_c that is x_i' = x_j (one nonzero entry, a 1)."""
+    out = {}
+    for i, row in enumerate(A_c):
+        nz = np.flatnonzero(row)
+        if len(nz) == 1 and row[nz[0]] == 1.0:
+            out[i] = int(nz[0])
+    return out
+
+
 def derivative_orders(A_c: np.ndarray) -> np.ndarray:
     """
     Return each state's derivative order in A_c's chains of integrators, (n,) ints.
@@ -142,11 +152,7 @@ def derivative_orders(A_c: np.ndarray) -> np.ndarray:
     chains do not order every state.
     """
     n = len(A_c)
-    above = {}
-    for i, row in enumerate(A_c):
-        nz = np.flatnonzero(row)
-        if len(nz) == 1 and row[nz[0]] == 1.0:
-            above[i] = int(nz[0])
+    above = integrator_chains(A_c)
     order = np.zeros(n, dtype=int)
     for i in range(n):
         if i in above.values():
@@ -178,9 +184,7 @@ def scaled_poles(A_c: np.ndarray, c: float, B0: np.ndarray, K0: np.ndarray | Non
     S = np.diag(float(c) ** order)
     S_inv = np.diag(float(c) ** -order)
     new = c * S @ A_c @ S_inv
-    chain = [(i, int(np.flatnonzero(row)[0])) for i, row in enumerate(A_c)
-             if np.count_nonzero(row) == 1 and row[np.flatnonzero(row)[0]] == 1.0]
-    for i, j in chain:
+    for i, j in integrator_chains(A_c).items():
         new[i, j] = 1.0                  # c^(o_i + 1 - o_j) = 1 exactly, not to rounding
     if K0 is None:
         return new, None

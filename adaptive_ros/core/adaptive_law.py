@@ -405,14 +405,11 @@ class AdaptiveLaw:
         if adapt:                                               # advance(), m = 1
             if dt != self._dt:                                  # dt changes only in real time
                 self._G_dt, self._dt = dt * self._G, dt
-            if self.normalisation:                              # the step dt / (1 + ...)
+            if self.normalisation:      # the step's dt / (1 + ...), before z overwrites w_hat
                 scale = self.normalised(1.0, F, w_hat, w_bar)
-                self._z_top *= -float(self._gPb[-1]) * scale
-                np.dot(self._z_g, w_bar, out=self._z_t1)
-                self._z_t1 *= scale
-                self._z_g *= scale
-            else:
-                self._z_top *= -float(self._gPb[-1])            # -b [F; w_hat]
-                np.dot(self._z_g, w_bar, out=self._z_t1)        # w_bar^T g
+            self._z_top *= -float(self._gPb[-1])                # -b [F; w_hat]
+            np.dot(self._z_g, w_bar, out=self._z_t1)            # w_bar^T g
+            if self.normalisation:
+                self._z *= scale
             st.vector += self._G_dt.dot(self._z)                # (6)-(9)
         return u, V_s
