@@ -16,6 +16,7 @@ from adaptive_ros.config import load_experiment
 from adaptive_ros.loop import run_closed_loop
 from adaptive_ros.models.two_link import ARM_PARAMETERS
 from adaptive_ros.models.two_link import base_parameters
+from adaptive_ros.tools.sim import steps_of
 from conftest import CONFIG
 
 # configuration: (measured max |e| per joint (rad), the bound, measured max |u| per joint,
@@ -30,8 +31,8 @@ CASES = {'one_link_1khz': ((4.512e-05,), 1e-3, (10.98,), None),
 def run(name, **controller):
     exp = load_experiment(f'{CONFIG}/{name}.yaml')
     plant, reference, ctl, sup = build_trials(exp, [{'adaptive_controller': controller}])[0]
-    steps = int(round(exp.duration * 1e9 / exp.sample_period_ns))
-    return run_closed_loop(plant, reference, ctl, exp.sample_period_ns, steps, sup)
+    return run_closed_loop(plant, reference, ctl, exp.sample_period_ns,
+                           steps_of(exp.duration, exp.sample_period_ns), sup)
 
 
 @pytest.mark.parametrize('name', sorted(CASES))

@@ -7,7 +7,7 @@ The controller and the reference generator run in real-time mode in processes of
 own, with the 1 kHz configurations as shipped; the trajectory begins at ~/start, once the
 controller is answering. Tracking is judged as the robot sees it: its q at each period
 against the reference at the same epoch time (interpolated between the generator's samples).
-Missed periods and the command latency (a state's stamp to its command's arrival) are
+Missed periods and the command latency (the latest state published to a command received) are
 reported with the error.
 """
 
