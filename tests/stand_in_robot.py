@@ -16,9 +16,9 @@ joint, as joint_state_broadcaster does. A period woken late is integrated all th
                            a 0.5 kg payload at the tip), seconds after the first command
 
 It prints ``first command`` and ``first reference`` when each first arrived, and at the end
-writes LOG.json: per state published its stamp, q, q', the effort held and whether a new one
-came since the state before; the reference samples; per command, the time since the latest
-state was published (its latency, or more when a command answers an older state).
+writes LOG.json: per state published its stamp, q, q', the effort applied over the period
+before it and whether that was a new command; the reference samples; per command, the time
+since the latest state was published (its latency, or more when it answers an older state).
 """
 
 import argparse
@@ -116,6 +116,7 @@ class StandInRobot(Node):
         self.q, self.qd = list(model.q0), [0.0] * len(model.q0)
         self.command = None                  # the latest command, held
         self.new_command = False
+        self.lock = threading.Lock()         # the command's pair, read and cleared as one
         self.first_command_k = None
         self.periods = int(round(duration * 1e9 / PERIOD_NS))
         self.event_time = event_time
@@ -130,7 +131,8 @@ class StandInRobot(Node):
 
     def on_command(self, msg):
         if len(msg.data) == len(self.model.joints):
-            self.command, self.new_command = list(msg.data), True
+            with self.lock:
+                self.command, self.new_command = list(msg.data), True
             stamp, sent = self.last_sent
             if stamp is not None:    # the latency of the answer to the latest state, at most
                 self.log['latency_ms'].append((time.monotonic_ns() - sent) * 1e-6)
@@ -152,10 +154,12 @@ class StandInRobot(Node):
                 time.sleep(max(0, t0 + (k + 1) * PERIOD_NS - time.monotonic_ns()) * 1e-9)
                 continue
             self.log['missed'] += int(target - k - 1)
-            fresh = False
+            fresh, applied = False, None
             while k < target:                # late periods: the physics runs on regardless
-                u, new = self.command, self.new_command
-                self.new_command = False
+                # read once: a command arriving now (the executor's thread) is the next period's
+                with self.lock:
+                    u, new = self.command, self.new_command
+                    self.new_command = False
                 fresh |= new
                 if u is not None:
                     if self.first_command_k is None:
@@ -165,18 +169,19 @@ class StandInRobot(Node):
                             (k - self.first_command_k) * PERIOD_NS == int(self.event_time * 1e9):
                         self.model.event()
                     self.q, self.qd = rk4(self.model, self.q, self.qd, u, PERIOD_NS * 1e-9)
+                applied = u
                 k += 1
             stamp = epoch0 + k * PERIOD_NS
             msg = JointState(name=['gripper', *self.model.joints],
                              position=[0.0, *self.q], velocity=[0.0, *self.qd],
-                             effort=[0.0, *(self.command or [0.0] * len(self.q))])
+                             effort=[0.0, *(applied or [0.0] * len(self.q))])
             msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(stamp, 1_000_000_000)
             self.last_sent = (stamp, time.monotonic_ns())
             self.pub.publish(msg)
             self.log['stamp'].append(stamp)
             self.log['q'].append(list(self.q))
             self.log['qd'].append(list(self.qd))
-            self.log['u'].append(self.command)
+            self.log['u'].append(applied)          # what moved the arm to this state
             self.log['new'].append(fresh)
         self.done.set()
 

@@ -12,8 +12,13 @@ from rosbags.typesys import Stores
 
 from adaptive_ros.config import load_experiment
 from adaptive_ros.loop import run_closed_loop
+from adaptive_ros.core.supervisor import state_labels
+from adaptive_ros.core.supervisor import state_vector
 from adaptive_ros.recording import topics as T
+from adaptive_ros.recording.mcap_io import Ros2McapWriter
+from adaptive_ros.recording.run_file import joint_state
 from adaptive_ros.recording.run_file import read_trajectory
+from adaptive_ros.recording.run_file import write_samples
 from adaptive_ros.recording.run_file import write_trajectory
 from adaptive_ros.recording.schemas import ros2msg_schema
 from adaptive_ros.recording.schemas import type_hash
@@ -142,6 +147,26 @@ def test_write_then_read_round_trip_is_exact(tmp_path):
                   'adaptive'):
         assert np.array_equal(getattr(back, field), getattr(tr, field)), field
     assert back.joint_names == tr.joint_names and back.state_names == tr.state_names
+
+
+def test_a_zero_held_later_at_an_answered_stamp_leaves_the_answer(tmp_path):
+    # The controller's watchdog (no state for 0.5 s after the run) and its deactivation
+    # command zero at the last stamp answered; a recorder still running records it after the
+    # answer. The sample is the answer (a CI run read the zero: lock-step != offline).
+    exp = load_experiment(f'{CONFIG}/one_link.yaml')
+    tr = run_closed_loop(*exp.build(), exp.sample_period_ns, 50)
+    last, later = int(tr.t_ns[-1]), int(tr.t_ns[-1]) + 600_000_000
+    labels = state_labels(tr.state_names, tr.x.shape[1])
+    with Ros2McapWriter(str(tmp_path / 'run.mcap')) as w:
+        for topic, type_name in T.RUN_TOPICS.items():
+            w.add_topic(topic, type_name)
+        write_samples(w, tr)
+        w.write(T.EFFORT_COMMAND, joint_state(last, tr.command_joints, effort=[0.0]), later)
+        w.write(T.CONTROLLER_STATE, joint_state(last, labels, state_vector(
+            tr.adaptive[-1], tr.V_s[-1], tr.x[-1], True, False)), later)
+    assert tr.u[-1, 0] != 0.0
+    back = read_trajectory(str(tmp_path / 'run.mcap'))
+    assert np.array_equal(back.u, tr.u) and np.array_equal(back.saturated, tr.saturated)
 
 
 def test_figures_from_a_run(run_dir, tmp_path, monkeypatch):

@@ -44,23 +44,28 @@ def write_trajectory(path: str, tr: Trajectory, config_path: str | None = None) 
 
     ``config_path``: the experiment file, stored in the file's metadata.
     """
-    labels = state_labels(tr.state_names, tr.x.shape[1])
     with Ros2McapWriter(path) as w:
         if config_path:
             w.add_metadata(CONFIG_METADATA, config_metadata(config_path))
         for topic, type_name in T.RUN_TOPICS.items():
             w.add_topic(topic, type_name)
-        for k, t_ns in enumerate(tr.t_ns):
-            t_ns = int(t_ns)
-            w.write(T.JOINT_STATES, joint_state(t_ns, tr.joint_names, tr.positions[k],
-                                                tr.velocities[k], tr.applied_effort[k]), t_ns)
-            w.write(T.REFERENCE, joint_state(t_ns, tr.reference_names, tr.reference[k]), t_ns)
-            w.write(T.EFFORT_COMMAND, joint_state(t_ns, tr.command_joints, effort=tr.u[k]), t_ns)
-            w.write(T.FORWARD_COMMANDS, float64_array(tr.u[k]), t_ns)
-            w.write(T.CONTROLLER_STATE, joint_state(
-                t_ns, labels, state_vector(tr.adaptive[k], tr.V_s[k], tr.x[k], tr.saturated[k],
-                                           tr.fault[k])), t_ns)
+        write_samples(w, tr)
         return dict(w.counts)
+
+
+def write_samples(w: Ros2McapWriter, tr: Trajectory) -> None:
+    """Write each sample of ``tr`` on the run topics of ``w`` (added already), in stamp order."""
+    labels = state_labels(tr.state_names, tr.x.shape[1])
+    for k, t_ns in enumerate(tr.t_ns):
+        t_ns = int(t_ns)
+        w.write(T.JOINT_STATES, joint_state(t_ns, tr.joint_names, tr.positions[k],
+                                            tr.velocities[k], tr.applied_effort[k]), t_ns)
+        w.write(T.REFERENCE, joint_state(t_ns, tr.reference_names, tr.reference[k]), t_ns)
+        w.write(T.EFFORT_COMMAND, joint_state(t_ns, tr.command_joints, effort=tr.u[k]), t_ns)
+        w.write(T.FORWARD_COMMANDS, float64_array(tr.u[k]), t_ns)
+        w.write(T.CONTROLLER_STATE, joint_state(
+            t_ns, labels, state_vector(tr.adaptive[k], tr.V_s[k], tr.x[k], tr.saturated[k],
+                                       tr.fault[k])), t_ns)
 
 
 def read_trajectory(path: str, namespace: str = '') -> Trajectory:
@@ -69,13 +74,15 @@ def read_trajectory(path: str, namespace: str = '') -> Trajectory:
 
     Samples are the stamps present on both joint_states and the controller
     state; the reference is taken at the same stamps where recorded. ``namespace``
-    ('/robot1') reads the topics of the nodes run in it.
+    ('/robot1') reads the topics of the nodes run in it. Of two messages on a topic with
+    one stamp the first is kept: the controller's answer to that state, not the zero it
+    holds later at the last stamp answered (the watchdog's after the run, deactivate's).
     """
     ns = T.namespace_prefix(namespace)
     by_topic: dict[str, dict[int, object]] = defaultdict(dict)
     wanted = [T.JOINT_STATES, T.REFERENCE, T.EFFORT_COMMAND, T.CONTROLLER_STATE]
     for topic, _, msg in read_messages(path, topics=[ns + t for t in wanted]):
-        by_topic[topic[len(ns):]][stamp_ns(msg.header.stamp)] = msg
+        by_topic[topic[len(ns):]].setdefault(stamp_ns(msg.header.stamp), msg)
     js, cs = by_topic[T.JOINT_STATES], by_topic[T.CONTROLLER_STATE]
     if not js or not cs:
         raise ValueError(f'{path}: no {ns}{T.JOINT_STATES} or {ns}{T.CONTROLLER_STATE} messages')
