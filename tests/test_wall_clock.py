@@ -246,22 +246,27 @@ def test_a_controller_stopped_and_restarted_while_the_robot_runs(tmp_path, resta
     # the restart: from the last command of the old controller (deactivate's zero; a
     # process's first five periods in a row without one) to the first of the new
     if restart == 'lifecycle':
-        start = stopping + np.flatnonzero(u[stopping:] == 0.0)[0]
-        back = start + 1 + np.flatnonzero(new[start + 1:] & (u[start + 1:] != 0.0))[0]
+        zeros = np.flatnonzero(u[stopping:] == 0.0)
+        if len(zeros):         # deactivate's zero applied, held until the first new answer
+            start = stopping + zeros[0]
+            back = start + 1 + np.flatnonzero(new[start + 1:] & (u[start + 1:] != 0.0))[0]
+        else:                  # the first answer after activate came within the zero's period
+            start = back = stopping
     else:
         runs = np.convolve(~new[stopping:], np.ones(5, dtype=int), 'valid')
         start = stopping + np.flatnonzero(runs == 5)[0]
         back = start + np.flatnonzero(new[start:])[0]
     held = slice(start, back)
     print(f'{restart} restart: {back - start} periods on the held effort {u[start]:.3f} N m, '
-          f'max |e| before {err[:stopping].max():.3e}, while held {err[held].max():.3e}, '
+          f'max |e| before {err[:stopping].max():.3e}, while held '
+          f'{err[start:back + 1].max():.3e}, '
           f'after {err[back:].max():.3e}, in the last second {err[-1000:].max():.3e}')
     assert err[:stopping].max() <= 1e-3
     assert (u[held] == u[start]).all(), u[held]   # held, whatever it was
     assert np.abs(u[back:]).max() <= 30.0, np.abs(u[back:]).max()          # the limit
     if restart == 'lifecycle':
-        assert u[start] == 0.0                    # deactivate's zero, held
-        assert back - start < 20                  # measured 1-3 periods
+        assert u[start] == 0.0 or start == back   # deactivate's zero, held (if applied)
+        assert back - start < 20                  # measured 0-4 periods
         assert err[back:].max() <= 1e-3           # tracking on, the laws kept
     else:
         assert u[start] != 0.0                    # the last effort, not zero
