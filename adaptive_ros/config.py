@@ -151,8 +151,12 @@ NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
                               'stale_policy applies, s', False),
         'effort_limit': Spec('double_array', None, 'per command joint |effort| bound (none if '
                              'not set)', False),
-        'anti_windup': Spec('bool', False, 'hold the adaptive parameters while the effort '
-                            'saturates'),
+        'anti_windup': Spec('bool', False, 'hold the adaptive parameters (and the integral '
+                            'states) while the effort saturates'),
+        'integral_states': Spec('integer', 0, 'integral action: the time integrals of the '
+                                "structure's first k states (its position errors) in front of "
+                                'x and F, so A_c, R, B0, D0 are (n + k) rows, K0 and Y s + k '
+                                'columns (0: off)'),
         'start_frozen': Spec('bool', False, 'start with the adaptive laws held at their initial '
                              'values (the fixed-gain controller they start from, to compare); '
                              '~/freeze false lets them adapt'),
@@ -343,8 +347,12 @@ def build_controller(params: dict) -> AdaptiveController:
     p = validate_node('adaptive_controller', params)
     with node_names('adaptive_controller'):
         structure = class_for('adaptive_controller', p)(_class_parameters(p))
-    n, m, s, d, pp = structure.n, structure.m, structure.s, structure.d, structure.p
     name = 'adaptive_controller.'
+    k = p['integral_states']
+    if not 0 <= k <= structure.n:
+        raise ConfigurationError(name + 'integral_states', f"0 to the structure's "
+                                 f'n = {structure.n}', k)
+    n, m, s, d, pp = structure.n + k, structure.m, structure.s + k, structure.d, structure.p
     for key in ('A_c', 'R', 'B0', 'D0', 'Y', 'Z', 'P1'):
         if p[key] is None:
             raise ConfigurationError(name + key, 'a value (it has no default)', None)
@@ -379,7 +387,7 @@ def build_controller(params: dict) -> AdaptiveController:
         raise ConfigurationError(name + 'effort_limit', f'{m} positive numbers',
                                  p['effort_limit'])
     check_supervision(p)
-    controller = AdaptiveController(structure, law, p['effort_limit'], p['anti_windup'])
+    controller = AdaptiveController(structure, law, p['effort_limit'], p['anti_windup'], k)
     controller.adapting = not p['start_frozen']
     return controller
 

@@ -49,6 +49,7 @@ class Trajectory:
     saturated: np.ndarray = None  # (N+1,) bool: u_k was clipped to the effort limit
     fault: np.ndarray = None      # (N+1,) bool: a fault was latched (zero effort, x NaN)
     true_positions: np.ndarray = None  # (N+1, joints): the plant's, before measurement noise
+    integral_states: int = 0     # x's first columns that are the controller's sigma
     wall_time: float = 0.0
 
     diverged_at_ns: int | None = None
@@ -72,8 +73,8 @@ class Trajectory:
         return self.t_ns * 1e-9
 
     def summary(self) -> dict:
-        """Figures of merit: error, effort, speed."""
-        e1 = np.abs(self.x[:, 0])
+        """Figures of merit: error (x_0, past any integral state), effort, speed."""
+        e1 = np.abs(self.x[:, self.integral_states])
         xn = np.linalg.norm(self.x, axis=1)
         steps = len(self.t_ns) - 1
         return {
@@ -123,7 +124,8 @@ def run_closed_loop(plant, reference, controller, dt_ns: int, steps: int,
         command_joints=tuple(st.command_joints), u=np.zeros((N, law.m)),
         x=np.zeros((N, law.n)), V_s=np.zeros(N), state_names=adaptive_state_names(law),
         adaptive=np.zeros((N, len(adaptive_state_names(law)))), saturated=np.zeros(N, bool),
-        fault=np.zeros(N, bool), true_positions=np.zeros((N, nj)))
+        fault=np.zeros(N, bool), true_positions=np.zeros((N, nj)),
+        integral_states=getattr(controller, 'integral_states', 0))
     applied = np.zeros(nj)
     # Identity maps are common (the structure reads the plant's joints in its order).
     j_sel = None if np.array_equal(j_idx, np.arange(nj)) else j_idx

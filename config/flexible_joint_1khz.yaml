@@ -1,8 +1,8 @@
 # Example C at 1 kHz, a robot's rate: the flexible-joint robot of flexible_joint.yaml on
 # the paper's piecewise move, with a controller that starts from the nominal model (the
 # K_g, Phi and theta1 that I, J, K, beta, mgl imply in the paper's own F) and adapts from
-# there. Gains from adaptive-ros-tune (config/tuning/flexible_joint_1khz.yaml: every
-# physical parameter +-20 %); README, Results.
+# there, with integral action on the link's error. Gains from adaptive-ros-tune
+# (config/tuning/flexible_joint_1khz.yaml: every physical parameter +-20 %); README, Results.
 /**:
   ros__parameters:
     sample_period_ns: 1000000     # 1 kHz
@@ -41,30 +41,41 @@
       K: 3.0
       mgl: 0.5
       regressor: linear_matched    # w_bar the row [r_d', r_d'', r_d''', r_d''''], D0 = B0
-    # companion form of (s + p)^4, p = 119.3 rad/s: the tuner's best (factors 1.49 on the
-    # poles, 0.0137 on R, 317 on Y, 1.1e-3 on Z, 1.4e-4 on P1, 2.8e-5 on P2 from a start of
-    # p = 80, R = diag(2, .1, .1, .1), Y = Z = 1e-3, P1 = P2 = 1000)
-    A_c: [0.0, 1.0, 0.0, 0.0,
-          0.0, 0.0, 1.0, 0.0,
-          0.0, 0.0, 0.0, 1.0,
-          -202324720.21946695, -6785731.990064095, -85344.53660253133, -477.0591482616002]
-    R: [0.02749584546209509, 0.0013747922731047546, 0.0013747922731047546,
-        0.0013747922731047546]
-    B0: [0.0, 0.0, 0.0, 1.0]
-    D0: [0.0, 0.0, 0.0, 1.0]      # = B0: the leftover enters where u does
-    Y: [0.31734819383683416]
-    Z: [1.1178090995205219e-06]
-    P1: [0.1367458621619769]
-    P2: [0.028234039506316522]
+    # Integral action: x = [sigma, e1, e2, e3, e4] with sigma' = e1 (the link's error). The
+    # state map's x3 = (K (th2 - th1) - mgl sin th1) / I uses the nominal K, mgl and I; on a
+    # plant 20 % off it is wrong by some 150 rad/s^2 at the top of the move, and without
+    # sigma the loop settles where a2 e3 balances a0 e1: a link error of 0.05-0.15 rad that
+    # neither the laws nor the frozen start remove (README, Results).
+    integral_states: 1
+    # companion form of (s + p)^5, p = 149.66 rad/s: the tuner's best (factors 1.497 on the
+    # poles, 4.3e-3 on R, 1.6e3 on Y, 5.7e3 on Z, 6.3 on P1, 1.7e-6 on P2 from a start of
+    # p = 100, R = diag(275, 0.0275, 0.00137, 0.00137, 0.00137) and the gains of the file
+    # without sigma: Y = 0.317, Z = 1.1e-6, P1 = 0.137, P2 = 0.028)
+    A_c: [0.0, 1.0, 0.0, 0.0, 0.0,
+          0.0, 0.0, 1.0, 0.0, 0.0,
+          0.0, 0.0, 0.0, 1.0, 0.0,
+          0.0, 0.0, 0.0, 0.0, 1.0,
+          -75072634801.4338, -2508160540.691916, -33518841.130450454, -223971.45089014876,
+          -748.2837878942535]
+    R: [1.190610728762121, 0.00011904308583111162, 5.9521542915555815e-06,
+        5.9521542915555815e-06, 5.9521542915555815e-06]
+    B0: [0.0, 0.0, 0.0, 0.0, 1.0]
+    D0: [0.0, 0.0, 0.0, 0.0, 1.0]   # = B0: the leftover enters where u does
+    Y: [518.732106265019]
+    Z: [0.006328571653887181]
+    P1: [0.8596699274736115]
+    P2: [4.861811877733909e-08]
     # The nominal start. With u = G_hat v, G_hat = I J / K, the corrected (36) reads
     # x4' = v - (K beta/IJ) x2 - (K/I + K/J) x3 - (beta/J) x4 - (K mgl/IJ) sin x1
     #       - (beta mgl/IJ) x2 cos x1 - (mgl/I) x3 cos x1 + (mgl/I) x2^2 sin x1
-    # (paper-notes section 4), so with a = A_c's last row K_g = [a0, a1 + K beta/IJ,
-    # a2 + K/I + K/J, a3 + beta/J, K mgl/IJ, mgl/I, beta mgl/IJ, -mgl/I] gives e4' = a e
-    # and Phi w_hat with Phi = -1, theta1 = -[K beta/IJ, K/I + K/J, beta/J, 1]
-    # supplies what the reference leaves over.
-    K0: [-202324720.21946695, -6773467.847370166, -80491.14516362884, -474.3006155259306,
-         301948.7555278665, 740.9822460653842, 2044.02378232139, -740.9822460653842]
+    # (paper-notes section 4), so with a = A_c's last row K_g = [a0, a1, a2 + K beta/IJ,
+    # a3 + K/I + K/J, a4 + beta/J, K mgl/IJ, mgl/I, beta mgl/IJ, -mgl/I] (on F = [sigma,
+    # e, sin x1, x3 cos x1, x2 cos x1, x2^2 sin x1]) gives e4' = a [sigma, e] and Phi w_hat
+    # with Phi = -1, theta1 = -[K beta/IJ, K/I + K/J, beta/J, 1] supplies what the
+    # reference leaves over.
+    K0: [-75072634801.4338, -2508160540.691916, -33506576.987756528, -219118.05945124628,
+         -745.5252551585838, 301948.7555278665, 740.9822460653842, 2044.02378232139,
+         -740.9822460653842]
     Phi0: [-1.0]
     theta1_0: [-12264.14269392834, -4853.391438902493, -2.758532735669655, -1.0]
 

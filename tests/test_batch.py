@@ -233,3 +233,25 @@ def test_the_batched_rk4_is_one_runs_column_by_column(name):
         one = rk4_zoh_floats(lambda t, x, u: cls.equations(t, x, u, plant._p, math), 0.3,
                              X[:, j].tolist(), U[:, j].tolist(), 1e-3, 3)
         assert np.array(one).tolist() == rows[:, j].tolist()
+
+
+def test_integral_trials_are_their_single_runs():
+    # integral action (flexible_joint_1khz: sigma = the integral of the link's error) in the
+    # batch as in one run: on a plant off, and with the effort clipped, sigma held while
+    # clipped (anti-windup) or not
+    exp = load_experiment(f'{CONFIG}/flexible_joint_1khz.yaml')
+    limited = {'effort_limit': [0.45]}                    # the nominal move needs 0.51 N m
+    overs = [{}, {'plant_simulator': {'parameters.mgl': 0.6, 'parameters.K': 2.4}},
+             {'adaptive_controller': {**limited, 'anti_windup': True}},
+             {'adaptive_controller': {**limited, 'anti_windup': False}}]
+    steps = steps_of(exp.duration, exp.sample_period_ns)
+    batch = run_batch(build_trials(exp, overs), exp.sample_period_ns, steps, record=True)
+    sigma = []
+    for i, over in enumerate(overs):
+        single = one_run(exp, over, steps)
+        assert not single.fault.any()
+        assert max(differences(batch, i, single).values()) <= REL
+        assert batch.saturated_samples[i] == int(single.saturated.sum())
+        sigma.append(single.x[:, 0])
+    assert batch.saturated_samples[2] > 0 and batch.saturated_samples[3] > 0
+    assert not np.array_equal(sigma[2], sigma[3])         # anti-windup held sigma

@@ -23,6 +23,7 @@ from adaptive_ros.batch import build_trials
 from adaptive_ros.batch.campaign import draw
 from adaptive_ros.batch.campaign import load_campaign
 from adaptive_ros.batch.campaign import overrides
+from adaptive_ros.batch.campaign import run_chunk
 from adaptive_ros.config import load_experiment
 from adaptive_ros.loop import run_closed_loop
 from adaptive_ros.recording.run_file import read_trajectory
@@ -213,3 +214,23 @@ def test_grid_points_compare_on_the_same_plants_frozen_or_adapting(tmp_path):
     assert rows['adaptive_controller.Z'] == [[8000.0]] * 12
     err = np.array(rows['max_error'])
     assert (err[6:] != err[:6]).all()          # the switch reached the controller
+
+
+def test_the_error_of_an_integral_controller_is_the_link_s_not_sigma(tmp_path):
+    # flexible_joint_1khz's x is [sigma, e1, ...]: a row's max_error and final_error, and the
+    # one run's summary, are e1's
+    spec = write(tmp_path, experiment=f'{CONFIG}/flexible_joint_1khz.yaml', trials=2, chunk=2,
+                 worst=0, duration=0.3,
+                 draw={'plant_simulator.parameters.mgl': {'uniform': [0.4, 0.6]}})
+    campaign = load_campaign(spec)
+    rows = run_chunk(campaign, 0, 2)
+    exp, values = load_experiment(campaign.experiment_path), draw(campaign)
+    for i in (0, 1):
+        trial = build_trials(exp, [overrides(campaign, exp, values, i)])[0]
+        tr = run_closed_loop(*trial[:3], exp.sample_period_ns, 300, trial[3])
+        e1 = np.abs(tr.positions[:, 0] - tr.reference[:, 0])
+        assert tr.integral_states == 1 and rows['max_abs_x0'][i] != rows['max_error'][i]
+        assert rows['max_error'][i] == rows['max_abs_x1'][i] == pytest.approx(e1.max(),
+                                                                              rel=1e-9)
+        assert rows['final_error'][i] == rows['final_abs_x1'][i]
+        assert tr.summary()['max_position_error'] == np.abs(tr.x[:, 1]).max()

@@ -110,6 +110,12 @@ MALFORMED = [
      'adaptive_controller.reference_timing'),
     ('start_frozen not a bool', _set(C + ('start_frozen',), 1),
      'adaptive_controller.start_frozen'),
+    ('integral states above n', _set(C + ('integral_states',), 3),
+     'adaptive_controller.integral_states'),
+    ('negative integral states', _set(C + ('integral_states',), -1),
+     'adaptive_controller.integral_states'),
+    ('A_c not sized for the integral states', _set(C + ('integral_states',), 1),
+     'adaptive_controller.A_c'),
 ]
 
 

@@ -17,6 +17,7 @@ from rclpy.qos import ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 from test_examples import FIGURES
+from test_robot_rates import CASES as RATE_CASES
 from test_two_link import FIGURES as ARM_FIGURES
 
 from adaptive_ros.config import load_experiment
@@ -80,7 +81,8 @@ def offline(name, duration):
 # each example's whole run but van der Pol's (20 s of its 60 s, to keep the suite short;
 # README, Nodes, says so)
 CASES = {'one_link': 2.0, 'flexible_joint': 1.5, 'van_der_pol': 20.0,
-         'flexible_joint_paper': 1.5, 'two_link': 4.0, 'two_link_mujoco': 4.0}
+         'flexible_joint_paper': 1.5, 'two_link': 4.0, 'two_link_mujoco': 4.0,
+         'flexible_joint_1khz': 1.5}
 
 
 @pytest.fixture(scope='module', params=list(CASES))
@@ -135,6 +137,12 @@ def test_bounds_on_what_a_subscriber_received(experiment):
         assert np.all(np.abs(u).max(axis=0) <= np.array(ARM_FIGURES['1 kHz max |u|']) * within)
         assert np.abs(recorded.x[:, :2]).max(axis=0).tolist() == pytest.approx(
             ARM_FIGURES['1 kHz max |e|'], rel=1e-9)
+    elif name == 'flexible_joint_1khz':    # integral action: x = [sigma, e1, ...]
+        e = np.array([js[t].position[0] - ref[t].position[0] for t in stamps])
+        assert np.abs(e).max() <= RATE_CASES[name][0][0] * 1.001     # its figure's digits
+        assert recorded.integral_states == 1
+        assert np.abs(recorded.x[:, 1]).max() == pytest.approx(RATE_CASES[name][0][0],
+                                                               rel=1e-3)
     elif name == 'flexible_joint_paper':
         assert np.abs(recorded.u).max() <= FIGURES['paper gains max |u|'] * within
         assert np.abs(recorded.positions[:, 0]).max() < 1e-3      # the link barely moves

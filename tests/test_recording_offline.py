@@ -136,8 +136,9 @@ def test_summary_json(run_dir):
     assert sum(saved['message_counts'].values()) == stats.message_count
 
 
-def test_write_then_read_round_trip_is_exact(tmp_path):
-    exp = load_experiment(f'{CONFIG}/one_link.yaml')
+@pytest.mark.parametrize('name', ['one_link', 'flexible_joint_1khz'])
+def test_write_then_read_round_trip_is_exact(tmp_path, name):
+    exp = load_experiment(f'{CONFIG}/{name}.yaml')
     plant, reference, controller = exp.build()
     tr = run_closed_loop(plant, reference, controller, exp.sample_period_ns, 300)
     write_trajectory(str(tmp_path / 'run.mcap'), tr)
@@ -147,6 +148,9 @@ def test_write_then_read_round_trip_is_exact(tmp_path):
                   'adaptive'):
         assert np.array_equal(getattr(back, field), getattr(tr, field)), field
     assert back.joint_names == tr.joint_names and back.state_names == tr.state_names
+    # the integral states (flexible_joint_1khz: sigma in front of x) are known by name
+    assert back.integral_states == tr.integral_states == (name == 'flexible_joint_1khz')
+    assert back.summary()['max_position_error'] == tr.summary()['max_position_error']
 
 
 def test_a_zero_held_later_at_an_answered_stamp_leaves_the_answer(tmp_path):

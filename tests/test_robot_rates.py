@@ -23,7 +23,7 @@ from conftest import CONFIG
 # the effort bound)
 CASES = {'one_link_1khz': ((4.512e-05,), 1e-3, (10.98,), None),
          'one_link_500hz': ((8.802e-05,), 1e-3, (13.28,), None),
-         'flexible_joint_1khz': ((1.143e-05,), 1e-2, (0.5086,), 3.0),
+         'flexible_joint_1khz': ((1.898e-06,), 1e-2, (0.5134,), 3.0),
          'two_link_1khz': ((6.800e-05, 3.266e-04), 1e-3, (37.99, 16.25), None),
          'two_link_500hz': ((2.109e-04, 6.150e-04), 1e-3, (38.00, 16.25), None)}
 
@@ -40,7 +40,8 @@ def test_a_robot_rate_configuration_meets_its_bound(name):
     measured, bound, effort, effort_bound = CASES[name]
     rec = run(name)
     assert rec.diverged_at_ns is None and not rec.fault.any()
-    error = np.abs(rec.x[:, :len(measured)]).max(axis=0)
+    k = rec.integral_states                                       # past sigma, if any
+    error = np.abs(rec.x[:, k:k + len(measured)]).max(axis=0)
     assert (error <= bound).all()
     np.testing.assert_allclose(error, measured, rtol=1e-3)    # its figures, to their digits
     np.testing.assert_allclose(np.abs(rec.u).max(axis=0), effort, rtol=1e-3)
@@ -75,13 +76,53 @@ def nominal_start(name):
         assert ml2 == 1.0                             # G_hat = I: K_g in units of m l^2 = 1
         return ([a[0], a[1] + d / ml2], [-1.0],
                 [16.0, 8.0 - d / ml2, -(g / l) * np.cos(phi), (g / l) * np.sin(phi), -1.0])
-    s = c  # the structure's nominal parameters
-    I, J, K, mgl = (s[f'parameters.{k}'] for k in ('I', 'J', 'K', 'mgl'))
-    beta = p['plant_simulator']['parameters.beta']
+    return flexible_joint_start(a, c['integral_states'], p)
+
+
+def flexible_joint_start(a, k, nodes):
+    """(K_g, Phi, theta1) of the flexible joint for A_c's last row a with k integral states."""
+    s = nodes['adaptive_controller']   # the structure's nominal parameters
+    I, J, K, mgl = (s[f'parameters.{key}'] for key in ('I', 'J', 'K', 'mgl'))
+    beta = nodes['plant_simulator']['parameters.beta']
     IJ = I * J
-    return ([a[0], a[1] + K * beta / IJ, a[2] + K / I + K / J, a[3] + beta / J, K * mgl / IJ,
-             mgl / I, beta * mgl / IJ, -mgl / I], [-1.0],
+    a_sigma, a = list(a[:k]), a[k:]                  # sigma's gains are A_c's own
+    return (a_sigma + [a[0], a[1] + K * beta / IJ, a[2] + K / I + K / J, a[3] + beta / J,
+                       K * mgl / IJ, mgl / I, beta * mgl / IJ, -mgl / I], [-1.0],
             [-K * beta / IJ, -(K / I + K / J), -beta / J, -1.0])
+
+
+def companion(p, n):
+    """Return A_c (n, n), the companion form of (s + p)^n, row-major as a list."""
+    A_c = np.eye(n, k=1)
+    A_c[-1] = -np.poly(np.full(n, -p))[:0:-1]
+    return A_c.ravel().tolist()
+
+
+def test_integral_action_removes_the_offset_the_state_map_leaves():
+    # On a plant whose gravity term is 20 % above the nominal one the state map measures
+    # th1'' wrong at the top of the move; without integral action the loop settles where
+    # A_c's last row balances that against e1 and the link stays off, with it sigma takes the
+    # offset up and e1 goes to zero. Same poles, the same nominal start, 1 s of hold after
+    # the move (measured, deterministic: held to the figures).
+    exp = load_experiment(f'{CONFIG}/flexible_joint_1khz.yaml')
+    nodes = exp.nodes
+    c = nodes['adaptive_controller']
+    n = int(round(len(c['A_c']) ** 0.5))
+    p = -np.roots(np.r_[1.0, -np.array(c['A_c'][-1:-n - 1:-1])]).real.mean()
+    A_c = companion(p, n - 1)
+    without = {'integral_states': 0, 'A_c': A_c, 'R': c['R'][1:], 'B0': c['B0'][1:],
+               'D0': c['D0'][1:], 'K0': flexible_joint_start(A_c[-(n - 1):], 0, nodes)[0]}
+    ends = []
+    for controller in ({}, without):
+        over = {'plant_simulator': {'parameters.mgl': 0.6}, 'adaptive_controller': controller}
+        trial = build_trials(exp, [over])[0]
+        rec = run_closed_loop(*trial[:3], exp.sample_period_ns,
+                              steps_of(2.5, exp.sample_period_ns), trial[3])
+        assert rec.diverged_at_ns is None and not rec.fault.any()
+        e1 = rec.positions[:, 0] - rec.reference[:, 0]
+        ends.append(np.abs(e1[rec.t_ns >= 2_000_000_000]).max())
+    print(f'max |e1| in the last 0.5 s: integral {ends[0]:.4e}, none {ends[1]:.4e}')
+    assert ends == pytest.approx([6.981e-08, 3.838e-02], rel=1e-3)
 
 
 @pytest.mark.parametrize('name', ['one_link_1khz', 'one_link_500hz', 'flexible_joint_1khz',

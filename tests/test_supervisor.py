@@ -182,3 +182,28 @@ def test_the_structures_time_starts_at_the_first_state_or_at_stamp_zero(origin):
     assert same == (origin == 'first_state')
     with pytest.raises(ValueError, match='time_origin'):
         Supervisor(exp.build()[2], dt, time_origin='boot')
+
+
+def test_integral_states_advance_by_the_laws_dt_and_reset_to_zero():
+    # flexible_joint_1khz: sigma, the integral of the link's error, is x[0]; a stamp jump
+    # (a restart after seconds) advances it by the nominal period as it does the laws, and
+    # ~/reset zeroes it with them
+    exp = load_experiment(f'{CONFIG}/flexible_joint_1khz.yaml')
+    controller = exp.build()[2]
+    sup = Supervisor(controller, 1_000_000, lock_step=False, log=lambda *a: None)
+    ref = [0.0] * 5
+    sup.reference(0, ref)
+    states = ((0, 0.01), (1_000_000, 0.02), (5_000_000_000, 0.03), (5_001_000_000, 0.0))
+    sigma = []
+    for t_ns, e1 in states:
+        sup.reference(t_ns, ref)
+        (cmd,) = sup.state(t_ns, lambda e1=e1: ([e1, e1], [0.0, 0.0]), now=t_ns * 1e-9)
+        assert cmd.kind == 'control'
+        sigma.append(cmd.x[0])
+    dt, expected = 1_000_000 * 1e-9, [0.0]       # the period, by the supervisor's arithmetic
+    for _, e1 in states[:-1]:
+        expected.append(expected[-1] + dt * e1)
+    assert sigma == expected
+    sup.reset()
+    (cmd,) = sup.state(5_002_000_000, lambda: ([0.5, 0.5], [0.0, 0.0]), now=5.002)
+    assert cmd.x[0] == 0.0 and controller.sigma.tolist() == [dt * 0.5]

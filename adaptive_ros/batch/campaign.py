@@ -237,13 +237,19 @@ def overrides(campaign: Campaign, exp, values: dict, i: int) -> dict:
     return out
 
 
-def figures(result, m: int) -> dict:
-    """Return the per-trial outcome columns of one batch result (m: its inputs)."""
+def figures(result, m: int, integral_states: int = 0) -> dict:
+    """
+    Return the per-trial outcome columns of one batch result.
+
+    ``m``: its inputs, whose position errors are x's first m states after the
+    ``integral_states`` (the controller's sigma, in front).
+    """
     n = result.max_abs_x.shape[1]
+    errors = slice(integral_states, integral_states + m)
     cols = {}
     with np.errstate(all='ignore'):
-        cols['max_error'] = result.max_abs_x[:, :m].max(axis=1)
-        cols['final_error'] = np.nanmax(result.final_abs_x[:, :m], axis=1)
+        cols['max_error'] = result.max_abs_x[:, errors].max(axis=1)
+        cols['final_error'] = np.nanmax(result.final_abs_x[:, errors], axis=1)
     cols['max_effort'] = result.max_abs_u.max(axis=1)
     for i in range(n):
         cols[f'max_abs_x{i}'] = result.max_abs_x[:, i]
@@ -281,8 +287,9 @@ def run_chunk(campaign: Campaign, start: int, stop: int, extra: dict | None = No
         idx = [k for k, p in enumerate(periods) if p == period]
         steps = int(round(campaign.duration * 1e9 / period))
         result = run_batch([trials[k] for k in idx], period, steps)
+        controller = trials[idx[0]][2]
         cols = {'trial': np.array([start + k for k in idx]),
-                **figures(result, trials[idx[0]][2].law.m)}
+                **figures(result, controller.law.m, controller.integral_states)}
         for key, value in cols.items():
             columns.setdefault(key, []).append(value)
     merged = {k: np.concatenate(v) for k, v in columns.items()}

@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from adaptive_ros.core.controller import with_integral
+
 
 def _stack(values) -> np.ndarray:
     """Return the trials' matrices (N, r, c), or one (r, c) if every trial has the same."""
@@ -202,12 +204,17 @@ class BatchController:
         if len(set(self.dt.tolist())) != 1:
             raise ValueError('trials with different sample periods run in separate batches')
         self.fault = np.zeros(self.N, dtype=bool)
+        self.integral_states = controllers[0].integral_states
+        if any(c.integral_states != self.integral_states for c in controllers):
+            raise ValueError('trials with different integral_states run in separate batches')
+        self.sigma = np.array([c.sigma for c in controllers]).reshape(self.N, -1)
 
     def keep(self, idx: np.ndarray) -> None:
         """Keep only the trials ``idx``."""
         self.law.keep(idx)
         self.structures = [self.structures[i] for i in idx]
-        for name in ('limit', 'anti_windup', 'adapting', 'fault_error_bound', 'dt', 'fault'):
+        for name in ('limit', 'anti_windup', 'adapting', 'fault_error_bound', 'dt', 'fault',
+                     'sigma'):
             setattr(self, name, getattr(self, name)[idx])
         self.N = len(idx)
 
@@ -238,6 +245,10 @@ class BatchController:
         law = self.law
         dt = float(self.dt[0]) * 1e-9
         x, F, w_bar = self.evaluate(t_ns * 1e-9, positions, velocities, reference)
+        k = self.integral_states
+        if k:
+            error = x[:, :k]
+            x, F = with_integral(self.sigma, x, F)
         w_hat = law.w_hat(w_bar)
         u = law.effort(F, w_hat)
         gain = self.input_gain(positions)
@@ -253,6 +264,9 @@ class BatchController:
         running = live & ~self.fault
         adapt = running & self.adapting & ~(self.anti_windup & saturated)
         law.advance(x, F, w_bar, w_hat, dt, adapt)
+        if k:           # AdaptiveController.step: held only where anti-windup holds the laws
+            held = self.anti_windup & saturated
+            self.sigma[~held] += dt * error[~held]
         # one sum each, as the supervisor checks (an overflowing sum is a divergence too)
         finite = np.isfinite(u.sum(axis=1)) & np.isfinite(law.vector.sum(axis=1))
         bound = self.fault_error_bound

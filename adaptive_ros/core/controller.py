@@ -43,6 +43,15 @@ def sample_period(last_ns: int | None, t_ns: int, nominal_ns: int, lock_step: bo
     return gap * 1e-9, False
 
 
+def with_integral(sigma: np.ndarray, x: np.ndarray, F: np.ndarray) -> tuple:
+    """
+    Return x and F with the integral states sigma in front: [sigma, x], [sigma, F].
+
+    sigma (k,) or (N, k); x (n,) or (N, n); F (s,) or (N, s): one run or N trials.
+    """
+    return np.concatenate([sigma, x], axis=-1), np.concatenate([sigma, F], axis=-1)
+
+
 class AdaptiveController:
     """
     Structure + AdaptiveLaw. The structure is any object with ``evaluate``.
@@ -50,10 +59,18 @@ class AdaptiveController:
     ``step(t, positions, velocities, reference, dt)``: positions/velocities
     (len(structure.joint_names),) in the structure's joint order, reference
     (len(structure.reference_signals),).
+
+    ``integral_states`` k > 0 adds integral action: sigma (k,), the time integral of the
+    structure's first k states (the position errors of the package's structures), stands in
+    front of its x and of its F, so the law works on x = [sigma, x_s] (n = n_s + k) and
+    K F holds a gain on sigma (s = s_s + k). sigma' = x_s[:k] is a chain of integrators in
+    the A of (14) like the structure's own, so Theorem 2.1 covers it; a steady error the
+    structure's state map cannot see (a nominal stiffness or gravity term) no longer stays.
+    It advances by forward Euler with the laws' dt, and holds where anti-windup holds them.
     """
 
     def __init__(self, structure, law: AdaptiveLaw, effort_limit=None,
-                 anti_windup: bool = False):
+                 anti_windup: bool = False, integral_states: int = 0):
         self.structure = structure
         self.law = law
         # A position-dependent input gain (Structure.input_gain) multiplies the law's u.
@@ -61,6 +78,13 @@ class AdaptiveController:
         self.adapting = True
         self.set_effort_limit(effort_limit)
         self.anti_windup = anti_windup
+        self.integral_states = int(integral_states)
+        self.sigma = np.zeros(self.integral_states)
+
+    def reset(self) -> None:
+        """Adaptive parameters back to their initial values, the integral states to zero."""
+        self.law.reset()
+        self.sigma = np.zeros(self.integral_states)
 
     def set_effort_limit(self, effort_limit) -> None:
         """Set a new limit (m,) of |u|, from the next step on; None: no limit."""
@@ -75,11 +99,17 @@ class AdaptiveController:
         Then the laws advance, unless frozen or (anti-windup) the effort saturated.
         """
         x, F, w_bar = self.structure.evaluate(t, positions, velocities, reference)
+        k = self.integral_states
+        if k:
+            error = x[:k]
+            x, F = with_integral(self.sigma, x, F)
         law = self.law
         used = law.state.as_vector()
         if not self.anti_windup:         # whether to adapt is known before u: one fused step
             u, V_s = law.step_with_lyapunov(x, F, w_bar, dt, self.adapting)
             u = self._gained(positions, u)
+            if k:
+                self.sigma = self.sigma + dt * error
             return ControlSample(u, x, V_s, used, self._clip(u), self.adapting)
         w_hat = law.w_hat(w_bar)
         u = self._gained(positions, u=law.effort(F, w_bar, w_hat=w_hat))
@@ -87,6 +117,8 @@ class AdaptiveController:
         adapt = self.adapting and not saturated
         if adapt:
             law.advance(x, F, w_bar, dt, w_hat)
+        if k and not saturated:
+            self.sigma = self.sigma + dt * error
         return ControlSample(u, x, law.V_s(x), used, saturated, adapt)
 
     def _gained(self, positions, u: np.ndarray) -> np.ndarray:

@@ -50,9 +50,16 @@ def adaptive_state_names(law) -> tuple:
     return tuple(names)
 
 
-def state_labels(adaptive_names, n: int) -> list[str]:
-    """Names of the ~/state vector: adaptive parameters, V_s, x_0..x_{n-1}, then the flags."""
-    return [*adaptive_names, 'V_s', *(f'x_{i}' for i in range(n)), *STATE_FLAGS]
+def state_labels(adaptive_names, n: int, integral_states: int = 0) -> list[str]:
+    """
+    Names of the ~/state vector: adaptive parameters, V_s, x, then the flags.
+
+    x (n,) is sigma_0..sigma_{k-1} (the integral states, k = ``integral_states``), then the
+    structure's x_0..x_{n-k-1}.
+    """
+    k = integral_states
+    return [*adaptive_names, 'V_s', *(f'sigma_{i}' for i in range(k)),
+            *(f'x_{i}' for i in range(n - k)), *STATE_FLAGS]
 
 
 def state_vector(adaptive, V_s: float, x, saturated: bool, fault: bool) -> np.ndarray:
@@ -331,8 +338,8 @@ class Supervisor:
 
     # ------------------------------------------------------------------ commands
     def reset(self) -> str:
-        """Adaptive parameters back to their initial values; a latched fault cleared."""
-        self.controller.law.reset()
+        """Adaptive parameters and integral states back to their start; a latched fault cleared."""
+        self.controller.reset()
         self.answers.clear()
         cleared, self.fault = self.fault, None
         return 'adaptive parameters reset to their initial values' + (

@@ -55,7 +55,7 @@ def write_trajectory(path: str, tr: Trajectory, config_path: str | None = None) 
 
 def write_samples(w: Ros2McapWriter, tr: Trajectory) -> None:
     """Write each sample of ``tr`` on the run topics of ``w`` (added already), in stamp order."""
-    labels = state_labels(tr.state_names, tr.x.shape[1])
+    labels = state_labels(tr.state_names, tr.x.shape[1], tr.integral_states)
     for k, t_ns in enumerate(tr.t_ns):
         t_ns = int(t_ns)
         w.write(T.JOINT_STATES, joint_state(t_ns, tr.joint_names, tr.positions[k],
@@ -90,7 +90,7 @@ def read_trajectory(path: str, namespace: str = '') -> Trajectory:
     first_js, first_cs = js[stamps[0]], cs[stamps[0]]
     labels = list(first_cs.name)
     iv = labels.index('V_s')
-    x_cols = [i for i, name in enumerate(labels) if name.startswith('x_')]
+    x_cols = [i for i, name in enumerate(labels) if name.startswith(('sigma_', 'x_'))]
     sat = labels.index('saturated') if 'saturated' in labels else None
     flt = labels.index('fault') if 'fault' in labels else None
     ref = by_topic.get(T.REFERENCE, {})
@@ -116,6 +116,7 @@ def read_trajectory(path: str, namespace: str = '') -> Trajectory:
         u=rows(lambda t: cmd[t].effort if t in cmd else [np.nan] * len(cmd_names),
                len(cmd_names)),
         x=cvals[:, x_cols], V_s=cvals[:, iv], state_names=tuple(labels[:iv]),
+        integral_states=sum(name.startswith('sigma_') for name in labels),
         adaptive=cvals[:, :iv],
         saturated=cvals[:, sat] > 0.5 if sat is not None else np.zeros(len(stamps), bool),
         fault=cvals[:, flt] > 0.5 if flt is not None else np.zeros(len(stamps), bool))
