@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from adaptive_ros.config import load_experiment
+from adaptive_ros.core.supervisor import LogThrottle
 from adaptive_ros.core.supervisor import RejectedInput
 from adaptive_ros.core.supervisor import Supervisor
 from conftest import CONFIG
@@ -207,3 +208,33 @@ def test_integral_states_advance_by_the_laws_dt_and_reset_to_zero():
     sup.reset()
     (cmd,) = sup.state(5_002_000_000, lambda: ([0.5, 0.5], [0.0, 0.0]), now=5.002)
     assert cmd.x[0] == 0.0 and controller.sigma.tolist() == [dt * 0.5]
+
+
+def test_without_a_log_each_kind_reaches_python_once_a_second(caplog):
+    # offline (no node) the supervisor logs to Python: 199 clipped samples are one warning,
+    # not 199; a fault still gets its own line
+    exp = load_experiment(f'{CONFIG}/one_link.yaml')
+    controller = exp.build()[2]
+    controller.set_effort_limit([1e-3])
+    sup = Supervisor(controller, DT, fault_error_bound=10.0)
+    with caplog.at_level('WARNING', logger='adaptive_ros.supervisor'):
+        for k in range(200):
+            sup.reference(k * DT, REF)
+            sup.state(k * DT, read(0.5, 0.0), now=0.0)
+        assert sup.counts['saturated'] == 199      # all but the first (u(0) = 0)
+        sup.reference(200 * DT, REF)
+        sup.state(200 * DT, read(50.0, 0.0), now=0.0)
+    messages = [r.getMessage() for r in caplog.records]
+    assert sum('clipped' in m for m in messages) == 1
+    assert sum('fault_error_bound' in m for m in messages) == 1
+
+
+def test_the_log_throttle_lets_a_kind_through_once_per_period():
+    now = [0.0]
+    throttle = LogThrottle(1.0, clock=lambda: now[0])
+    seen = []
+    for t in (0.0, 0.5, 0.99, 1.0, 1.5, 2.2):
+        now[0] = t
+        seen.append((throttle('stale'), throttle('fault')))
+    assert seen == [(True, True), (False, True), (False, True), (True, True), (False, True),
+                    (True, True)]

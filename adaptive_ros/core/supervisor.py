@@ -23,6 +23,7 @@ from dataclasses import dataclass
 from dataclasses import replace
 import logging
 from math import isfinite
+import time
 from typing import Callable
 
 import numpy as np
@@ -96,9 +97,39 @@ class Command:
         return state_vector(self.params, self.V_s, self.x, self.saturated, self.fault)
 
 
-def _log_to_python(level: str, message: str, key: str) -> None:
-    logging.getLogger('adaptive_ros.supervisor').log(
-        {'debug': 10, 'info': 20, 'warning': 30, 'error': 40}[level], message)
+class LogThrottle:
+    """
+    Let a repeated kind of message through at most once per ``period`` s of ``clock``.
+
+    ``throttle(key)`` is True when a message of kind ``key`` may be logged now. A fault and
+    the watchdog come once per event anyway and always pass.
+    """
+
+    ONCE_PER_EVENT = ('fault', 'watchdog')
+
+    def __init__(self, period: float = 1.0, clock: Callable[[], float] = time.monotonic):
+        self.period, self.clock = period, clock
+        self._last: dict[str, float] = {}
+
+    def __call__(self, key: str) -> bool:
+        if key in self.ONCE_PER_EVENT:
+            return True
+        now = self.clock()
+        if now - self._last.get(key, -float('inf')) < self.period:
+            return False
+        self._last[key] = now
+        return True
+
+
+def python_log(throttle: LogThrottle | None = None) -> Callable[[str, str, str], None]:
+    """Return a ``log(level, message, key)`` to Python's logging, throttled by key."""
+    throttle = throttle or LogThrottle()
+    logger = logging.getLogger('adaptive_ros.supervisor')
+
+    def log(level: str, message: str, key: str) -> None:
+        if throttle(key):
+            logger.log({'debug': 10, 'info': 20, 'warning': 30, 'error': 40}[level], message)
+    return log
 
 
 class Supervisor:
@@ -122,8 +153,9 @@ class Supervisor:
         line to the state's stamp, r(t) = r_k + (r_k - r_k-1) (t - t_k) / (t_k - t_k-1), so a
         moving reference is not read up to a period (and the transport) old.
     log : ``log(level, message, key)`` with level debug/info/warning/error and key the
-        event (rejected, stale, saturated, jump, fault, watchdog); Python's logging if
-        not given. Repeated messages are the caller's to throttle, by key.
+        event (rejected, stale, saturated, jump, fault, watchdog); if not given, Python's
+        logging with each kind at most once a second (:class:`LogThrottle`). A given one
+        gets every message, the caller's to throttle by key.
 
     """
 
@@ -150,7 +182,7 @@ class Supervisor:
         self.watchdog_timeout = watchdog_timeout
         self.fault_error_bound = fault_error_bound
         self.duration_ns = int(duration_ns)
-        self.log = log or _log_to_python
+        self.log = log or python_log()
         self.m = controller.law.m
         self.fault: str | None = None           # reason, while a fault is latched
         self.last_u = np.zeros(self.m)

@@ -59,6 +59,7 @@ from adaptive_ros.config import ConfigurationError
 from adaptive_ros.config import LIVE_CONTROLLER_PARAMETERS
 from adaptive_ros.config import LIVE_GAINS
 from adaptive_ros.core.supervisor import adaptive_state_names
+from adaptive_ros.core.supervisor import LogThrottle
 from adaptive_ros.core.supervisor import RejectedInput
 from adaptive_ros.core.supervisor import state_labels
 from adaptive_ros.nodes.cdr import Float64ArrayWriter
@@ -91,7 +92,7 @@ class AdaptiveControllerNode(ManagedNode):
         self.sim_clock = StampClock(self) if self.lock_step else None
         self.thread_priority = p['thread_priority']
         # the safety logic (core.supervisor); this node is its ROS side
-        self._logged: dict[str, float] = {}
+        self._throttle = LogThrottle()
         self.supervisor = build_supervisor(p, self.controller, log=self.log_event)
         self.joints = tuple(st.joint_names)
         self.command_joints = tuple(st.command_joints)
@@ -156,11 +157,8 @@ class AdaptiveControllerNode(ManagedNode):
         A repeated kind at most once a second (a fault and the watchdog come once per event
         anyway).
         """
-        now = time.monotonic()
-        if key not in ('fault', 'watchdog'):
-            if now - self._logged.get(key, -1e9) < 1.0:
-                return
-            self._logged[key] = now
+        if not self._throttle(key):
+            return
         logger = self.get_logger()
         # one call per severity: rclpy refuses two severities from one call site
         if level == 'error':
