@@ -197,7 +197,18 @@ def test_the_controller_tracks_a_wall_clock_robot(tmp_path, model):
     stamps = np.array(log['stamp'])[window]
     assert stamps[-1] - stamps[0] >= (seconds - 0.01) * 1e9     # the whole move was run
     assert new.mean() >= 0.7    # most periods had a fresh command (measured 0.79-0.97)
-    assert err.max() <= 1e-3, err.max(axis=0)
+    assert err.max() <= 1e-3, (err.max(axis=0), before_the_error(err, stamps, new))
+
+
+def before_the_error(err, stamps, new, bound=1e-3, span=500) -> str:
+    """What the robot saw in the ``span`` periods before |e| first passed ``bound``."""
+    k = int(np.flatnonzero(err.max(axis=1) > bound)[0])
+    lo = max(0, k - span)
+    gap_ms = np.diff(stamps[lo:k + 1]).max() * 1e-6 if k > lo else 0.0
+    quiet = np.diff(np.flatnonzero(np.r_[True, new[lo:k + 1], True])).max() - 1
+    return (f'|e| > {bound} first {(stamps[k] - stamps[0]) * 1e-9:.3f} s in; in the '
+            f'{k - lo} periods before, the longest robot period {gap_ms:.1f} ms, the longest '
+            f'run without a new command {quiet} periods')
 
 
 @pytest.mark.parametrize('model', ['one_link', 'two_link'])
