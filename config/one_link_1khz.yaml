@@ -39,21 +39,24 @@
   ros__parameters:
     structure: one_link           # F = e, w_bar = [q_r, q_r', cos q, sin q, r]
     # A_c = [[0, 1], [-p^2, -2 p]], a double pole at -p: reachable, unlike the printed one
-    # (paper-notes section 3). p = 120.0 rad/s and the gains below are the tuner's best
-    # (config/tuning/one_link_1khz.yaml, the plants' commands two periods late, a margin
-    # over the one a robot loop gives), found in three searches from p = 50,
-    # R = diag(100, 500), Y = 60, Z = 80, P1 = diag(1000, 10, 2, 5, 2).
-    A_c: [0.0, 1.0, -14410.67, -240.0889]
-    R: [7.267, 36.34]
+    # (paper-notes section 3). p = 100.09 rad/s and the gains below are the tuner's best
+    # (config/tuning/one_link_1khz.yaml, the plants' commands three periods late, a margin
+    # of two over the one a robot loop gives: a loaded machine's commands land 2-3 ms late),
+    # found in four searches from p = 50, R = diag(100, 500), Y = 60, Z = 80,
+    # P1 = diag(1000, 10, 2, 5, 2); the third, with a margin of one period (p = 120), lost
+    # the arm on the wall-clock robot when the machine was loaded.
+    A_c: [0.0, 1.0, -10017.978370068826, -200.179702799732]
+    R: [1.0427097094773545, 5.2142659752865095]
     B0: [0.0, 1.0]
     D0: [0.0, 1.0]
-    Y: [2127.3]
-    Z: [4922.1]
-    P1: [18272.0, 182.72, 36.54, 91.37, 36.54]
+    Y: [26252.90106317566]
+    Z: [5667.214051634101]
+    P1: [1067631.891216033, 10676.318912160328, 2135.030062666038, 5338.743755495235,
+         2135.030062666038]
     # The nominal start: with m l^2 = 1, e'' = u - d e' + w_bar theta1, so K_g = [-p^2,
     # -2 p + d], Phi = -1 and theta1 = [16, 8 - d, -(g/l) cos phi, (g/l) sin phi, -1]
     # (paper-notes section 3) make A + B0 K_g = A_c and cancel w exactly.
-    K0: [-14410.67, -239.0889]
+    K0: [-10017.978370068826, -199.179702799732]
     Phi0: [-1.0]
     theta1_0: [16.0, 7.0, -8.487048957087499, 4.9, -1.0]
     # real time: the reference carried to each state's stamp (a robot's reference samples

@@ -14,6 +14,7 @@ joint, as joint_state_broadcaster does. A period woken late is integrated all th
     python tests/stand_in_robot.py {one_link,two_link} --duration S --output LOG.json
         [--event-time S]   the example's parameter change (one-link: m 1 -> 0.8; two-link:
                            a 0.5 kg payload at the tip), seconds after the first command
+        [--priority N]     the physics loop's thread at SCHED_FIFO priority N
 
 It prints ``first command`` and ``first reference`` when each first arrived, and at the end
 writes LOG.json: per state published its stamp, q, q', the effort applied over the period
@@ -24,6 +25,7 @@ since the latest state was published (its latency, or more when it answers an ol
 import argparse
 import json
 import math
+import os
 import sys
 import threading
 import time
@@ -121,7 +123,8 @@ class StandInRobot(Node):
         self.periods = int(round(duration * 1e9 / PERIOD_NS))
         self.event_time = event_time
         self.log = {'stamp': [], 'q': [], 'qd': [], 'u': [], 'new': [], 'missed': 0,
-                    'reference': [], 'latency_ms': [], 'joints': list(model.joints)}
+                    'reference': [], 'latency_ms': [], 'joints': list(model.joints),
+                    'take_errors': []}
         self.pub = self.create_publisher(JointState, 'joint_states', QOS)
         self.create_subscription(Float64MultiArray, 'effort_controller/commands',
                                  self.on_command, QOS)
@@ -143,8 +146,14 @@ class StandInRobot(Node):
             print('first reference', flush=True)
         self.log['reference'].append([stamp, list(msg.position)])
 
-    def loop(self):
+    def loop(self, priority: int = 0):
         """Step the physics once per wall-clock period; publish each period's state."""
+        if priority:      # this thread only, as a hardware loop runs (SCHED_FIFO)
+            try:
+                os.sched_setscheduler(threading.get_native_id(), os.SCHED_FIFO,
+                                      os.sched_param(priority))
+            except OSError as exc:
+                print(f'priority {priority} not applied: {exc}', flush=True)
         t0 = time.monotonic_ns()
         epoch0 = time.time_ns()
         k = 0
@@ -192,6 +201,8 @@ def main(argv=None) -> int:
     parser.add_argument('--duration', type=float, required=True)
     parser.add_argument('--output', required=True)
     parser.add_argument('--event-time', type=float, default=None)
+    parser.add_argument('--priority', type=int, default=0,
+                        help="SCHED_FIFO priority of the physics loop's thread")
     args, ros_args = parser.parse_known_args(argv)
     # the loop thread gets the interpreter within 0.2 ms of asking (5 ms by default: periods
     # missed while the executor's thread runs callbacks)
@@ -201,11 +212,14 @@ def main(argv=None) -> int:
     node = StandInRobot(model, args.duration, args.event_time)
     executor = SingleThreadedExecutor()
     executor.add_node(node)
-    thread = threading.Thread(target=node.loop, daemon=True)
+    thread = threading.Thread(target=node.loop, args=(args.priority,), daemon=True)
     thread.start()
     try:
         while not node.done.is_set():
-            executor.spin_once(timeout_sec=0.05)
+            try:
+                executor.spin_once(timeout_sec=0.05)
+            except RuntimeError as exc:   # a failed take under load (rclpy#848): that message
+                node.log['take_errors'].append(str(exc))              # is lost, nothing more
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

@@ -1,10 +1,19 @@
 """The benchmark's baseline computes the same numbers (timings are printed, never asserted)."""
 
+import numpy as np
 import pytest
 
+from adaptive_ros.batch import build_trials
+from adaptive_ros.batch import run_batch
+from adaptive_ros.config import load_experiment
 from adaptive_ros.tools.bench import bench_offline
 from adaptive_ros.tools.bench import bench_step
 from adaptive_ros.tools.bench import EXAMPLES
+from adaptive_ros.tools.bench import plain_flexible_joint_batch
+from adaptive_ros.tools.sim import steps_of
+from conftest import CONFIG
+
+LINK_AT_HALF_A_SECOND = 0.7927167556643474     # rad, flexible_joint.yaml at t = 0.5 s
 
 
 @pytest.mark.parametrize('name', EXAMPLES)
@@ -21,3 +30,18 @@ def test_step_equals_the_paper_direct_baseline(name):
 def test_offline_loop_equals_the_loop_on_the_baseline(name):
     r = bench_offline(name, steps=500)
     assert r['max_effort_difference'] <= 1e-9
+
+
+def test_the_plain_batch_baseline_is_the_packages_batch():
+    # the straightforward NumPy batch the batched loop is timed beside computes the same run:
+    # the link angle half a second into the move within 6.9e-15 relative here (1.7e-16 at
+    # 0.3 s, 7.0e-16 after the whole 1.5 s). The tuned flexible joint amplifies rounding (one
+    # ulp of K moves its own run by 7.7e-6, test_batch), so the sums in another order part a
+    # little; the bound is that figure's decade.
+    exp = load_experiment(f'{CONFIG}/flexible_joint.yaml')
+    steps = steps_of(0.5, exp.sample_period_ns)
+    plain = plain_flexible_joint_batch(2, steps)
+    ours = run_batch(build_trials(exp, [{}] * 2), exp.sample_period_ns, steps, record=True)
+    link = ours.record['positions'][:, steps, 0]
+    assert link[0] == pytest.approx(LINK_AT_HALF_A_SECOND, rel=1e-9)   # moving
+    assert np.abs(plain['final_link'] - link).max() <= 1e-13 * np.abs(link).max()

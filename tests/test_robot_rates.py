@@ -21,10 +21,11 @@ from conftest import CONFIG
 
 # configuration: (measured max |e| per joint (rad), the bound, measured max |u| per joint,
 # the effort bound)
-CASES = {'one_link_1khz': ((4.512e-05,), 1e-3, (10.98,), None),
+CASES = {'one_link_1khz': ((1.218e-04,), 1e-3, (10.40,), None),
          'one_link_500hz': ((8.802e-05,), 1e-3, (13.28,), None),
          'flexible_joint_1khz': ((1.898e-06,), 1e-2, (0.5134,), 3.0),
          'two_link_1khz': ((6.800e-05, 3.266e-04), 1e-3, (37.99, 16.25), None),
+         'two_link_1khz_margin': ((6.864e-05, 4.785e-04), 1e-3, (37.99, 16.25), None),
          'two_link_500hz': ((2.109e-04, 6.150e-04), 1e-3, (38.00, 16.25), None)}
 
 
@@ -50,13 +51,13 @@ def test_a_robot_rate_configuration_meets_its_bound(name):
 
 
 def test_the_one_link_arm_adapts_past_its_nominal_start():
-    # after the mass change (at 0.5 s) the laws frozen at the nominal start keep 2.9 times
+    # after the mass change (at 0.5 s) the laws frozen at the nominal start keep 1.5 times
     # the error of the adapting ones (measured, deterministic: held to the figures)
     adapting, frozen = run('one_link_1khz'), run('one_link_1khz', start_frozen=True)
     late = adapting.t_ns >= 1_000_000_000
     assert (frozen.adaptive == frozen.adaptive[0]).all()          # held from the start
-    assert np.abs(adapting.x[late, 0]).max() == pytest.approx(4.482e-05, rel=1e-3)
-    assert np.abs(frozen.x[late, 0]).max() == pytest.approx(1.309e-04, rel=1e-3)
+    assert np.abs(adapting.x[late, 0]).max() == pytest.approx(1.214e-04, rel=1e-3)
+    assert np.abs(frozen.x[late, 0]).max() == pytest.approx(1.881e-04, rel=1e-3)
 
 
 def nominal_start(name):
@@ -125,8 +126,7 @@ def test_integral_action_removes_the_offset_the_state_map_leaves():
     assert ends == pytest.approx([6.981e-08, 3.838e-02], rel=1e-3)
 
 
-@pytest.mark.parametrize('name', ['one_link_1khz', 'one_link_500hz', 'flexible_joint_1khz',
-                                  'two_link_1khz', 'two_link_500hz'])
+@pytest.mark.parametrize('name', sorted(CASES))
 def test_the_nominal_start_is_the_model_s(name):
     # K0, Phi0 and theta1_0 as written in the file are the feedback linearisation the nominal
     # plant implies with the file's A_c (to the digits the file gives them)
@@ -135,3 +135,26 @@ def test_the_nominal_start_is_the_model_s(name):
     np.testing.assert_allclose(c['K0'], K_g, rtol=1e-6)
     np.testing.assert_allclose(c['Phi0'], Phi, rtol=0, atol=0)
     np.testing.assert_allclose(c['theta1_0'], theta1, rtol=1e-12)
+
+
+def run_late(name, delay):
+    """Run ``name`` with its commands applied ``delay`` periods after their states."""
+    exp = load_experiment(f'{CONFIG}/{name}.yaml')
+    trial = build_trials(exp, [{'plant_simulator': {'input_delay': delay}}])[0]
+    return run_closed_loop(*trial[:3], exp.sample_period_ns,
+                           steps_of(exp.duration, exp.sample_period_ns), trial[3])
+
+
+@pytest.mark.parametrize('name, error', [('one_link_1khz', (2.264e-04,)),
+                                         ('two_link_1khz_margin', (9.217e-05, 4.973e-04))])
+def test_the_margin_gains_track_with_the_commands_four_periods_late(name, error):
+    # searched with the commands three periods late: at four they still meet the bound
+    # (measured, deterministic), where two_link_1khz.yaml's, searched at two, lose it at three
+    rec = run_late(name, 4)
+    assert rec.diverged_at_ns is None and not rec.saturated.any()
+    np.testing.assert_allclose(np.abs(rec.x[:, :len(error)]).max(axis=0), error, rtol=1e-3)
+
+
+def test_the_high_bandwidth_arm_loses_the_bound_three_periods_late():
+    rec = run_late('two_link_1khz', 3)
+    assert np.abs(rec.x[:, :2]).max() > 0.5 and rec.saturated.sum() > 1000

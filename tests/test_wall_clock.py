@@ -33,6 +33,10 @@ from ros_helpers import ros_env
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 RESTART_AT = 2.0                # s after ~/start
+#: SCHED_FIFO priority of the stand-in's physics loop, as a robot's hardware loop runs: its
+#: periods then keep time whatever the suite's other processes do (normal scheduling lost up
+#: to 28 ms at once here). The controller and the reference generator run as shipped.
+PRIORITY = 50
 # model, configuration, reference columns of each joint's q_r, the run after ~/start (s),
 # the parameter change (s after the first command), the reference generator's own settings
 CASES = {'one_link': ('one_link_1khz.yaml', (0,), 6.0, 3.0, ()),
@@ -46,7 +50,8 @@ class Robot:
         self.log = log
         self.proc = subprocess.Popen(
             [sys.executable, os.path.join(HERE, 'stand_in_robot.py'), model, '--duration',
-             '120', '--output', log, '--event-time', str(CASES[model][3])],
+             '120', '--output', log, '--event-time', str(CASES[model][3]), '--priority',
+             str(PRIORITY)],
             env=ros_env(domain), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
             stdin=subprocess.DEVNULL, text=True)
         self.commanded = threading.Event()
@@ -182,7 +187,7 @@ def report(model, log, err, lat, new):
     print(f'{model}: max |q - q_r| {err.max(axis=0)} over {len(err)} periods; missed periods '
           f'{log["missed"]}; periods without a new command {np.count_nonzero(~new)}; command '
           f'latency ms p50 {np.percentile(lat, 50):.3f} p99 {np.percentile(lat, 99):.3f} '
-          f'max {lat.max():.3f}')
+          f'max {lat.max():.3f}; messages the robot failed to take {len(log["take_errors"])}')
 
 
 @pytest.mark.parametrize('model', sorted(CASES))
@@ -201,7 +206,7 @@ def test_the_controller_tracks_a_wall_clock_robot(tmp_path, model):
 
 
 def before_the_error(err, stamps, new, bound=1e-3, span=500) -> str:
-    """What the robot saw in the ``span`` periods before |e| first passed ``bound``."""
+    """Say what the robot saw in the ``span`` periods before |e| first passed ``bound``."""
     k = int(np.flatnonzero(err.max(axis=1) > bound)[0])
     lo = max(0, k - span)
     gap_ms = np.diff(stamps[lo:k + 1]).max() * 1e-6 if k > lo else 0.0

@@ -3,7 +3,8 @@ adaptive-ros-bench: every performance figure, each beside its baseline in the sa
 
 1. controller step (effort + update of K, Phi, theta1_hat, theta2_hat) per example,
    median and p99, beside a plain NumPy implementation written as the paper reads;
-2. offline closed loop, steps/s, beside the same loop on that baseline;
+2. offline closed loop, steps/s, beside the same loop on that baseline; the batched loop
+   (1000 trials) beside it, and the flexible joint's beside a plain NumPy batch;
 3. lock-step across processes (with and without the recorder), steps/s, beside a bare
    rclpy ring of three processes passing the same messages with no control math, once
    with rclpy's messages and once serialised as the nodes do it (nodes.cdr);
@@ -186,6 +187,86 @@ def bench_batch(name, trials=1000, steps=300):
             'trial_steps_per_s': trials * steps / result.wall_time}
 
 
+def plain_flexible_joint_batch(trials=1000, steps=300, name='flexible_joint'):
+    """
+    Run a straightforward NumPy batch of the flexible joint's closed loop (#14's baseline).
+
+    As one would write it outside the package, from the paper: the trials' states as
+    (N, 4) arrays and their plant parameters as (N,) arrays (a Monte-Carlo set), the
+    structure's map, (5)-(9) with einsum, RK4 substeps with the effort held; no supervisor
+    (fault latch, V_s), no record. Returns its trial-steps/s and its final link angles
+    (N,), which :func:`bench_batch_beside_plain` checks against the package's batch.
+    """
+    exp = load_experiment(os.path.join(CONFIG, f'{name}.yaml'))
+    plant, reference, controller = exp.build()
+    law, prm = controller.law, controller.structure.params
+    pp = plant.params
+    I, J, Ks, beta, mgl = (np.full(trials, float(pp[key]))
+                           for key in ('I', 'J', 'K', 'beta', 'mgl'))
+    nI, nK, nmgl = prm['I'], prm['K'], prm['mgl']
+    P, B0, D0 = law.P, law.B0, law.D0
+    Y, Z = law.Y, law.Z
+    P1_inv, P2_inv = np.linalg.inv(law.P1), np.linalg.inv(law.P2)
+    G = float(law.G_hat[0, 0])
+    st = law.initial_state
+    K = np.tile(st.K.ravel(), (trials, 1))                    # (N, s)
+    Phi = np.tile(st.Phi.ravel(), (trials, 1))                # (N, d)
+    th1 = np.tile(st.theta1_hat.ravel(), (trials, 1))         # (N, p)
+    th2 = np.tile(st.theta2_hat.ravel(), (trials, 1))         # (N, d)
+    X = np.tile(np.asarray(plant.x, float), (trials, 1))      # (N, 4)
+    dt = exp.sample_period_ns * 1e-9
+    h = dt / plant.substeps
+    Pb = (P @ B0).ravel()                                     # B0^T P, (n,)
+    PD = P @ D0                                               # (n, d)
+
+    def f(X, u):
+        spring = Ks * (X[:, 2] - X[:, 0])
+        return np.stack([X[:, 1], (spring - mgl * np.sin(X[:, 0])) / I, X[:, 3],
+                         (u - beta * X[:, 3] - spring) / J], axis=1)
+
+    start = time.perf_counter()
+    for k in range(steps):
+        r = np.asarray(reference.sample(k * dt), float)
+        s1, c1 = np.sin(X[:, 0]), np.cos(X[:, 0])
+        x3 = (nK * (X[:, 2] - X[:, 0]) - nmgl * s1) / nI
+        x4 = (nK * (X[:, 3] - X[:, 1]) - nmgl * c1 * X[:, 1]) / nI
+        e = np.stack([X[:, 0] - r[0], X[:, 1] - r[1], x3 - r[2], x4 - r[3]], axis=1)
+        F = np.concatenate([e, np.stack([s1, x3 * c1, X[:, 1] * c1, X[:, 1] ** 2 * s1],
+                                        axis=1)], axis=1)
+        w_bar = np.zeros((4, 4))
+        w_bar[3] = r[1:5]
+        w = th1 @ w_bar.T + th2                               # w_hat (N, d)
+        u = G * (np.einsum('ns,ns->n', K, F) + np.einsum('nd,nd->n', Phi, w))   # (5)
+        g = e @ Pb                                            # B0^T P x, (N,)
+        gd = e @ PD                                           # D0^T P x, (N, d)
+        K -= dt * g[:, None] * (F @ Y)                        # (6)
+        Phi -= dt * g[:, None] * (w @ Z)                      # (7)
+        th1 += dt * (gd @ w_bar) @ P1_inv                     # (8)
+        th2 += dt * gd @ P2_inv                               # (9)
+        for _ in range(plant.substeps):
+            k1 = f(X, u)
+            k2 = f(X + 0.5 * h * k1, u)
+            k3 = f(X + 0.5 * h * k2, u)
+            k4 = f(X + h * k3, u)
+            X = X + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    wall = time.perf_counter() - start
+    return {'trial_steps_per_s': trials * steps / wall, 'final_link': X[:, 0].copy()}
+
+
+def bench_batch_beside_plain(trials=1000, steps=300):
+    """Time the package's batch of the flexible joint beside the plain one, in one run."""
+    from adaptive_ros.batch import build_trials
+    from adaptive_ros.batch import run_batch
+    exp = load_experiment(os.path.join(CONFIG, 'flexible_joint.yaml'))
+    plain = plain_flexible_joint_batch(trials, steps)
+    result = run_batch(build_trials(exp, [{}] * trials), exp.sample_period_ns, steps,
+                       record=False)
+    ours = trials * steps / result.wall_time
+    return {'trials': trials, 'trial_steps_per_s': ours,
+            'plain_trial_steps_per_s': plain['trial_steps_per_s'],
+            'ratio': ours / plain['trial_steps_per_s'], 'final_link': plain['final_link']}
+
+
 def _loop_line(text):
     found = re.findall(r'^loop: (\{.*\})$', text, re.M)
     return json.loads(found[-1]) if found else None
@@ -295,6 +376,10 @@ def main(argv=None) -> int:
         result['batch'].append(r)
         print(f"   {name:<16}{r['trial_steps_per_s']:>10.0f}  "
               f"{r['speedup_over_offline']:.1f}x the one-run loop")
+    plain = bench_batch_beside_plain()
+    result['batch_beside_plain'] = {k: v for k, v in plain.items() if k != 'final_link'}
+    print(f"   flexible joint again {plain['trial_steps_per_s']:>10.0f}  beside a plain NumPy "
+          f"batch {plain['plain_trial_steps_per_s']:.0f}: {plain['ratio']:.2f}x")
     if not args.quick:
         d = args.domain_id
         print('3. lock-step across processes (flexible joint, 15 000 steps), steps/s')

@@ -10,7 +10,7 @@ campaign:
   chunk: 60
   grid:
     sample_period_ns: [1000000]
-    plant_simulator.input_delay: [2]   # a margin: the commands of a loaded machine land late
+    plant_simulator.input_delay: [3]   # a margin: the commands of a loaded machine land late
   draw:
     plant_simulator.parameters.m: {scale: {uniform: [0.8, 1.2]}}
     plant_simulator.parameters.l: {scale: {uniform: [0.8, 1.2]}}

@@ -1,0 +1,38 @@
+# Gains for the two-link arm on a slower robot loop (two_link_1khz_margin.yaml) from its
+# nominal start, the search's commands three periods late (a margin of two over the robot
+# loop's one; two_link_1khz.yaml's, searched at two, diverge at three): the
+# poles of A_c (K0 follows), R, the adaptation gains and the normalisation mu, each
+# candidate on 40 arms with every physical parameter within +-20 % over the whole 4 s run
+# (the payload included), within the effort limits.
+# adaptive-ros-tune config/tuning/two_link_1khz_margin.yaml --output runs/tune_two_link_margin
+experiment: ../two_link_1khz_margin.yaml
+campaign:
+  trials: 40
+  seed: 2
+  chunk: 40
+  grid:
+    sample_period_ns: [1000000]
+    plant_simulator.input_delay: [3]   # a margin: the commands of a loaded machine land late
+  draw:
+    plant_simulator.parameters.m1: {scale: {uniform: [0.8, 1.2]}}
+    plant_simulator.parameters.l1: {scale: {uniform: [0.8, 1.2]}}
+    plant_simulator.parameters.lc1: {scale: {uniform: [0.8, 1.2]}}
+    plant_simulator.parameters.I1: {scale: {uniform: [0.8, 1.2]}}
+    plant_simulator.parameters.m2: {scale: {uniform: [0.8, 1.2]}}
+    plant_simulator.parameters.l2: {scale: {uniform: [0.8, 1.2]}}
+    plant_simulator.parameters.lc2: {scale: {uniform: [0.8, 1.2]}}
+    plant_simulator.parameters.I2: {scale: {uniform: [0.8, 1.2]}}
+    plant_simulator.parameters.fv1: {scale: {uniform: [0.8, 1.2]}}
+    plant_simulator.parameters.fv2: {scale: {uniform: [0.8, 1.2]}}
+    plant_simulator.parameters.g: {scale: {uniform: [0.8, 1.2]}}
+search:
+  adaptive_controller.A_c: [0.5, 1.5]
+  adaptive_controller.R: [0.01, 100.0]
+  adaptive_controller.Y: [0.01, 100.0]
+  adaptive_controller.Z: [0.01, 100.0]
+  adaptive_controller.P1: [0.01, 100.0]
+  adaptive_controller.normalisation: [0.01, 100.0]
+cost: {percentile: 95, effort_limit: 80.0}
+sampler: tpe
+candidates: 80
+seed: 1
