@@ -238,3 +238,19 @@ def test_the_log_throttle_lets_a_kind_through_once_per_period():
         seen.append((throttle('stale'), throttle('fault')))
     assert seen == [(True, True), (False, True), (False, True), (True, True), (False, True),
                     (True, True)]
+
+
+def test_after_a_deactivation_the_first_sample_steps_the_laws_by_the_nominal_period():
+    # real time: a gap of up to ten periods is stepped as it is (a late state), but the gap
+    # of a deactivation is not time the laws integrate the error over
+    sup, controller, _ = one_link(lock_step=False)
+    steps = []
+    step = controller.step
+    controller.step = lambda *a: steps.append(a[-1]) or step(*a)
+    sup.reference(0, REF)
+    for t_ns in (0, DT, 4 * DT):                       # a late state: 3 periods' gap
+        sup.state(t_ns, read(0.1, 0.0), now=0.0)
+    sup.deactivate()
+    sup.resume()
+    sup.state(9 * DT, read(0.1, 0.0), now=0.0)         # 5 periods after, reactivated
+    assert steps == [DT * 1e-9, DT * 1e-9, 3 * DT * 1e-9, DT * 1e-9]

@@ -382,6 +382,16 @@ class Supervisor:
         self.controller.adapting = not frozen
         return 'adaptation frozen' if frozen else 'adaptation running'
 
+    def resume(self) -> None:
+        """
+        Start answering again after :meth:`deactivate` (a managed node's activation).
+
+        The first sample after it advances the laws by the nominal period, not by the gap
+        since the last one answered before (up to ten periods would count as one Euler step,
+        taken with the error the link gathered while no one controlled it).
+        """
+        self.last_stamp_ns = None
+
     def deactivate(self) -> Command:
         """
         Return the safe effort on leaving control (a managed node's deactivation).

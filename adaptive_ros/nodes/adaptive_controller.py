@@ -130,8 +130,10 @@ class AdaptiveControllerNode(ManagedNode):
         """
         Answer states from now on, with the adaptive parameters held.
 
-        The initial ones after configure; ~/reset restores them.
+        The initial ones after configure; ~/reset restores them. The first sample after
+        activation steps the laws by the nominal period (Supervisor.resume).
         """
+        self.supervisor.resume()
         self.arm_watchdog()
 
     def deactivate(self) -> None:
