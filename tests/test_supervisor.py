@@ -250,7 +250,9 @@ def test_after_a_deactivation_the_first_sample_steps_the_laws_by_the_nominal_per
     sup.reference(0, REF)
     for t_ns in (0, DT, 4 * DT):                       # a late state: 3 periods' gap
         sup.state(t_ns, read(0.1, 0.0), now=0.0)
-    sup.deactivate()
+    assert sup.deactivate().t_ns == 4 * DT
     sup.resume()
+    (again,) = sup.state(4 * DT, read(0.1, 0.0), now=0.0)   # the last stamp, seen again
+    assert again.kind == 'repeat' and len(steps) == 3
     sup.state(9 * DT, read(0.1, 0.0), now=0.0)         # 5 periods after, reactivated
     assert steps == [DT * 1e-9, DT * 1e-9, 3 * DT * 1e-9, DT * 1e-9]

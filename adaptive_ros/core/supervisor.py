@@ -121,9 +121,9 @@ class LogThrottle:
         return True
 
 
-def python_log(throttle: LogThrottle | None = None) -> Callable[[str, str, str], None]:
+def python_log() -> Callable[[str, str, str], None]:
     """Return a ``log(level, message, key)`` to Python's logging, throttled by key."""
-    throttle = throttle or LogThrottle()
+    throttle = LogThrottle()
     logger = logging.getLogger('adaptive_ros.supervisor')
 
     def log(level: str, message: str, key: str) -> None:
@@ -187,6 +187,7 @@ class Supervisor:
         self.fault: str | None = None           # reason, while a fault is latched
         self.last_u = np.zeros(self.m)
         self.last_stamp_ns: int | None = None  # of the last sample the law stepped at
+        self.resumed = False                   # the next sample steps by the nominal period
         self.first_stamp_ns: int | None = None
         self.last_state_time: float | None = None
         self.watchdog_tripped = False
@@ -242,7 +243,8 @@ class Supervisor:
         """
         if self.fault is not None:
             return self._held(t_ns, np.zeros(self.m), 'fault')
-        last, self.last_stamp_ns = self.last_stamp_ns, t_ns
+        last = None if self.resumed else self.last_stamp_ns
+        self.last_stamp_ns, self.resumed = t_ns, False
         dt, jumped = sample_period(last, t_ns, self.dt_ns, self.lock_step)
         if jumped:
             self.log('warning', f'state stamps jumped by {(t_ns - last) * 1e-9:.6f} s: sample '
@@ -388,9 +390,10 @@ class Supervisor:
 
         The first sample after it advances the laws by the nominal period, not by the gap
         since the last one answered before (up to ten periods would count as one Euler step,
-        taken with the error the link gathered while no one controlled it).
+        taken with the error the link gathered while no one controlled it). The last stamp
+        answered stays what the watchdog and a repeated state are judged by.
         """
-        self.last_stamp_ns = None
+        self.resumed = True
 
     def deactivate(self) -> Command:
         """

@@ -195,7 +195,7 @@ def plain_flexible_joint_batch(trials=1000, steps=300, name='flexible_joint'):
     (N, 4) arrays and their plant parameters as (N,) arrays (a Monte-Carlo set), the
     structure's map, (5)-(9) with einsum, RK4 substeps with the effort held; no supervisor
     (fault latch, V_s), no record. Returns its trial-steps/s and its final link angles
-    (N,), which :func:`bench_batch_beside_plain` checks against the package's batch.
+    (N,) (tests/test_bench.py holds them to the package's batch).
     """
     exp = load_experiment(os.path.join(CONFIG, f'{name}.yaml'))
     plant, reference, controller = exp.build()
@@ -255,16 +255,10 @@ def plain_flexible_joint_batch(trials=1000, steps=300, name='flexible_joint'):
 
 def bench_batch_beside_plain(trials=1000, steps=300):
     """Time the package's batch of the flexible joint beside the plain one, in one run."""
-    from adaptive_ros.batch import build_trials
-    from adaptive_ros.batch import run_batch
-    exp = load_experiment(os.path.join(CONFIG, 'flexible_joint.yaml'))
-    plain = plain_flexible_joint_batch(trials, steps)
-    result = run_batch(build_trials(exp, [{}] * trials), exp.sample_period_ns, steps,
-                       record=False)
-    ours = trials * steps / result.wall_time
-    return {'trials': trials, 'trial_steps_per_s': ours,
-            'plain_trial_steps_per_s': plain['trial_steps_per_s'],
-            'ratio': ours / plain['trial_steps_per_s'], 'final_link': plain['final_link']}
+    plain = plain_flexible_joint_batch(trials, steps)['trial_steps_per_s']
+    ours = bench_batch('flexible_joint', trials, steps)['trial_steps_per_s']
+    return {'trials': trials, 'trial_steps_per_s': ours, 'plain_trial_steps_per_s': plain,
+            'ratio': ours / plain}
 
 
 def _loop_line(text):
@@ -377,7 +371,7 @@ def main(argv=None) -> int:
         print(f"   {name:<16}{r['trial_steps_per_s']:>10.0f}  "
               f"{r['speedup_over_offline']:.1f}x the one-run loop")
     plain = bench_batch_beside_plain()
-    result['batch_beside_plain'] = {k: v for k, v in plain.items() if k != 'final_link'}
+    result['batch_beside_plain'] = plain
     print(f"   flexible joint again {plain['trial_steps_per_s']:>10.0f}  beside a plain NumPy "
           f"batch {plain['plain_trial_steps_per_s']:.0f}: {plain['ratio']:.2f}x")
     if not args.quick:
