@@ -94,6 +94,10 @@ def test_real_time_commands_nothing_before_its_first_reference():
     sup, _, log = one_link(lock_step=False, max_input_age=0.01, stale_policy='zero')
     assert sup.state(0, read(0.01, 0.0), now=0.0) == []
     assert ('warning', 'waiting') in log and sup.counts['stale'] == 0
+    # a reference too old for the state before anything was commanded: silence too (its
+    # zero was the first command a wall-clock robot got once, and dropped the arm)
+    sup.reference(-20_000_000, REF)
+    assert sup.state(0, read(0.01, 0.0), now=0.0) == [] and sup.counts['stale'] == 0
     sup.reference(DT, REF)
     (first,) = sup.state(DT, read(0.01, 0.0), now=0.0)
     assert first.kind == 'control'

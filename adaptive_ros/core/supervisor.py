@@ -303,12 +303,15 @@ class Supervisor:
             _remember(self.pending, t_ns, (pos, vel))
             return []
         ref = self.latest_reference
-        if ref is None and not self.counts['answered']:
-            # Nothing to command yet: a robot's driver keeps what it holds (its brakes, its
-            # hold), where a zero effort would drop an arm under gravity.
-            self.log('warning', 'no reference yet: no command until one comes', 'waiting')
+        stale = ref is None or abs(t_ns - ref[0]) > self._max_input_age_ns
+        if stale and not self.counts['answered']:
+            # Nothing commanded yet, so nothing to hold: a robot's driver keeps what it holds
+            # (its brakes, its hold), where a zero effort would drop an arm under gravity.
+            self.log('warning', 'no reference yet' if ref is None else
+                     f'the reference is older than {self.max_input_age} s' +
+                     ': no command until a fresh one comes', 'waiting')
             return []
-        if ref is None or abs(t_ns - ref[0]) > self._max_input_age_ns:
+        if stale:
             self.counts['stale'] += 1
             self.log('warning', f'reference missing or older than {self.max_input_age} s: '
                      f'{self.stale_policy} effort', 'stale')
