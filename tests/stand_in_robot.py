@@ -12,17 +12,22 @@ joint, as joint_state_broadcaster does. A period woken late is integrated all th
 (the physics does not wait) and counted as missed.
 
     python tests/stand_in_robot.py {one_link,two_link} --duration S --output LOG.json
-        [--event-time S]   the example's parameter change (one-link: m 1 -> 0.8; two-link:
-                           a 0.5 kg payload at the tip), seconds after the first command
-        [--priority N]     the physics loop's thread at SCHED_FIFO priority N
+        [--priority N]     every thread of the process at SCHED_FIFO priority N
 
-It prints ``first command`` and ``first reference`` when each first arrived, and at the end
-writes LOG.json: per state published its stamp, q, q', the effort applied over the period
-before it and whether that was a new command; the reference samples; per command, the time
-since the latest state was published (its latency, or more when it answers an older state).
+A line ``event EPOCH_NS`` on its standard input schedules the example's parameter change
+(one-link: m 1 -> 0.8; two-link: a 0.5 kg payload at the tip) for the first period stamped
+at or after that time, so that it falls at the same point of the trajectory in every run.
+
+It prints ``first command`` and ``first reference`` when each first arrived and whether the
+priority was applied, and at the end writes LOG.json: per state published its stamp, q, q',
+the effort applied over the period before it and whether that was a new command; the
+reference samples; per command, the time since the latest state was published (its
+latency, or more when it answers an older state); the stamp of the event's period; the
+publishes that took over 5 ms (stamp, ns).
 """
 
 import argparse
+import gc
 import json
 import math
 import os
@@ -32,7 +37,7 @@ import time
 
 import rclpy
 from rclpy.executors import ExternalShutdownException
-from rclpy.executors import SingleThreadedExecutor
+from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
@@ -112,7 +117,7 @@ def rk4(model, q, qd, u, dt):
 class StandInRobot(Node):
     """The hardware loop, its joint_state_broadcaster and its forward_command_controller."""
 
-    def __init__(self, model, duration: float, event_time: float | None):
+    def __init__(self, model, duration: float):
         super().__init__('stand_in_robot')
         self.model = model
         self.q, self.qd = list(model.q0), [0.0] * len(model.q0)
@@ -121,10 +126,10 @@ class StandInRobot(Node):
         self.lock = threading.Lock()         # the command's pair, read and cleared as one
         self.first_command_k = None
         self.periods = int(round(duration * 1e9 / PERIOD_NS))
-        self.event_time = event_time
+        self.event_ns = None                 # from standard input
         self.log = {'stamp': [], 'q': [], 'qd': [], 'u': [], 'new': [], 'missed': 0,
                     'reference': [], 'latency_ms': [], 'joints': list(model.joints),
-                    'take_errors': []}
+                    'take_errors': [], 'event_stamp': None, 'slow_publish': []}
         self.pub = self.create_publisher(JointState, 'joint_states', QOS)
         self.create_subscription(Float64MultiArray, 'effort_controller/commands',
                                  self.on_command, QOS)
@@ -140,6 +145,13 @@ class StandInRobot(Node):
             if stamp is not None:    # the latency of the answer to the latest state, at most
                 self.log['latency_ms'].append((time.monotonic_ns() - sent) * 1e-6)
 
+    def read_events(self, stream):
+        """Take ``event EPOCH_NS`` lines: the parameter change at that time."""
+        for line in stream:
+            word, _, value = line.partition(' ')
+            if word == 'event':
+                self.event_ns = int(value)
+
     def on_reference(self, msg):
         stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
         if not self.log['reference']:
@@ -148,10 +160,14 @@ class StandInRobot(Node):
 
     def loop(self, priority: int = 0):
         """Step the physics once per wall-clock period; publish each period's state."""
-        if priority:      # this thread only, as a hardware loop runs (SCHED_FIFO)
+        if priority:
+            # every thread, as a hardware loop's process runs: with the executor's thread
+            # (or the DDS layer's) left behind, this one waits on the interpreter lock that
+            # a preempted thread holds, and a loaded machine stalls the loop all the same
             try:
-                os.sched_setscheduler(threading.get_native_id(), os.SCHED_FIFO,
-                                      os.sched_param(priority))
+                for tid in os.listdir('/proc/self/task'):
+                    os.sched_setscheduler(int(tid), os.SCHED_FIFO, os.sched_param(priority))
+                print(f'priority {priority} applied', flush=True)
             except OSError as exc:
                 print(f'priority {priority} not applied: {exc}', flush=True)
         t0 = time.monotonic_ns()
@@ -174,9 +190,10 @@ class StandInRobot(Node):
                     if self.first_command_k is None:
                         self.first_command_k = k
                         print('first command', flush=True)
-                    if self.event_time is not None and \
-                            (k - self.first_command_k) * PERIOD_NS == int(self.event_time * 1e9):
+                    if self.event_ns is not None and self.log['event_stamp'] is None and \
+                            epoch0 + (k + 1) * PERIOD_NS >= self.event_ns:
                         self.model.event()
+                        self.log['event_stamp'] = epoch0 + (k + 1) * PERIOD_NS
                     self.q, self.qd = rk4(self.model, self.q, self.qd, u, PERIOD_NS * 1e-9)
                 applied = u
                 k += 1
@@ -186,7 +203,11 @@ class StandInRobot(Node):
                              effort=[0.0, *(applied or [0.0] * len(self.q))])
             msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(stamp, 1_000_000_000)
             self.last_sent = (stamp, time.monotonic_ns())
+            before = time.monotonic_ns()
             self.pub.publish(msg)
+            took = time.monotonic_ns() - before
+            if took > 5 * PERIOD_NS:      # the DDS layer held the loop up (seen: 333 ms twice)
+                self.log['slow_publish'].append([stamp, took])
             self.log['stamp'].append(stamp)
             self.log['q'].append(list(self.q))
             self.log['qd'].append(list(self.qd))
@@ -200,17 +221,24 @@ def main(argv=None) -> int:
     parser.add_argument('model', choices=('one_link', 'two_link'))
     parser.add_argument('--duration', type=float, required=True)
     parser.add_argument('--output', required=True)
-    parser.add_argument('--event-time', type=float, default=None)
     parser.add_argument('--priority', type=int, default=0,
-                        help="SCHED_FIFO priority of the physics loop's thread")
+                        help='SCHED_FIFO priority of every thread of the process')
     args, ros_args = parser.parse_known_args(argv)
     # the loop thread gets the interpreter within 0.2 ms of asking (5 ms by default: periods
     # missed while the executor's thread runs callbacks)
     sys.setswitchinterval(2e-4)
+    # the log grows by some ten containers a period: the collector's full passes over it
+    # stood the loop still for 14-26 ms (a hardware loop allocates nothing); this process
+    # makes no cycles that outlive it
+    gc.disable()
     rclpy.init(args=ros_args)
     model = OneLink() if args.model == 'one_link' else TwoLink()
-    node = StandInRobot(model, args.duration, args.event_time)
-    executor = SingleThreadedExecutor()
+    node = StandInRobot(model, args.duration)
+    threading.Thread(target=node.read_events, args=(sys.stdin,), daemon=True).start()
+    # rclpy's events executor: the single-threaded one took a whole core for the 2 kHz of
+    # commands and reference samples, and at SCHED_FIFO the kernel's RT throttling then
+    # stopped the process for up to 47 ms at a time
+    executor = EventsExecutor()
     executor.add_node(node)
     thread = threading.Thread(target=node.loop, args=(args.priority,), daemon=True)
     thread.start()

@@ -4,11 +4,12 @@ The unchanged controller against a robot that keeps its own 1 kHz wall clock.
 The robot is ``stand_in_robot.py``, a process written apart from the package (its own
 physics, joint_state_broadcaster and forward_command_controller behaviour, epoch stamps).
 The controller and the reference generator run in real-time mode in processes of their
-own, with the 1 kHz configurations as shipped; the trajectory begins at ~/start, once the
-controller is answering. Tracking is judged as the robot sees it: its q at each period
-against the reference at the same epoch time (interpolated between the generator's samples).
-Missed periods and the command latency (the latest state published to a command received) are
-reported with the error.
+own, with the 1 kHz configurations as shipped and SCHED_FIFO (``thread_priority``, as the
+README advises for real time); the trajectory begins at ~/start, once the controller is
+answering, and the example's parameter change comes at a set time after it. Tracking is
+judged as the robot sees it: its q at each period against the reference at the same epoch
+time (interpolated between the generator's samples). Missed periods and the command latency
+(the latest state published to a command received) are reported with the error.
 """
 
 import json
@@ -33,12 +34,15 @@ from ros_helpers import ros_env
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 RESTART_AT = 2.0                # s after ~/start
-#: SCHED_FIFO priority of the stand-in's physics loop, as a robot's hardware loop runs: its
-#: periods then keep time whatever the suite's other processes do (normal scheduling lost up
-#: to 28 ms at once here). The controller and the reference generator run as shipped.
-PRIORITY = 50
+#: SCHED_FIFO priorities: the stand-in's process, as a robot's hardware loop runs, above the
+#: controller's and the reference generator's (``thread_priority``). Under normal scheduling
+#: the other processes of a loaded machine take the cores for ms at once: with two busy
+#: loops beside it the robot missed 577-813 periods in 6 s and the arms were lost; with these
+#: priorities (and the stand-in's own stalls gone: stand_in_robot.main), 0-1 and tracking as
+#: on an idle machine.
+ROBOT_PRIORITY, NODE_PRIORITY = 50, 45
 # model, configuration, reference columns of each joint's q_r, the run after ~/start (s),
-# the parameter change (s after the first command), the reference generator's own settings
+# the parameter change (s after ~/start), the reference generator's own settings
 CASES = {'one_link': ('one_link_1khz.yaml', (0,), 6.0, 3.0, ()),
          'two_link': ('two_link_1khz.yaml', (0, 3), 6.0, 3.0, ('-p', 'parameters.cycles:=2'))}
 
@@ -50,10 +54,9 @@ class Robot:
         self.log = log
         self.proc = subprocess.Popen(
             [sys.executable, os.path.join(HERE, 'stand_in_robot.py'), model, '--duration',
-             '120', '--output', log, '--event-time', str(CASES[model][3]), '--priority',
-             str(PRIORITY)],
+             '120', '--output', log, '--priority', str(ROBOT_PRIORITY)],
             env=ros_env(domain), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-            stdin=subprocess.DEVNULL, text=True)
+            stdin=subprocess.PIPE, text=True)
         self.commanded = threading.Event()
         self.referenced = threading.Event()
         self.lines = []
@@ -67,8 +70,14 @@ class Robot:
             if line.startswith('first reference'):
                 self.referenced.set()
 
+    def event_at(self, epoch_ns: int):
+        """Schedule the example's parameter change for that time (the robot's stamps)."""
+        self.proc.stdin.write(f'event {epoch_ns}\n')
+        self.proc.stdin.flush()
+
     def stop(self) -> dict:
         """SIGINT (SIGKILL after 20 s); return its log ({} if it wrote none)."""
+        self.proc.stdin.close()
         self.proc.send_signal(2)
         try:
             self.proc.wait(20)
@@ -83,7 +92,8 @@ class Robot:
 
 def controller(config, domain):
     return node_process('adaptive_controller', '--params-file', config, '-p',
-                        'mode:=real_time', domain_id=domain)
+                        'mode:=real_time', '-p', f'thread_priority:={NODE_PRIORITY}',
+                        domain_id=domain)
 
 
 def stop(proc) -> str:
@@ -139,14 +149,15 @@ def latency_ms(log):
 
 def run(tmp_path, model, restart=None, seconds=None):
     """Robot first, then the reference (waiting) and the controller; ~/start once it answers."""
-    config_name, columns, own_seconds, _, reference_args = CASES[model]
+    config_name, columns, own_seconds, event, reference_args = CASES[model]
     seconds = seconds or own_seconds
     config = f'{CONFIG}/{config_name}'
     domain = new_domain_id()
     robot = Robot(model, str(tmp_path / f'{model}.json'), domain)
     time.sleep(1.0)                          # the robot runs, braked, before any controller
     reference = node_process('reference_generator', '--params-file', config, '-p',
-                             'mode:=real_time', '-p', 'wait_for_start:=true', *reference_args,
+                             'mode:=real_time', '-p', 'wait_for_start:=true', '-p',
+                             f'thread_priority:={NODE_PRIORITY}', *reference_args,
                              domain_id=domain)
     ctrl = controller(config, domain)
     outputs = {}
@@ -154,8 +165,10 @@ def run(tmp_path, model, restart=None, seconds=None):
         assert robot.commanded.wait(30), 'no command reached the robot'
         assert robot.referenced.wait(30), 'the robot does not see the reference'
         t0_ns = start_reference(domain)
+        robot.event_at(t0_ns + int(event * 1e9))
+        restart_ns = t0_ns + int(RESTART_AT * 1e9)
         if restart == 'process':             # stopped (SIGINT) and started again at once
-            time.sleep(RESTART_AT)
+            time.sleep(max(0.0, (restart_ns - time.time_ns()) * 1e-9))
             outputs['stopped_ns'] = time.time_ns()
             first = ctrl
             outputs['first'] = stop(first)
@@ -165,7 +178,7 @@ def run(tmp_path, model, restart=None, seconds=None):
             lifecycle = LifecycleClient(domain)
             try:
                 assert lifecycle.state('/adaptive_controller') == 'active'   # discovered
-                time.sleep(RESTART_AT)
+                time.sleep(max(0.0, (restart_ns - time.time_ns()) * 1e-9))
                 outputs['stopped_ns'] = time.time_ns()
                 for transition in ('deactivate', 'activate'):
                     assert lifecycle.change('/adaptive_controller', transition)
@@ -178,6 +191,10 @@ def run(tmp_path, model, restart=None, seconds=None):
         outputs['controller'] = stop(ctrl)
         outputs['reference'] = stop(reference)
     assert robot.proc.returncode == 0, ''.join(robot.lines)
+    applied = {'robot': any(' applied' in line and ' not ' not in line for line in robot.lines),
+               **{name: f'SCHED_FIFO priority {NODE_PRIORITY}' in outputs[name]
+                  for name in ('controller', 'reference')}}
+    print(f'SCHED_FIFO applied: {applied}')
     assert ctrl.returncode == 0, outputs['controller']
     assert reference.returncode == 0, outputs['reference']
     return log, t0_ns, outputs
@@ -188,6 +205,14 @@ def report(model, log, err, lat, new):
           f'{log["missed"]}; periods without a new command {np.count_nonzero(~new)}; command '
           f'latency ms p50 {np.percentile(lat, 50):.3f} p99 {np.percentile(lat, 99):.3f} '
           f'max {lat.max():.3f}; messages the robot failed to take {len(log["take_errors"])}')
+    print(stalls(log))
+
+
+def stalls(log) -> str:
+    """Say how long the robot's loop stood still at most, and which publishes blocked it."""
+    longest = np.diff(np.array(log['stamp'])).max() * 1e-6
+    slow = [f'{took * 1e-6:.0f} ms' for _, took in log['slow_publish']]
+    return f'longest robot period {longest:.0f} ms; publishes over 5 ms: {slow or "none"}'
 
 
 @pytest.mark.parametrize('model', sorted(CASES))
@@ -201,7 +226,8 @@ def test_the_controller_tracks_a_wall_clock_robot(tmp_path, model):
     report(model, log, err, lat, new)
     stamps = np.array(log['stamp'])[window]
     assert stamps[-1] - stamps[0] >= (seconds - 0.01) * 1e9     # the whole move was run
-    assert new.mean() >= 0.7    # most periods had a fresh command (measured 0.79-0.97)
+    assert log['event_stamp'] - t0_ns == pytest.approx(CASES[model][3] * 1e9, abs=1e6)
+    assert new.mean() >= 0.7    # most periods had a fresh command (measured 0.99-1.00)
     assert err.max() <= 1e-3, (err.max(axis=0), before_the_error(err, stamps, new))
 
 
@@ -276,13 +302,14 @@ def test_a_controller_stopped_and_restarted_while_the_robot_runs(tmp_path, resta
     print(f'{restart} restart: {back - start} periods on the held effort {u[start]:.3f} N m, '
           f'max |e| before {err[:stopping].max():.3e}, while held '
           f'{err[start:back + 1].max():.3e}, '
-          f'after {err[back:].max():.3e}, in the last second {err[-1000:].max():.3e}')
-    assert err[:stopping].max() <= 1e-3
+          f'after {err[back:].max():.3e}, in the last second {err[-1000:].max():.3e}; '
+          f'{stalls(log)}')
+    assert err[:stopping].max() <= 1e-3, before_the_error(err[:stopping, None], stamps, new)
     assert (u[held] == u[start]).all(), u[held]   # held, whatever it was
     assert np.abs(u[back:]).max() <= 30.0, np.abs(u[back:]).max()          # the limit
     if restart == 'lifecycle':
         assert u[start] == 0.0 or start == back   # deactivate's zero, held (if applied)
-        assert back - start < 20                  # measured 0-4 periods
+        assert back - start < 20                  # measured 0-5 periods
         assert err[back:].max() <= 1e-3           # tracking on, the laws kept
     else:
         assert u[start] != 0.0                    # the last effort, not zero
