@@ -80,8 +80,8 @@ def test_each_trial_is_the_single_run(name, seconds, key, by):
             K = exp.nodes['plant_simulator']['parameters.K']
             nudged = {**over, 'plant_simulator': {**over.get('plant_simulator', {}),
                                                   'parameters.K': float(np.nextafter(K, 10.0))}}
-            ulp = differences({'record': {f: getattr(one_run(exp, nudged, steps), f)[None]
-                                          for f in FIELDS}}, 0, single)
+            off = one_run(exp, nudged, steps)
+            ulp = differences({'record': {f: getattr(off, f)[None] for f in FIELDS}}, 0, single)
             bound = {f: max(REL, 10 * ulp[f]) for f in FIELDS}
         assert batch.samples[i] == len(single.t_ns)
         np.testing.assert_array_equal(batch.record['fault'][i], single.fault)

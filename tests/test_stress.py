@@ -1,5 +1,5 @@
 """
-Start-up and shutdown ten times in a row (the release check runs fifty: README, Tests).
+Start-up and shutdown five times in a row (the release check runs fifty: README, Tests).
 
 Each cycle is a complete four-process experiment; the stress tool fails a cycle that needed
 more than SIGINT to stop, left a child alive (by PID) or a Fast DDS shared-memory file behind.
@@ -14,10 +14,10 @@ from conftest import CONFIG
 from ros_helpers import new_domain_id
 from ros_helpers import ros_env
 
-CYCLES = 10
+CYCLES = 5
 
 
-def test_ten_start_stop_cycles_without_a_failure_an_orphan_or_a_leak(tmp_path):
+def test_five_start_stop_cycles_without_a_failure_an_orphan_or_a_leak(tmp_path):
     done = subprocess.run(
         [sys.executable, '-m', 'adaptive_ros.tools.stress', '--cycles', str(CYCLES),
          '--duration', '0.2', '--config', f'{CONFIG}/one_link.yaml', '--output', str(tmp_path),
