@@ -7,6 +7,12 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CONFIG = os.path.join(ROOT, 'config')
 sys.path.insert(0, ROOT)
 
+from adaptive_ros.tools.discovery import discovery_env  # noqa: E402 (the path above)
+
+# loopback discovery and the quick first announcements, in this process (Fast DDS reads the
+# profile at its first participant) and in every process a test starts
+discovery_env(os.environ)
+
 
 @pytest.fixture
 def config_path():

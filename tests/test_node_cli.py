@@ -17,6 +17,9 @@ import yaml
 
 from adaptive_ros.nodes.common import QOS
 from adaptive_ros.nodes.common import to_ns
+from adaptive_ros.tools.discovery import discovery_env
+from adaptive_ros.tools.discovery import PROFILE
+from adaptive_ros.tools.discovery import PROFILE_VARIABLE
 from conftest import CONFIG
 from conftest import ROOT
 from ros_helpers import call_service
@@ -178,12 +181,17 @@ def test_colcon_build_installs_executables_index_and_config(tmp_path):
               f'"{prefix}/share/adaptive_ros/config/one_link.yaml" --duration 0.01 && '
               # the MJCF model found in the install's share directory, from another directory
               f'"{prefix}/lib/adaptive_ros/adaptive-ros-sim" '
-              f'"{prefix}/share/adaptive_ros/config/two_link_mujoco.yaml" --duration 0.01')
+              f'"{prefix}/share/adaptive_ros/config/two_link_mujoco.yaml" --duration 0.01 && '
+              # the Fast DDS profile the tools set, installed with the package
+              f'"{sys.executable}" -c "import os; from adaptive_ros.tools.discovery import '
+              f'PROFILE; print(\'profile\', PROFILE, os.path.isfile(PROFILE))"')
     run = subprocess.run(['bash', '-c', script], capture_output=True, text=True, timeout=120,
                          env=ros_env(1), cwd=tmp_path)
     assert run.returncode == 0, run.stdout + run.stderr
     assert 'usage: adaptive_controller' in run.stdout and '101 samples' in run.stdout
     assert 'two_link_mujoco.yaml: 11 samples' in run.stdout
+    profile = re.search(r'^profile (\S+) (\w+)$', run.stdout, re.M)
+    assert profile.group(1).startswith(str(ws / 'install')) and profile.group(2) == 'True'
     # colcon test runs pytest (not unittest's "Ran 0 tests") and reports what it collected
     selection = 'tests/test_references.py'
     tested = subprocess.run([colcon, 'test', '--return-code-on-test-failure',
@@ -273,3 +281,12 @@ def test_a_command_line_value_the_file_shadows_is_named_in_a_warning():
     warnings = [line for line in text.splitlines() if 'did not take effect' in line]
     assert len(warnings) == 1 and '-p parameters.a0:=10.0' in warnings[0], text
     assert '(parameters.a0 = 16.0)' in warnings[0] and '/**/reference_generator' in warnings[0]
+
+
+def test_discovery_env_sets_its_defaults_and_keeps_a_users_own():
+    assert discovery_env({}) == {'ROS_AUTOMATIC_DISCOVERY_RANGE': 'LOCALHOST',
+                                 PROFILE_VARIABLE: PROFILE}
+    own = {'ROS_AUTOMATIC_DISCOVERY_RANGE': 'SUBNET', 'FASTDDS_DEFAULT_PROFILES_FILE': '/x.xml'}
+    assert discovery_env(dict(own)) == own
+    assert discovery_env({PROFILE_VARIABLE: '/y.xml'})[PROFILE_VARIABLE] == '/y.xml'
+    assert os.path.isfile(PROFILE)

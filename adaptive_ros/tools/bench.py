@@ -32,6 +32,7 @@ from adaptive_ros.loop import run_closed_loop
 from adaptive_ros.tools.cli import as_type
 from adaptive_ros.tools.cli import integer_in
 from adaptive_ros.tools.cli import Parser
+from adaptive_ros.tools.discovery import discovery_env
 from adaptive_ros.tools.experiment import node_command
 from adaptive_ros.tools.experiment import ProcessGroup
 from adaptive_ros.tools.experiment import ros_env
@@ -340,7 +341,7 @@ def main(argv=None) -> int:
                     default=int(os.environ.get('ROS_DOMAIN_ID', 0)) or (os.getpid() % 100 + 1))
     ap.add_argument('--quick', action='store_true', help='offline parts only')
     args = ap.parse_args(argv)
-    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    discovery_env(os.environ)
     result = {'machine': {'python': platform.python_version(), 'cpu': platform.processor() or
                           platform.machine(), 'cores': os.cpu_count(),
                           'date': time.strftime('%Y-%m-%d')}}

@@ -39,6 +39,7 @@ from adaptive_ros.tools.cli import integer_in
 from adaptive_ros.tools.cli import nonnegative
 from adaptive_ros.tools.cli import Parser
 from adaptive_ros.tools.cli import positive
+from adaptive_ros.tools.discovery import discovery_env
 from adaptive_ros.tools.sim import print_summary
 
 # relative, so that they resolve in the run's namespace
@@ -49,8 +50,7 @@ READY = RECORDED[1:]
 
 
 def ros_env(domain_id: int | None = None) -> dict:
-    env = dict(os.environ)
-    env.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    env = discovery_env(dict(os.environ))
     if domain_id is not None:
         env['ROS_DOMAIN_ID'] = str(domain_id)
     env.setdefault('RCUTILS_LOGGING_BUFFERED_STREAM', '0')

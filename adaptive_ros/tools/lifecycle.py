@@ -15,6 +15,8 @@ from lifecycle_msgs.srv import GetState
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 
+from adaptive_ros.tools.discovery import discovery_env
+
 TRANSITIONS = {'configure': Transition.TRANSITION_CONFIGURE,
                'activate': Transition.TRANSITION_ACTIVATE,
                'deactivate': Transition.TRANSITION_DEACTIVATE,
@@ -30,7 +32,7 @@ class LifecycleClient:
     """Change-state and get-state clients for managed nodes, in a context of its own."""
 
     def __init__(self, domain_id: int | None = None, name: str = 'lifecycle_client'):
-        os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')   # as the nodes'
+        discovery_env(os.environ)           # as the nodes' (read at this process's first node)
         self.context = rclpy.Context()
         rclpy.init(context=self.context, domain_id=domain_id)
         self.node = rclpy.create_node(name, context=self.context)
