@@ -88,6 +88,10 @@ class BatchLaw:
         from scipy.linalg import block_diag
         self._G = block_diag(self.Y, self.Z, self.P1_inv,
                              self.P2_inv if self.use_theta2 else np.zeros((self.d,) * 2))
+        self._G_dt, self._dt = self._G, None                         # dt G, for the last dt
+        s, d = self.s, self.d
+        self._z_columns = (slice(0, s), slice(s, s + d), slice(s + d, s + d + self.p),
+                           slice(s + d + self.p, None))
 
     def keep(self, idx: np.ndarray) -> None:
         """Keep only the trials ``idx`` (a batch dropping the trials it is done with)."""
@@ -139,10 +143,22 @@ class BatchLaw:
             dt = (dt / (1.0 + self.normalisation * size))[:, None]
         everyone = adapt.all()
         if self._G is not None:              # one input: (6)-(9) as one product
-            b = bg[:, :1]
-            wg = g @ w_bar[0] if _shared(w_bar) else np.einsum('tdp,td->tp', w_bar, g)
-            z = np.concatenate([-b * F, -b * w_hat, wg, g], axis=1)
-            step = (dt * z) @ self._G
+            nb = -bg[:, :1]
+            zK, zPhi, z1, z2 = self._z_columns
+            z = np.empty((len(x), self._G.shape[0]))           # written in place, no concat
+            np.multiply(nb, F, out=z[:, zK])
+            np.multiply(nb, w_hat, out=z[:, zPhi])
+            if _shared(w_bar):
+                np.matmul(g, w_bar[0], out=z[:, z1])
+            else:
+                z[:, z1] = np.einsum('tdp,td->tp', w_bar, g)
+            z[:, z2] = g
+            if self._normalised:                 # dt per trial, (N, 1)
+                step = (dt * z) @ self._G
+            else:
+                if dt != self._dt:               # dt G once per period length, as one run's law
+                    self._G_dt, self._dt = dt * self._G, dt
+                step = z @ self._G_dt
             if everyone:
                 self.vector += step
             else:
@@ -240,7 +256,7 @@ class BatchController:
         (non-finite effort or parameters, |x| above fault_error_bound) latches zero effort,
         x NaN and the parameters held from that sample on. ``live`` (N,) bool: the trials
         still running (a diverged one is left alone); ``params`` False: None for the
-        parameters (a batch that keeps no record need not copy them).
+        parameters and V_s (a batch that keeps no record need not copy or form them).
         """
         law = self.law
         dt = float(self.dt[0]) * 1e-9
@@ -282,4 +298,4 @@ class BatchController:
             if used is not None:
                 used[faulted] = law.vector[faulted]
             saturated = saturated & ~faulted
-        return u, x, law.V_s(x), used, saturated, faulted
+        return u, x, law.V_s(x) if params else None, used, saturated, faulted

@@ -164,7 +164,8 @@ class BatchPlant:
                 finite[i] = step_plant(self.plants[i], U[i], dt_ns)
                 self.X[:, i] = self.plants[i].x if finite[i] else np.nan
             self.t_ns += int(dt_ns)
-        self.X[:, ~finite] = 0.0               # a diverged trial's row: quiet, never used
+        if not finite.all():
+            self.X[:, ~finite] = 0.0           # a diverged trial's row: quiet, never used
         return finite
 
 
@@ -264,10 +265,11 @@ def run_batch(trials: list[tuple], dt_ns: int, steps: int, record: bool = False)
         if k == Ns - 1:
             break
         finite = plants.step(u[:, u_to_plant], dt_ns, live)
-        gone = live & ~finite
-        cur['diverged'][gone] = (k + 1) * int(dt_ns) * 1e-9
-        cur['samples'][gone] = k + 1
-        live &= finite
+        if not finite.all():
+            gone = live & ~finite
+            cur['diverged'][gone] = (k + 1) * int(dt_ns) * 1e-9
+            cur['samples'][gone] = k + 1
+            live &= finite
         done = ~live | faulted
         if not record and done.sum() > len(rows) // 4:
             flush(done)

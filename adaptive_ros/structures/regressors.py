@@ -258,10 +258,17 @@ class FlexibleJointStructure(Structure):
         x3 = (p['K'] * (th2 - th1) - p['mgl'] * s1) / p['I']
         x4 = (p['K'] * (w2 - w1) - p['mgl'] * c1 * w1) / p['I']
         r = reference.tolist()
-        e = np.stack([th1 - r[0], w1 - r[1], x3 - r[2], x4 - r[3]], axis=1)
-        F = np.concatenate([e, np.stack([s1, x3 * c1, w1 * c1, w1 * w1 * s1], axis=1)], axis=1)
+        # F written column by column (e its first four: a view), no stack or concatenate:
+        # the same operations per element as evaluate
+        F = np.empty((len(th1), 8))
+        for k, (a, b) in enumerate(((th1, r[0]), (w1, r[1]), (x3, r[2]), (x4, r[3]))):
+            np.subtract(a, b, out=F[:, k])
+        F[:, 4] = s1
+        np.multiply(x3, c1, out=F[:, 5])
+        np.multiply(w1, c1, out=F[:, 6])
+        np.multiply(w1 * w1, s1, out=F[:, 7])
         w_bar = self._w_bar(r)          # the trials' common reference: formed once, broadcast
-        return e, F, np.broadcast_to(w_bar, (len(e),) + w_bar.shape)
+        return F[:, :4], F, np.broadcast_to(w_bar, (len(F),) + w_bar.shape)
 
 
 class TwoLinkStructure(Structure):
