@@ -68,6 +68,8 @@ class BatchLaw:
         self.vector = self.initial.copy()
         m, s, d, p = self.m, self.s, self.d, self.p
         ms, md = m * s, m * d
+        self._eye_d = np.eye(d)
+        self._ones = np.ones(self.vector.shape[1])
         self._slices = {'K': (0, ms, (m, s)), 'Phi': (ms, ms + md, (m, d)),
                         'theta1_hat': (ms + md, ms + md + p, (p,)),
                         'theta2_hat': (ms + md + p, ms + md + p + d, (d,))}
@@ -89,6 +91,7 @@ class BatchLaw:
         self._G = block_diag(self.Y, self.Z, self.P1_inv,
                              self.P2_inv if self.use_theta2 else np.zeros((self.d,) * 2))
         self._G_dt, self._dt = self._G, None                         # dt G, for the last dt
+        self._diagonal = not np.count_nonzero(self._G - np.diag(np.diag(self._G)))
         s, d = self.s, self.d
         self._z_columns = (slice(0, s), slice(s, s + d), slice(s + d, s + d + self.p),
                            slice(s + d + self.p, None))
@@ -112,16 +115,29 @@ class BatchLaw:
 
     def w_hat(self, w_bar: np.ndarray) -> np.ndarray:
         """Return w_bar theta1_hat + theta2_hat, (N, d)."""
-        theta1 = self.group('theta1_hat')
         if _shared(w_bar):                   # the trials' common w_bar (the reference's)
-            return theta1 @ w_bar[0].T + self.group('theta2_hat')
-        return np.einsum('tdp,tp->td', w_bar, theta1) + self.group('theta2_hat')
+            # theta1_hat and theta2_hat end the vector: one product with [w_bar^T; I]
+            a = self._slices['theta1_hat'][0]
+            return self.vector[:, a:] @ np.vstack([w_bar[0].T, self._eye_d])
+        return np.einsum('tdp,tp->td', w_bar, self.group('theta1_hat')) \
+            + self.group('theta2_hat')
 
     def effort(self, F: np.ndarray, w_hat: np.ndarray) -> np.ndarray:
         """Return (5): u = G_hat (K F + Phi w_hat), (N, m)."""
-        inner = np.einsum('tms,ts->tm', self.group('K'), F) \
-            + np.einsum('tmd,td->tm', self.group('Phi'), w_hat)
+        if self.m == 1:                      # K and Phi are rows: two dot products a trial
+            s, d, v = self.s, self.d, self.vector
+            inner = (np.einsum('ts,ts->t', v[:, :s], F)
+                     + np.einsum('td,td->t', v[:, s:s + d], w_hat))[:, None]
+        else:
+            inner = np.einsum('tms,ts->tm', self.group('K'), F) \
+                + np.einsum('tmd,td->tm', self.group('Phi'), w_hat)
+        if self.m == 1 and self.G_hat.ndim == 2:     # one shared gain: exactly the product
+            return inner * self.G_hat[0, 0]
         return _times(self.G_hat, inner)
+
+    def sums(self) -> np.ndarray:
+        """Return each trial's sum of its parameters, (N,): one product (a row sum costs 5x)."""
+        return self.vector @ self._ones
 
     def V_s(self, x: np.ndarray) -> np.ndarray:
         """Return x^T P x per trial, (N,)."""
@@ -154,11 +170,15 @@ class BatchLaw:
                 z[:, z1] = np.einsum('tdp,td->tp', w_bar, g)
             z[:, z2] = g
             if self._normalised:                 # dt per trial, (N, 1)
-                step = (dt * z) @ self._G
+                z *= dt
+                G = self._G
             else:
                 if dt != self._dt:               # dt G once per period length, as one run's law
                     self._G_dt, self._dt = dt * self._G, dt
-                step = z @ self._G_dt
+                G = self._G_dt
+            # diagonal gains (every example's): each entry's one product, exactly what the
+            # matrix product gives, at a seventh of its cost
+            step = z * np.diagonal(G) if self._diagonal else z @ G
             if everyone:
                 self.vector += step
             else:
@@ -283,8 +303,8 @@ class BatchController:
         if k:           # AdaptiveController.step: held only where anti-windup holds the laws
             held = self.anti_windup & saturated
             self.sigma[~held] += dt * error[~held]
-        # one sum each, as the supervisor checks (an overflowing sum is a divergence too)
-        finite = np.isfinite(u.sum(axis=1)) & np.isfinite(law.vector.sum(axis=1))
+        # sums, as the supervisor checks (an overflowing sum is a divergence too)
+        finite = np.isfinite(u.sum(axis=1) + law.sums())
         bound = self.fault_error_bound
         latched = running & ~finite
         if self._bounded:

@@ -192,6 +192,11 @@ class BatchResult:
     record: dict | None = None
 
 
+def _columns(idx: np.ndarray, width: int):
+    """Return ``idx``, or all columns as a slice when it takes them in order (no copy)."""
+    return slice(None) if idx.tolist() == list(range(width)) else idx
+
+
 def run_batch(trials: list[tuple], dt_ns: int, steps: int, record: bool = False) -> BatchResult:
     """
     Run ``steps`` lock-step periods of every trial of ``trials`` (:func:`build_trials`).
@@ -209,9 +214,12 @@ def run_batch(trials: list[tuple], dt_ns: int, steps: int, record: bool = False)
     ctl = BatchController([t[2] for t in trials], [t[3] for t in trials])
     st = trials[0][2].structure
     N, Ns = len(trials), steps + 1
-    j_idx = index_map(st.joint_names, plants.joint_names, 'controller joints')
-    r_idx = index_map(st.reference_signals, reference.signals, 'reference signals')
-    u_to_plant = index_map(plants.input_joints, st.command_joints, 'command joints')
+    j_idx = _columns(index_map(st.joint_names, plants.joint_names, 'controller joints'),
+                     len(plants.joint_names))
+    r_idx = _columns(index_map(st.reference_signals, reference.signals, 'reference signals'),
+                     len(reference.signals))
+    u_to_plant = _columns(index_map(plants.input_joints, st.command_joints, 'command joints'),
+                          len(st.command_joints))
     n, m = ctl.law.n, ctl.law.m
     # the figures of the trials still in the arrays (rows: their indices among all trials)
     cur = {'max_x': np.zeros((N, n)), 'final_x': np.full((N, n), np.nan),
