@@ -65,10 +65,13 @@ class BatchLaw:
         self._normalised = bool((self.normalisation > 0.0).any())
         self._fuse()
         self.initial = np.array([lw.initial_state.vector for lw in laws])   # (N, P)
-        self.vector = self.initial.copy()
+        # the one-input laws write each group as a block: column-major, a parameter per
+        # column, keeps each block contiguous; the general path's (N, m, s) views want rows
+        self._order = 'F' if self._G is not None else 'C'
+        self.vector = np.array(self.initial, order=self._order)
         m, s, d, p = self.m, self.s, self.d, self.p
         ms, md = m * s, m * d
-        self._eye_d = np.eye(d)
+        self._wT_eye = np.vstack([np.zeros((p, d)), np.eye(d)])
         self._ones = np.ones(self.vector.shape[1])
         self._slices = {'K': (0, ms, (m, s)), 'Phi': (ms, ms + md, (m, d)),
                         'theta1_hat': (ms + md, ms + md + p, (p,)),
@@ -103,22 +106,25 @@ class BatchLaw:
             if value.ndim == 3:
                 setattr(self, name, value[idx])
         for name in ('sigma', 'e_modification', 'projection_bound', 'dead_zone', 'initial',
-                     'vector', 'normalisation'):
+                     'normalisation'):
             setattr(self, name, getattr(self, name)[idx])
+        self.vector = np.array(self.vector[idx], order=self._order)
         self.N = len(idx)
 
     def group(self, name: str, vector: np.ndarray | None = None) -> np.ndarray:
         """Return the view of parameter group ``name`` of every trial, (N, ...shape)."""
         a, b, shape = self._slices[name]
         v = self.vector if vector is None else vector
-        return v[:, a:b].reshape((len(v),) + shape)
+        return v[:, a:b].reshape((len(v),) + shape)        # a view: the laws write through it
 
     def w_hat(self, w_bar: np.ndarray) -> np.ndarray:
         """Return w_bar theta1_hat + theta2_hat, (N, d)."""
         if _shared(w_bar):                   # the trials' common w_bar (the reference's)
             # theta1_hat and theta2_hat end the vector: one product with [w_bar^T; I]
             a = self._slices['theta1_hat'][0]
-            return self.vector[:, a:] @ np.vstack([w_bar[0].T, self._eye_d])
+            M = self._wT_eye                 # [w_bar^T; I], its identity block kept
+            M[:self.p] = w_bar[0].T
+            return self.vector[:, a:] @ M
         return np.einsum('tdp,tp->td', w_bar, self.group('theta1_hat')) \
             + self.group('theta2_hat')
 
@@ -161,7 +167,7 @@ class BatchLaw:
         if self._G is not None:              # one input: (6)-(9) as one product
             nb = -bg[:, :1]
             zK, zPhi, z1, z2 = self._z_columns
-            z = np.empty((len(x), self._G.shape[0]))           # written in place, no concat
+            z = np.empty((len(x), self._G.shape[0]), order='F')   # in place, no concat
             np.multiply(nb, F, out=z[:, zK])
             np.multiply(nb, w_hat, out=z[:, zPhi])
             if _shared(w_bar):
@@ -240,6 +246,8 @@ class BatchController:
         if len(set(self.dt.tolist())) != 1:
             raise ValueError('trials with different sample periods run in separate batches')
         self.fault = np.zeros(self.N, dtype=bool)
+        self._latched = False                # whether any trial's fault has latched
+        self._all_adapting = bool(self.adapting.all())
         self.integral_states = controllers[0].integral_states
         if any(c.integral_states != self.integral_states for c in controllers):
             raise ValueError('trials with different integral_states run in separate batches')
@@ -253,6 +261,8 @@ class BatchController:
                      'sigma'):
             setattr(self, name, getattr(self, name)[idx])
         self.N = len(idx)
+        self._latched = bool(self.fault.any())
+        self._all_adapting = bool(self.adapting.all())
 
     def evaluate(self, t, positions, velocities, reference):
         if self.structure is not None:
@@ -297,20 +307,27 @@ class BatchController:
             u = clipped
         else:
             saturated = np.zeros(self.N, dtype=bool)
-        running = live & ~self.fault
-        adapt = running & self.adapting & ~(self.anti_windup & saturated)
+        # the masks' common case (nothing latched, every trial adapting, none saturated)
+        # without their arithmetic: the same masks
+        running = live & ~self.fault if self._latched else live
+        adapt = running if self._all_adapting else running & self.adapting
+        if self._limited:
+            adapt = adapt & ~(self.anti_windup & saturated)
         law.advance(x, F, w_bar, w_hat, dt, adapt)
         if k:           # AdaptiveController.step: held only where anti-windup holds the laws
             held = self.anti_windup & saturated
             self.sigma[~held] += dt * error[~held]
         # sums, as the supervisor checks (an overflowing sum is a divergence too)
-        finite = np.isfinite(u.sum(axis=1) + law.sums())
+        finite = np.isfinite((u[:, 0] if self.law.m == 1 else u.sum(axis=1)) + law.sums())
         bound = self.fault_error_bound
-        latched = running & ~finite
+        latched = None if finite.all() else running & ~finite
         if self._bounded:
-            latched |= running & (bound > 0.0) & (np.linalg.norm(x, axis=1) > bound)
-        self.fault |= latched
-        faulted = self.fault & live
+            over = running & (bound > 0.0) & (np.linalg.norm(x, axis=1) > bound)
+            latched = over if latched is None else latched | over
+        if latched is not None and latched.any():
+            self.fault |= latched
+            self._latched = True
+        faulted = self.fault & live if self._latched else np.zeros(self.N, dtype=bool)
         if faulted.any():
             u[faulted] = 0.0
             x = x.copy()

@@ -222,7 +222,8 @@ def run_batch(trials: list[tuple], dt_ns: int, steps: int, record: bool = False)
                           len(st.command_joints))
     n, m = ctl.law.n, ctl.law.m
     # the figures of the trials still in the arrays (rows: their indices among all trials)
-    cur = {'max_x': np.zeros((N, n)), 'final_x': np.full((N, n), np.nan),
+    # column-major, as the law's arrays: a state's component per column, contiguous
+    cur = {'max_x': np.zeros((N, n), order='F'), 'final_x': np.full((N, n), np.nan),
            'max_u': np.zeros((N, m)), 'sat': np.zeros(N, dtype=int),
            'diverged': np.full(N, np.nan), 'fault_at': np.full(N, np.nan),
            'samples': np.full(N, Ns)}

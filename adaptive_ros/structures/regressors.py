@@ -30,6 +30,19 @@ from adaptive_ros.references.signals import ARM_SIGNALS
 from adaptive_ros.references.signals import TRAJECTORY_SIGNALS
 
 
+def common_to_trials(w_bar: np.ndarray, trials: int) -> np.ndarray:
+    """
+    Return one (d, p) w_bar as (trials, d, p), read-only, without copying (stride 0).
+
+    What ``np.broadcast_to`` returns, built by the array constructor: a third of its cost,
+    once per step of a batch.
+    """
+    w_bar = np.ascontiguousarray(w_bar, dtype=float)
+    out = np.ndarray((trials,) + w_bar.shape, float, w_bar, 0, (0,) + w_bar.strides)
+    out.flags.writeable = False
+    return out
+
+
 class Structure:
     """
     The base of every structure, the package's and a user's own (``module:Class``).
@@ -136,9 +149,7 @@ class VanDerPolStructure(Structure):
     def evaluate_batch(self, t, positions, velocities, reference):
         x = np.stack([positions[:, 0], velocities[:, 0]], axis=1)
         F = np.stack([x[:, 1], x[:, 0] * x[:, 0] * x[:, 1]], axis=1)
-        w_bar = np.broadcast_to(math.cos(self.params['omega'] * t) * self._eye,
-                                (len(x), self.d, self.p))
-        return x, F, w_bar
+        return x, F, common_to_trials(math.cos(self.params['omega'] * t) * self._eye, len(x))
 
 
 class OneLinkStructure(Structure):
@@ -260,7 +271,7 @@ class FlexibleJointStructure(Structure):
         r = reference.tolist()
         # F written column by column (e its first four: a view), no stack or concatenate:
         # the same operations per element as evaluate
-        F = np.empty((len(th1), 8))
+        F = np.empty((len(th1), 8), order='F')
         for k, (a, b) in enumerate(((th1, r[0]), (w1, r[1]), (x3, r[2]), (x4, r[3]))):
             np.subtract(a, b, out=F[:, k])
         F[:, 4] = s1
@@ -268,7 +279,7 @@ class FlexibleJointStructure(Structure):
         np.multiply(w1, c1, out=F[:, 6])
         np.multiply(w1 * w1, s1, out=F[:, 7])
         w_bar = self._w_bar(r)          # the trials' common reference: formed once, broadcast
-        return F[:, :4], F, np.broadcast_to(w_bar, (len(F),) + w_bar.shape)
+        return F[:, :4], F, common_to_trials(w_bar, len(F))
 
 
 class TwoLinkStructure(Structure):

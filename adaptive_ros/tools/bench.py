@@ -254,12 +254,20 @@ def plain_flexible_joint_batch(trials=1000, steps=300, name='flexible_joint'):
     return {'trial_steps_per_s': trials * steps / wall, 'final_link': X[:, 0].copy()}
 
 
-def bench_batch_beside_plain(trials=1000, steps=300):
-    """Time the package's batch of the flexible joint beside the plain one, in one run."""
-    plain = plain_flexible_joint_batch(trials, steps)['trial_steps_per_s']
-    ours = bench_batch('flexible_joint', trials, steps)['trial_steps_per_s']
-    return {'trials': trials, 'trial_steps_per_s': ours, 'plain_trial_steps_per_s': plain,
-            'ratio': ours / plain}
+def bench_batch_beside_plain(trials=1000, steps=300, repeats=3):
+    """
+    Time the package's batch of the flexible joint beside the plain one, in one run.
+
+    Each ``repeats`` times, one after the other, and the best of each kept (as timeit
+    does): a shared machine's pauses fall on one side or the other of a single pair and
+    moved its ratio from 0.7 to 1.4 here.
+    """
+    plain, ours = [], []
+    for _ in range(repeats):
+        plain.append(plain_flexible_joint_batch(trials, steps)['trial_steps_per_s'])
+        ours.append(bench_batch('flexible_joint', trials, steps)['trial_steps_per_s'])
+    return {'trials': trials, 'trial_steps_per_s': max(ours),
+            'plain_trial_steps_per_s': max(plain), 'ratio': max(ours) / max(plain)}
 
 
 def _loop_line(text):
