@@ -107,19 +107,33 @@ def stop(proc) -> str:
     return out
 
 
-def start_reference(domain) -> int:
-    """Call /reference_generator/start through the real service; return its t = 0 (ns)."""
-    ros = InProcess(domain)
-    node = ros.add(Node('starter', context=ros.context))
-    client = node.create_client(Trigger, '/reference_generator/start')
-    ros.start()
-    try:
-        assert client.wait_for_service(timeout_sec=20)
-        response = call_service(client, Trigger.Request())
+class Starter:
+    """
+    The test's own participant: /reference_generator/start and, if asked, ~/change_state.
+
+    Made before the robot runs and closed after it stopped. A participant that left while
+    the robot ran held its loop up: its next publish blocked for 333 ms (seen three times,
+    once in CI; Fast DDS checking the shared-memory port of the participant gone).
+    """
+
+    def __init__(self, domain, lifecycle: bool):
+        self.ros = InProcess(domain)
+        node = self.ros.add(Node('starter', context=self.ros.context))
+        self.client = node.create_client(Trigger, '/reference_generator/start')
+        self.ros.start()
+        self.lifecycle = LifecycleClient(domain) if lifecycle else None
+
+    def start(self) -> int:
+        """Call /reference_generator/start through the real service; return its t = 0 (ns)."""
+        assert self.client.wait_for_service(timeout_sec=20)
+        response = call_service(self.client, Trigger.Request())
         assert response.success
         return int(response.message.split()[2])
-    finally:
-        ros.close()
+
+    def close(self):
+        if self.lifecycle is not None:
+            self.lifecycle.close()
+        self.ros.close()
 
 
 def in_window(log, t0_ns, seconds):
@@ -153,6 +167,7 @@ def run(tmp_path, model, restart=None, seconds=None):
     seconds = seconds or own_seconds
     config = f'{CONFIG}/{config_name}'
     domain = new_domain_id()
+    starter = Starter(domain, lifecycle=restart == 'lifecycle')
     robot = Robot(model, str(tmp_path / f'{model}.json'), domain)
     time.sleep(1.0)                          # the robot runs, braked, before any controller
     reference = node_process('reference_generator', '--params-file', config, '-p',
@@ -164,7 +179,7 @@ def run(tmp_path, model, restart=None, seconds=None):
     try:
         assert robot.commanded.wait(30), 'no command reached the robot'
         assert robot.referenced.wait(30), 'the robot does not see the reference'
-        t0_ns = start_reference(domain)
+        t0_ns = starter.start()
         robot.event_at(t0_ns + int(event * 1e9))
         restart_ns = t0_ns + int(RESTART_AT * 1e9)
         if restart == 'process':             # stopped (SIGINT) and started again at once
@@ -175,21 +190,19 @@ def run(tmp_path, model, restart=None, seconds=None):
             assert first.returncode == 0, outputs['first']
             ctrl = controller(config, domain)
         elif restart == 'lifecycle':         # deactivated and activated in its process
-            lifecycle = LifecycleClient(domain)
-            try:
-                assert lifecycle.state('/adaptive_controller') == 'active'   # discovered
-                time.sleep(max(0.0, (restart_ns - time.time_ns()) * 1e-9))
-                outputs['stopped_ns'] = time.time_ns()
-                for transition in ('deactivate', 'activate'):
-                    assert lifecycle.change('/adaptive_controller', transition)
-            finally:
-                lifecycle.close()
+            lifecycle = starter.lifecycle
+            assert lifecycle.state('/adaptive_controller') == 'active'   # discovered
+            time.sleep(max(0.0, (restart_ns - time.time_ns()) * 1e-9))
+            outputs['stopped_ns'] = time.time_ns()
+            for transition in ('deactivate', 'activate'):
+                assert lifecycle.change('/adaptive_controller', transition)
         while time.time_ns() < t0_ns + (seconds + 0.3) * 1e9:
             time.sleep(0.1)
     finally:                                 # every process stopped before any check
         log = robot.stop()
         outputs['controller'] = stop(ctrl)
         outputs['reference'] = stop(reference)
+        starter.close()
     assert robot.proc.returncode == 0, ''.join(robot.lines)
     applied = {'robot': any(' applied' in line and ' not ' not in line for line in robot.lines),
                **{name: f'SCHED_FIFO priority {NODE_PRIORITY}' in outputs[name]
