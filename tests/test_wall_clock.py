@@ -113,7 +113,7 @@ class Starter:
 
     Made before the robot runs and closed after it stopped. A participant that left while
     the robot ran held its loop up: its next publish blocked for 333 ms (seen three times,
-    once in CI; Fast DDS checking the shared-memory port of the participant gone).
+    once in CI; in Fast DDS, likely its check of the gone participant's shared memory).
     """
 
     def __init__(self, domain, lifecycle: bool):
