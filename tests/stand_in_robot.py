@@ -206,7 +206,7 @@ class StandInRobot(Node):
             before = time.monotonic_ns()
             self.pub.publish(msg)
             took = time.monotonic_ns() - before
-            if took > 5 * PERIOD_NS:      # the DDS layer held the loop up (seen: 333 ms twice)
+            if took > 5 * PERIOD_NS:      # the DDS layer held the loop up (seen: 333 ms)
                 self.log['slow_publish'].append([stamp, took])
             self.log['stamp'].append(stamp)
             self.log['q'].append(list(self.q))

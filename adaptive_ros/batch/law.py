@@ -134,11 +134,11 @@ class BatchLaw:
             s, d, v = self.s, self.d, self.vector
             inner = (np.einsum('ts,ts->t', v[:, :s], F)
                      + np.einsum('td,td->t', v[:, s:s + d], w_hat))[:, None]
+            if self.G_hat.ndim == 2:         # one shared gain: exactly the product
+                return inner * self.G_hat[0, 0]
         else:
             inner = np.einsum('tms,ts->tm', self.group('K'), F) \
                 + np.einsum('tmd,td->tm', self.group('Phi'), w_hat)
-        if self.m == 1 and self.G_hat.ndim == 2:     # one shared gain: exactly the product
-            return inner * self.G_hat[0, 0]
         return _times(self.G_hat, inner)
 
     def sums(self) -> np.ndarray:
@@ -318,7 +318,7 @@ class BatchController:
             held = self.anti_windup & saturated
             self.sigma[~held] += dt * error[~held]
         # sums, as the supervisor checks (an overflowing sum is a divergence too)
-        finite = np.isfinite((u[:, 0] if self.law.m == 1 else u.sum(axis=1)) + law.sums())
+        finite = np.isfinite(u.sum(axis=1) + law.sums())
         bound = self.fault_error_bound
         latched = None if finite.all() else running & ~finite
         if self._bounded:
