@@ -45,6 +45,8 @@ from adaptive_ros.structures import Structure
 from adaptive_ros.structures import STRUCTURES
 
 NODES = ('plant_simulator', 'reference_generator', 'adaptive_controller')
+#: A fully qualified node name, as rcl allows its tokens: '/ns/name'.
+NODE_NAME = re.compile(r'(/[A-Za-z_][A-Za-z0-9_]*)+')
 MODES = ('lock_step', 'real_time')
 
 
@@ -177,6 +179,13 @@ NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
         'time_origin': Spec('string', 'first_state', "the structure's time t: from the first "
                             "state answered ('first_state': epoch stamps work) or from stamp 0 "
                             "('stamp')"),
+        'takeover_from': Spec('string', '', 'hot standby: a controller node to take over '
+                              "from ('/adaptive_controller'): no state is answered while its "
+                              '~/state comes; once none came for takeover_timeout, this one '
+                              'goes on with its adaptive parameters, integral states and time '
+                              "origin (core.standby; '': off)"),
+        'takeover_timeout': Spec('double', 0.02, 'hot standby: s without the watched '
+                                 "controller's ~/state after which this one takes over"),
     },
 }
 
@@ -443,6 +452,15 @@ def check_supervision(p: dict) -> None:
         if p[key] not in choices:
             raise ConfigurationError(f'adaptive_controller.{key}', f'one of {list(choices)}',
                                      p[key])
+    watched = p['takeover_from']
+    if watched and not NODE_NAME.fullmatch(watched):
+        raise ConfigurationError('adaptive_controller.takeover_from', "'' or a fully qualified "
+                                 "node name ('/adaptive_controller', "
+                                 "'/robot1/adaptive_controller')", watched)
+    timeout = p['takeover_timeout']
+    if not (isinstance(timeout, float) and 0.0 < timeout < float('inf')):
+        raise ConfigurationError('adaptive_controller.takeover_timeout', 'a finite number > 0 s',
+                                 timeout)
 
 
 def build_supervisor(params: dict, controller: AdaptiveController,

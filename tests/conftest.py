@@ -26,7 +26,7 @@ TIERS = {
     'core': ('test_adaptive_law', 'test_batch', 'test_bench', 'test_config', 'test_drift',
              'test_examples', 'test_fast_paths', 'test_general_law', 'test_linters',
              'test_lyapunov', 'test_mujoco', 'test_recording_offline', 'test_references',
-             'test_robot_rates',
+             'test_robot_rates', 'test_standby',
              'test_structures', 'test_supervisor', 'test_two_link'),
     'ros': ('test_cdr', 'test_controller_inputs', 'test_lock_step_protocol',
             'test_readme_claims', 'test_reference_start', 'test_sections',

@@ -250,3 +250,69 @@ def test_the_last_stamp_seen_again_gets_the_same_answer_and_no_second_step(contr
     assert u2 == u1 and state2 == state1
     u3, state3 = _sample(controller, 201, -0.3)        # the next sample steps the law once
     assert state3['K_0_0'] != state1['K_0_0']
+
+
+def test_a_standby_stands_by_takes_over_and_gives_control_back(monkeypatch):
+    # takeover_from, driven message by message on a clock of the test's own: nothing
+    # answered while the watched controller's ~/state comes, the next state answered once
+    # it was silent for takeover_timeout (with its parameters), its own ~/state echoed back
+    # ignored, control given back when the watched one answers again, and no watchdog zero
+    # from a standby while the other controller has the robot
+    import adaptive_ros.nodes.adaptive_controller as module
+    from adaptive_ros.nodes.cdr import JointStateWriter
+    now = [100.0]
+    monkeypatch.setattr(module.time, 'monotonic', lambda: now[0])
+    context = rclpy.Context()
+    rclpy.init(context=context, domain_id=new_domain_id(), args=[
+        '--ros-args', '--params-file', f'{CONFIG}/one_link_1khz.yaml', '-p',
+        'mode:=real_time', '-p', 'takeover_from:=/adaptive_controller', '-p',
+        'watchdog_timeout:=0.1'])
+    node = AdaptiveControllerNode(context=context)
+    try:
+        commands, own = [], []
+        node.pub_command.publish = commands.append
+        node.pub_forward.publish = lambda data: None
+        node.pub_state.publish = own.append
+        other = JointStateWriter(node.state_names, (len(node.state_names), 0, 0),
+                                 frame_id='4242-primary')
+        values = np.zeros(len(node.state_names))
+        P = node.state_names.index('V_s')
+        values[:P] = np.arange(1, P + 1) * 0.01          # the watched one's parameters
+        dt = 1_000_000
+
+        def period(k, heard):
+            t_ns = 1_765_000_000_000_000_000 + k * dt
+            now[0] += 2.0 ** -10                # ~1 ms, exact in binary
+            ref, js = one_link_sample(t_ns, 0.01)
+            node.on_reference(wire(ref))
+            node.on_state(wire(js))
+            if heard:
+                values[node.state_names.index('t')] = k * 1e-3
+                node.on_watched(other.pack(t_ns, position=values))
+        for k in range(10):
+            period(k, heard=True)
+        assert commands == [] and not node.standby.taken
+        for k in range(10, 35):                  # the watched one silent
+            period(k, heard=False)
+        # taken over at the first state more than 20 ms after the last ~/state: 21 periods
+        # of 2^-10 s after k = 9, so k = 30 to 34 answered
+        assert node.standby.taken and len(commands) == 5, len(commands)
+        answer = deserialize_message(own[0], JointState)
+        assert answer.header.frame_id == node.instance
+        # its parameters, then the last step repeated: not the file's zeros
+        assert np.abs(np.array(answer.position[:P]) - values[:P]).max() < 1e-3
+        assert np.array(answer.position[:P]).tolist() != [0.0] * P
+        node.on_watched(own[-1])                 # its own ~/state, heard back: ignored
+        assert node.standby.taken
+        period(35, heard=True)                   # the watched one answers again
+        assert not node.standby.taken
+        answered = len(commands)
+        for k in range(36, 45):
+            period(k, heard=True)
+        assert len(commands) == answered         # standing by again
+        now[0] += 1.0                            # no state for a second: not its robot
+        node.on_watchdog()
+        assert len(commands) == answered
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)

@@ -14,7 +14,10 @@ from rclpy.qos import ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 
+from adaptive_ros.config import load_experiment
+from adaptive_ros.loop import run_closed_loop
 from adaptive_ros.nodes.common import to_ns
+from adaptive_ros.tools.sim import steps_of
 from conftest import CONFIG
 from ros_helpers import InProcess
 from ros_helpers import new_domain_id
@@ -129,6 +132,88 @@ def test_controller_killed_then_restarted_the_loop_resumes():
         outs = stop(controller, reference, simulator)
         ros.close()
     assert controller.returncode == 0 and reference.returncode == 0, outs
+
+
+class Output:
+    """A process's output as it comes: a thread reads it, so a quiet process blocks no one."""
+
+    def __init__(self, proc):
+        self.lines = []
+        self.thread = threading.Thread(target=lambda: self.lines.extend(
+            iter(lambda: proc.stdout.readline().decode(), '')), daemon=True)
+        self.thread.start()
+
+    def has(self, text: str) -> bool:
+        return any(text in line for line in self.lines)
+
+    def text(self) -> str:
+        self.thread.join(10)
+        return ''.join(self.lines)
+
+
+class States(Node):
+    """Every joint_states message, raw and keep-all (read after the run)."""
+
+    def __init__(self, context):
+        super().__init__('states', context=context)
+        self.raw = []
+        keep_all = QoSProfile(history=HistoryPolicy.KEEP_ALL,
+                              reliability=ReliabilityPolicy.RELIABLE)
+        self.create_subscription(JointState, 'joint_states', self.raw.append, keep_all,
+                                 raw=True)
+
+    def by_stamp(self) -> dict:
+        msgs = (deserialize_message(data, JointState) for data in list(self.raw))
+        return {to_ns(m.header.stamp): m for m in msgs}
+
+
+def test_a_standby_takes_over_from_a_killed_controller_and_the_run_is_the_offline_one():
+    # The restart without a gap: a second controller of the same name stands by
+    # (takeover_from), the first is killed mid-run, the second takes over when the
+    # simulator repeats the state no one answered, with the first one's parameters, and
+    # repeats its last steps. The run is the offline runner's, sample for sample.
+    domain = new_domain_id()
+    ros = InProcess(domain)
+    states = ros.add(States(ros.context))
+    ros.start()
+    sim_time = ['-p', 'use_sim_time:=true', '-p', 'duration:=1.0']
+    standby = node_process('adaptive_controller', *PARAMS, *sim_time, '-p',
+                           'takeover_from:=/adaptive_controller', domain_id=domain)
+    watch = Output(standby)
+    controller = node_process('adaptive_controller', *PARAMS, *sim_time, domain_id=domain)
+    reference = node_process('reference_generator', *PARAMS, *sim_time, domain_id=domain)
+    # joint_states: both controllers and this test; /clock: both and the reference
+    ring = node_parameters({'plant_simulator': {'min_subscribers': 3,
+                                                'min_clock_subscribers': 3}})
+    simulator = node_process('plant_simulator', *PARAMS, *ring, '-p', 'duration:=1.0', '-p',
+                             'command_timeout:=20.0', domain_id=domain)
+    try:
+        wait_for(lambda: watch.has('standing by: /adaptive_controller answers'), 60,
+                 'the standby to hear the controller')
+        wait_for(lambda: len(states.raw) > 2000, 60, 'the loop to run')
+        controller.send_signal(signal.SIGKILL)
+        controller.wait(10)
+        killed_after = len(states.raw)
+        sim_out = simulator.communicate(timeout=120)[0].decode()
+        assert simulator.returncode == 0, sim_out
+    finally:
+        outs = stop(standby, reference, simulator)
+        ros.close()
+    out = watch.text()
+    assert standby.returncode == 0 and reference.returncode == 0, (out, outs)
+    assert killed_after < 9000, killed_after           # killed mid-run, not at its end
+    taking = [line for line in out.splitlines() if 'taking over from /adaptive_controller'
+              in line]
+    assert len(taking) == 1 and 'of its steps repeated' in taking[0], out
+    print(taking[0])
+    exp = load_experiment(f'{CONFIG}/one_link.yaml')
+    plant, ref, ctrl = exp.build()
+    offline = run_closed_loop(plant, ref, ctrl, exp.sample_period_ns,
+                              steps_of(1.0, exp.sample_period_ns))
+    js = states.by_stamp()
+    assert sorted(js) == offline.t_ns.tolist()
+    assert [js[t].position[0] for t in sorted(js)] == offline.positions[:, 0].tolist()
+    assert [js[t].velocity[0] for t in sorted(js)] == offline.velocities[:, 0].tolist()
 
 
 def test_controller_killed_for_good_the_simulator_gives_up_instead_of_hanging():

@@ -90,10 +90,38 @@ class Robot:
             return json.load(fh)
 
 
-def controller(config, domain):
+def controller(config, domain, *args):
     return node_process('adaptive_controller', '--params-file', config, '-p',
-                        'mode:=real_time', '-p', f'thread_priority:={NODE_PRIORITY}',
+                        'mode:=real_time', '-p', f'thread_priority:={NODE_PRIORITY}', *args,
                         domain_id=domain)
+
+
+class Standby:
+    """A second controller, standing by for the first (takeover_from); its output watched."""
+
+    def __init__(self, config, domain):
+        self.proc = controller(config, domain, '-p', 'takeover_from:=/adaptive_controller')
+        self.lines = []
+        self.thread = threading.Thread(target=lambda: self.lines.extend(
+            line.decode() for line in self.proc.stdout), daemon=True)
+        self.thread.start()
+
+    def ready(self) -> bool:
+        return any('standing by: /adaptive_controller answers' in line for line in self.lines)
+
+    @property
+    def returncode(self):
+        return self.proc.returncode
+
+    def stop(self) -> str:
+        self.proc.send_signal(2)
+        try:
+            self.proc.wait(20)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            self.proc.wait()
+        self.thread.join(10)
+        return ''.join(self.lines)
 
 
 def stop(proc) -> str:
@@ -170,15 +198,25 @@ def run(tmp_path, model, restart=None, seconds=None):
     starter = Starter(domain, lifecycle=restart == 'lifecycle')
     robot = Robot(model, str(tmp_path / f'{model}.json'), domain)
     time.sleep(1.0)                          # the robot runs, braked, before any controller
+    # with a standby beside the controller, four SCHED_FIFO processes wanted 1.9 of the two
+    # cores (robot 0.65, controller 0.58, standby 0.36, reference 0.28): past the kernel's
+    # RT budget (95 % of each core), RT throttling stopped them for up to 45 ms; there the
+    # reference generator runs at normal scheduling (the controller extrapolates it)
+    reference_priority = 0 if restart == 'standby' else NODE_PRIORITY
     reference = node_process('reference_generator', '--params-file', config, '-p',
                              'mode:=real_time', '-p', 'wait_for_start:=true', '-p',
-                             f'thread_priority:={NODE_PRIORITY}', *reference_args,
+                             f'thread_priority:={reference_priority}', *reference_args,
                              domain_id=domain)
     ctrl = controller(config, domain)
+    standby = Standby(config, domain) if restart == 'standby' else None
     outputs = {}
     try:
         assert robot.commanded.wait(30), 'no command reached the robot'
         assert robot.referenced.wait(30), 'the robot does not see the reference'
+        deadline = time.monotonic() + 30
+        while standby is not None and not standby.ready():
+            assert time.monotonic() < deadline, 'the standby does not hear the controller'
+            time.sleep(0.05)
         t0_ns = starter.start()
         robot.event_at(t0_ns + int(event * 1e9))
         restart_ns = t0_ns + int(RESTART_AT * 1e9)
@@ -189,6 +227,12 @@ def run(tmp_path, model, restart=None, seconds=None):
             outputs['first'] = stop(first)
             assert first.returncode == 0, outputs['first']
             ctrl = controller(config, domain)
+        elif restart == 'standby':           # stopped (SIGINT); the standby takes over
+            time.sleep(max(0.0, (restart_ns - time.time_ns()) * 1e-9))
+            outputs['stopped_ns'] = time.time_ns()
+            first, ctrl, standby = ctrl, standby, None
+            outputs['first'] = stop(first)
+            assert first.returncode == 0, outputs['first']
         elif restart == 'lifecycle':         # deactivated and activated in its process
             lifecycle = starter.lifecycle
             assert lifecycle.state('/adaptive_controller') == 'active'   # discovered
@@ -200,7 +244,9 @@ def run(tmp_path, model, restart=None, seconds=None):
             time.sleep(0.1)
     finally:                                 # every process stopped before any check
         log = robot.stop()
-        outputs['controller'] = stop(ctrl)
+        outputs['controller'] = ctrl.stop() if isinstance(ctrl, Standby) else stop(ctrl)
+        if standby is not None:
+            standby.stop()
         outputs['reference'] = stop(reference)
         starter.close()
     assert robot.proc.returncode == 0, ''.join(robot.lines)
@@ -281,7 +327,7 @@ def test_the_stand_in_is_the_packages_robot(model, changed):
                                    rtol=1e-12, atol=1e-12)
 
 
-@pytest.mark.parametrize('restart', ['lifecycle', 'process'])
+@pytest.mark.parametrize('restart', ['lifecycle', 'process', 'standby'])
 def test_a_controller_stopped_and_restarted_while_the_robot_runs(tmp_path, restart):
     # The robot holds the last effort while no controller answers (forward_command_controller;
     # deactivate commands zero once, as the README says), so the arm sags under gravity for
@@ -290,7 +336,9 @@ def test_a_controller_stopped_and_restarted_while_the_robot_runs(tmp_path, resta
     # restarted controller commands nothing until it holds a reference, then takes the arm
     # back from its nominal start within the effort limit, the laws held while clipped. From
     # the sag the laws converge slowly: Phi drifts from -1 to about +3 and a few 1e-3 rad
-    # stay for seconds (the offline runner does the same: README, Results).
+    # stay for seconds (the offline runner does the same: README, Results). A new process
+    # started beside the running one (takeover_from) takes over once the old one was
+    # silent for takeover_timeout, with its parameters: the link does not sag.
     model, seconds = 'one_link', 8.0
     log, t0_ns, out = run(tmp_path, model, restart=restart, seconds=seconds)
     err = tracking(log, (0,), t0_ns, seconds)[:, 0]
@@ -307,9 +355,11 @@ def test_a_controller_stopped_and_restarted_while_the_robot_runs(tmp_path, resta
             back = start + 1 + np.flatnonzero(new[start + 1:] & (u[start + 1:] != 0.0))[0]
         else:                  # the first answer after activate came within the zero's period
             start = back = stopping
-    else:
-        runs = np.convolve(~new[stopping:], np.ones(5, dtype=int), 'valid')
-        start = stopping + np.flatnonzero(runs == 5)[0]
+    else:                      # a cold start is gone for seconds, a standby for its timeout
+        # (20 ms); runs of 3-5 periods without a new command come about once a second
+        quiet = 5 if restart == 'process' else 15
+        runs = np.convolve(~new[stopping:], np.ones(quiet, dtype=int), 'valid')
+        start = stopping + np.flatnonzero(runs == quiet)[0]
         back = start + np.flatnonzero(new[start:])[0]
     held = slice(start, back)
     print(f'{restart} restart: {back - start} periods on the held effort {u[start]:.3f} N m, '
@@ -320,7 +370,14 @@ def test_a_controller_stopped_and_restarted_while_the_robot_runs(tmp_path, resta
     assert err[:stopping].max() <= 1e-3, before_the_error(err[:stopping, None], stamps, new)
     assert (u[held] == u[start]).all(), u[held]   # held, whatever it was
     assert np.abs(u[back:]).max() <= 30.0, np.abs(u[back:]).max()          # the limit
-    if restart == 'lifecycle':
+    if restart == 'standby':
+        taking = [line for line in out['controller'].splitlines() if 'taking over from' in line]
+        assert len(taking) == 1 and '1 of its steps repeated' in taking[0], out['controller']
+        print(taking[0].split(']: ')[-1])
+        assert u[start] != 0.0
+        assert back - start < 40                  # takeover_timeout, 20 periods
+        assert err[back:].max() <= 1e-3           # tracking on, the laws kept
+    elif restart == 'lifecycle':
         assert u[start] == 0.0 or start == back   # deactivate's zero, held (if applied)
         assert back - start < 20                  # measured 0-5 periods
         assert err[back:].max() <= 1e-3           # tracking on, the laws kept

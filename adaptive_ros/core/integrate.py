@@ -54,18 +54,37 @@ def rk4_zoh_rows(rhs: Callable, t: float, x: np.ndarray, u: np.ndarray, dt: floa
     hh, h6 = 0.5 * h, h / 6.0
 
     def f(ti, xi):
+        rows = rhs(ti, xi, u)
+        if all(type(r) is np.ndarray and r.shape == (N,) for r in rows):
+            return np.array(rows)                        # one copy of the n rows
         out = np.empty((n, N))
-        for row, value in zip(out, rhs(ti, xi, u)):
+        for row, value in zip(out, rows):
             row[...] = value
         return out
 
+    y = np.empty((n, N))
     for i in range(substeps):
         ti = t + i * h
+        # the stages' sums in place, each element's operations as in rk4_zoh_floats:
+        # hh * a + x is x + hh * a, and the final sum's terms are added in its order
         a = f(ti, x)
-        b = f(ti + hh, x + hh * a)
-        c = f(ti + hh, x + hh * b)
-        d = f(ti + h, x + h * c)
-        x = x + h6 * (a + 2.0 * b + 2.0 * c + d)
+        np.multiply(a, hh, out=y)
+        y += x
+        b = f(ti + hh, y)
+        np.multiply(b, hh, out=y)
+        y += x
+        c = f(ti + hh, y)
+        np.multiply(c, h, out=y)
+        y += x
+        d = f(ti + h, y)
+        b *= 2.0
+        a += b
+        c *= 2.0
+        a += c
+        a += d
+        a *= h6
+        a += x
+        x = a
     return x
 
 

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 from dataclasses import replace
 import logging
 from math import isfinite
+from math import nan
 import time
 from typing import Callable
 
@@ -30,6 +31,7 @@ import numpy as np
 
 from adaptive_ros.core.controller import AdaptiveController
 from adaptive_ros.core.controller import sample_period
+from adaptive_ros.core.standby import Handover
 
 STALE_POLICIES = ('hold', 'zero')
 #: Where the structure's time t starts: at the first state answered ('first_state': a robot's
@@ -53,19 +55,21 @@ def adaptive_state_names(law) -> tuple:
 
 def state_labels(adaptive_names, n: int, integral_states: int = 0) -> list[str]:
     """
-    Names of the ~/state vector: adaptive parameters, V_s, x, then the flags.
+    Names of the ~/state vector: adaptive parameters, V_s, x, the flags, then t.
 
     x (n,) is sigma_0..sigma_{k-1} (the integral states, k = ``integral_states``), then the
-    structure's x_0..x_{n-k-1}.
+    structure's x_0..x_{n-k-1}; t is the structure's time (s since its origin, NaN where the
+    law did not step), from which a controller taking over (core.standby) has the origin.
     """
     k = integral_states
     return [*adaptive_names, 'V_s', *(f'sigma_{i}' for i in range(k)),
-            *(f'x_{i}' for i in range(n - k)), *STATE_FLAGS]
+            *(f'x_{i}' for i in range(n - k)), *STATE_FLAGS, 't']
 
 
-def state_vector(adaptive, V_s: float, x, saturated: bool, fault: bool) -> np.ndarray:
+def state_vector(adaptive, V_s: float, x, saturated: bool, fault: bool,
+                 t: float = nan) -> np.ndarray:
     """Return the ~/state values in the order of :func:`state_labels`."""
-    return np.concatenate([adaptive, [V_s], x, [float(saturated), float(fault)]])
+    return np.concatenate([adaptive, [V_s], x, [float(saturated), float(fault), t]])
 
 
 class RejectedInput(Exception):
@@ -80,7 +84,8 @@ class Command:
     kind: ``control`` (the law stepped), ``repeat`` (a stamp answered before),
     ``rejected``, ``stale``, ``fault``, ``watchdog`` or ``inactive`` (the safe effort). x (n,)
     and V_s are NaN where the law did not step; params (P,) are the adaptive
-    parameters that gave u (held ones otherwise).
+    parameters that gave u (held ones otherwise); t the structure's time it was evaluated
+    at (NaN where the law did not step).
     """
 
     t_ns: int
@@ -91,10 +96,11 @@ class Command:
     saturated: bool
     fault: bool
     kind: str
+    t: float = nan
 
     def state(self) -> np.ndarray:
         """Return the ~/state vector (:func:`state_vector`)."""
-        return state_vector(self.params, self.V_s, self.x, self.saturated, self.fault)
+        return state_vector(self.params, self.V_s, self.x, self.saturated, self.fault, self.t)
 
 
 class LogThrottle:
@@ -195,6 +201,7 @@ class Supervisor:
         self.pending: OrderedDict[int, tuple] = OrderedDict()
         self.answers: OrderedDict[int, Command] = OrderedDict()
         self.latest_reference: tuple[int, np.ndarray] | None = None
+        self.shadowed: OrderedDict[int, tuple] = OrderedDict()   # a standby's states
         self.counts = {'answered': 0, 'rejected': 0, 'stale': 0, 'saturated': 0,
                        'watchdog': 0, 'fault': 0}
 
@@ -251,8 +258,8 @@ class Supervisor:
                      'timing reset to the nominal period', 'jump')
         if self.origin_ns is None:
             self.origin_ns = t_ns
-        out = self.controller.step((t_ns - self.origin_ns) * 1e-9, positions, velocities,
-                                   reference, dt)
+        t = (t_ns - self.origin_ns) * 1e-9
+        out = self.controller.step(t, positions, velocities, reference, dt)
         # one sum tells whether all are finite (an overflowing sum is a divergence too)
         if not (isfinite(float(out.u.sum()))
                 and isfinite(float(self.controller.law.state.vector.sum()))):
@@ -269,7 +276,8 @@ class Supervisor:
         if out.saturated:
             self.counts['saturated'] += 1
             self.log('warning', f'effort {out.u.tolist()} clipped to effort_limit', 'saturated')
-        return Command(t_ns, out.u, out.x, out.V_s, out.params, out.saturated, False, 'control')
+        return Command(t_ns, out.u, out.x, out.V_s, out.params, out.saturated, False, 'control',
+                       t)
 
     # ------------------------------------------------------------------ inputs
     def state(self, t_ns: int, read: Callable[[], tuple], now: float) -> list[Command]:
@@ -316,11 +324,25 @@ class Supervisor:
             self.log('warning', f'reference missing or older than {self.max_input_age} s: '
                      f'{self.stale_policy} effort', 'stale')
             return [self._held(t_ns, self.safe_effort(), 'stale')]
+        return [self._answer(t_ns, pos, vel, self._real_time_reference(
+            t_ns, ref, self.previous_reference))]
+
+    def _real_time_reference(self, t_ns: int, ref: tuple, prev: tuple | None) -> np.ndarray:
+        """Return the reference a real-time state of stamp ``t_ns`` is answered with."""
         values = ref[1]
-        prev = self.previous_reference
         if self.extrapolate and prev is not None and prev[0] < ref[0]:
             values = values + (values - prev[1]) * ((t_ns - ref[0]) / (ref[0] - prev[0]))
-        return [self._answer(t_ns, pos, vel, values)]
+        return values
+
+    def shadow(self, t_ns: int, read: Callable[[], tuple]) -> None:
+        """
+        Remember a state a standby controller does not answer (core.standby).
+
+        ``read`` and the references it would be answered with, so that :meth:`take_over`
+        can repeat the watched controller's last step; read there, not here (a standby
+        does next to nothing per state).
+        """
+        _remember(self.shadowed, t_ns, (read, self.latest_reference, self.previous_reference))
 
     def reference(self, t_ns: int, values) -> list[Command]:
         """Return a reference sample; in lock-step it answers the state waiting for its stamp."""
@@ -397,6 +419,64 @@ class Supervisor:
         answered stays what the watchdog and a repeated state are judged by.
         """
         self.resumed = True
+
+    def take_over(self, handover: Handover, t_ns: int) -> str:
+        """
+        Go on from another controller's last reported state (core.standby): bumpless.
+
+        Its adaptive parameters and integral states, its structure's time origin, and its
+        latched fault if it had one. Its law steps are then repeated from the states it was
+        seen to answer (:meth:`shadow`), so the laws are where its own were: the one of the
+        stamp of its last ~/state, and in lock-step every later one before ``t_ns`` (the
+        state to be answered now; the simulator moved on, so they were answered, their
+        ~/state lost with the process). The first sample answered steps the laws by the
+        nominal period, as after :meth:`resume`. Returns what was taken, for the log.
+        """
+        law, controller = self.controller.law, self.controller
+        law.state.vector[:] = handover.params
+        if handover.sigma is not None and controller.integral_states:
+            controller.sigma = handover.sigma.copy()
+        if handover.origin_ns is not None:
+            self.origin_ns = handover.origin_ns
+        self.resumed = True
+        if handover.fault:
+            self._latch('taken over from a controller with a fault latched')
+        last, answered = handover.t_ns, []
+        if handover.stepped and self.fault is None and last in self.shadowed:
+            answered = sorted(k for k in self.shadowed if last <= k < t_ns) \
+                if self.lock_step else [last]
+        signals = bool(controller.structure.reference_signals)
+        repeated = 0
+        for k in answered:
+            read, latest, previous = self.shadowed[k]
+            try:
+                pos, vel = read()
+            except RejectedInput:
+                break
+            pos, vel = np.asarray(pos, dtype=float), np.asarray(vel, dtype=float)
+            if not signals:
+                ref = np.zeros(0)
+            elif self.lock_step:
+                ref = self.references.get(k)
+            elif latest is None or abs(k - latest[0]) > self._max_input_age_ns:
+                ref = None
+            else:
+                ref = self._real_time_reference(k, latest, previous)
+            if ref is None:
+                break
+            before = max((j for j in self.shadowed if j < k), default=None)
+            dt = sample_period(before, k, self.dt_ns, self.lock_step)[0]
+            if self.origin_ns is None:
+                self.origin_ns = k
+            controller.step((k - self.origin_ns) * 1e-9, pos, vel, ref, dt)
+            self.last_stamp_ns, repeated = k, repeated + 1
+        self.shadowed.clear()
+        return (f'adaptive parameters of stamp {last * 1e-9:.6f} s, '
+                + (f'{repeated} of its steps repeated' if repeated else
+                   'its last step not repeated')
+                + ', time origin ' + ('its own first state' if handover.origin_ns is None else
+                                      f'{handover.origin_ns * 1e-9:.6f} s')
+                + (', fault latched' if handover.fault else ''))
 
     def deactivate(self) -> Command:
         """

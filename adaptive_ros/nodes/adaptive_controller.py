@@ -36,12 +36,24 @@ answered with the safe output (``stale_policy``); no state for
 ``watchdog_timeout`` commands zero effort; a non-finite effort or parameter, or
 |x| above ``fault_error_bound``, latches a fault (zero effort, ``fault`` in
 ~/state) that only ``~/reset`` clears.
+
+Hot standby (``takeover_from``, core.standby): a second controller watches the running
+one's ``~/state`` and answers nothing while it comes. Once none came for
+``takeover_timeout`` while states do (the old process stopped or crashed), it answers the
+next state with the old one's adaptive parameters, integral states and time origin: a
+restart in a new process without the gap of its start-up and discovery (start the new one,
+wait for its 'standing by' line, stop the old one). If the old one answers again (it only
+paused), the standby stands by again. ~/state's header.frame_id names the process that
+published it (pid and a random part), so a standby of the same node name tells its own
+messages from the old one's.
 """
 
 from __future__ import annotations
 
+import os
 import sys
 import time
+import uuid
 
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock
@@ -58,11 +70,13 @@ from adaptive_ros.config import check_live_gain
 from adaptive_ros.config import ConfigurationError
 from adaptive_ros.config import LIVE_CONTROLLER_PARAMETERS
 from adaptive_ros.config import LIVE_GAINS
+from adaptive_ros.core.standby import Standby
 from adaptive_ros.core.supervisor import adaptive_state_names
 from adaptive_ros.core.supervisor import LogThrottle
 from adaptive_ros.core.supervisor import RejectedInput
 from adaptive_ros.core.supervisor import state_labels
 from adaptive_ros.nodes.cdr import Float64ArrayWriter
+from adaptive_ros.nodes.cdr import frame_id
 from adaptive_ros.nodes.cdr import JointStateReader
 from adaptive_ros.nodes.cdr import JointStateView
 from adaptive_ros.nodes.cdr import JointStateWriter
@@ -117,14 +131,28 @@ class AdaptiveControllerNode(ManagedNode):
         m = len(self.command_joints)
         self.msg_command = JointStateWriter(self.command_joints, (0, 0, m))
         self.msg_forward = Float64ArrayWriter(m)
-        self.msg_state = JointStateWriter(self.state_names, (len(self.state_names), 0, 0))
+        # ~/state's frame_id: this process (a standby of the same name tells its own apart)
+        self.instance = f'{os.getpid()}-{uuid.uuid4().hex[:8]}'
+        self.msg_state = JointStateWriter(self.state_names, (len(self.state_names), 0, 0),
+                                          frame_id=self.instance)
         self.watchdog = None
+        self.standby = None
+        if p['takeover_from']:
+            self.readers['watched'] = JointStateReader()
+            self.standby = Standby(self.state_names, len(adaptive_state_names(law)),
+                                   self.controller.integral_states, p['takeover_timeout'],
+                                   read=self.read_watched)
+            self.watched, self.heard_once = p['takeover_from'], False
+            self.senders: dict[str, str | None] = {}     # frame_id: why not, or None
+            self.sub_watched = self.create_subscription(
+                JointState, f'{self.watched}/state', self.on_watched, QOS, raw=True)
         # live parameters: checked as at start, applied from the next sample on
         self._on_set = self.add_on_set_parameters_callback(self.on_set_parameters)
         self.get_logger().info(
             f'{type(st).__name__}: n={law.n} m={law.m} s={law.s} d={law.d} p={law.p}, joints '
             f'{list(self.joints)} -> {list(self.command_joints)}, reference '
-            f'{list(self.signals)}, {p["mode"]}')
+            f'{list(self.signals)}, {p["mode"]}' + (
+                f', standing by for {self.watched}' if self.standby else ''))
 
     def activate(self) -> None:
         """
@@ -139,7 +167,8 @@ class AdaptiveControllerNode(ManagedNode):
     def deactivate(self) -> None:
         """Command the safe effort (zero) once, then answer nothing: no effort, no adapting."""
         self.disarm_watchdog()
-        self.publish([self.supervisor.deactivate()])
+        if self.standby is None or self.standby.taken:    # a standby that stands by: the
+            self.publish([self.supervisor.deactivate()])  # robot is another's
 
     def release(self) -> None:
         if getattr(self, '_on_set', None) is not None:
@@ -210,6 +239,59 @@ class AdaptiveControllerNode(ManagedNode):
             return
         self.publish(self.supervisor.reference(msg.stamp_ns, values))
 
+    def read_watched(self, data: bytes) -> tuple:
+        """Return (stamp ns, names, values) of a watched controller's ~/state."""
+        view = self.readers['watched'](data)
+        return view.stamp_ns, view.name, view.position
+
+    def on_watched(self, data: bytes) -> None:
+        """Take a ~/state of the controller this one stands by for: it answers, and its state."""
+        now = time.monotonic()
+        try:
+            sender = frame_id(data)
+        except MalformedMessage as exc:
+            self.supervisor.reject(None, f'{self.watched}/state unreadable: {exc}')
+            return
+        if sender == self.instance:
+            return                            # this node's own (a standby of the same name)
+        standby = self.standby
+        if sender not in self.senders:        # a process heard first: its layout, read once
+            msg = self.read(data, 'watched')
+            if msg is None:
+                return
+            self.senders[sender] = standby.layout(msg.name)
+        if self.senders[sender] is not None:
+            self.log_event('error', f'{self.watched}: {self.senders[sender]}', 'standby')
+            return
+        standby.heard(now, data)
+        if standby.taken:
+            standby.taken = False
+            self.get_logger().warning(f'{self.watched} answers again (it had paused): '
+                                      'standing by again')
+        elif not self.heard_once:
+            self.heard_once = True
+            self.get_logger().info(f'standing by: {self.watched} answers; taking over once it '
+                                   f'is silent for {standby.timeout} s')
+
+    def standing_by(self, t_ns: int) -> bool:
+        """Return True while the watched controller answers; take over once it went silent."""
+        standby = self.standby
+        if standby.taken:
+            return False
+        now = time.monotonic()
+        standby.state_seen()
+        if not standby.due(now):
+            if standby.last_heard is None:
+                self.log_event('warning', f'standing by: nothing heard from {self.watched} '
+                               'yet, answering nothing', 'standby')
+            return True
+        silence = standby.silence(now)
+        taken = self.supervisor.take_over(standby.handover(), t_ns)
+        standby.taken = True
+        self.get_logger().info(f'taking over from {self.watched}, silent for '
+                               f'{silence * 1e3:.1f} ms: {taken}')
+        return False
+
     def on_state(self, data: bytes) -> None:
         if not self.active:
             return
@@ -219,6 +301,9 @@ class AdaptiveControllerNode(ManagedNode):
         t_ns = msg.stamp_ns
         if self.sim_clock is not None:
             self.sim_clock.set_time(t_ns)
+        if self.standby is not None and self.standing_by(t_ns):
+            self.supervisor.shadow(t_ns, lambda: self.parse_state(msg))
+            return
         self.publish(self.supervisor.state(t_ns, lambda: self.parse_state(msg),
                                            time.monotonic()))
 
@@ -236,6 +321,8 @@ class AdaptiveControllerNode(ManagedNode):
 
     def on_watchdog(self) -> None:
         """No state for watchdog_timeout (a dead driver or simulator): command zero effort."""
+        if self.standby is not None and not self.standby.taken:
+            return                            # the states go to the controller it stands by for
         cmd = self.supervisor.watchdog(time.monotonic())
         if cmd is not None:
             self.publish([cmd])

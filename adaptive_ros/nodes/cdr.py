@@ -251,6 +251,19 @@ def _parse_joint_state(data: bytes) -> tuple[JointStateView, int, tuple]:
     return view, names_end, tuple(zip(blocks, map(len, arrays)))
 
 
+def frame_id(data: bytes) -> str:
+    """Return header.frame_id of a serialised message with a std_msgs/Header first."""
+    if data[:2] != _LE:
+        return _deserialize(data, JointState).header.frame_id
+    try:
+        length, offset = _read_u32(data, 12)
+        if not length or offset + length > len(data):
+            raise struct.error('a frame_id without its NUL, or past the end')
+        return bytes(data[offset:offset + length - 1]).decode('utf-8')
+    except (struct.error, UnicodeDecodeError) as exc:
+        raise MalformedMessage(f'no header ({len(data)} bytes): {exc}') from None
+
+
 def read_joint_state(data: bytes) -> JointStateView:
     """
     Return a serialised sensor_msgs/JointState as a :class:`JointStateView`.

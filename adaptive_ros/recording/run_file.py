@@ -56,6 +56,9 @@ def write_trajectory(path: str, tr: Trajectory, config_path: str | None = None) 
 def write_samples(w: Ros2McapWriter, tr: Trajectory) -> None:
     """Write each sample of ``tr`` on the run topics of ``w`` (added already), in stamp order."""
     labels = state_labels(tr.state_names, tr.x.shape[1], tr.integral_states)
+    # the structure's time: the offline runner's origin is its first sample
+    t = np.where(np.isnan(tr.V_s), np.nan, (tr.t_ns - (tr.t_ns[0] if len(tr.t_ns) else 0))
+                 * 1e-9)
     for k, t_ns in enumerate(tr.t_ns):
         t_ns = int(t_ns)
         w.write(T.JOINT_STATES, joint_state(t_ns, tr.joint_names, tr.positions[k],
@@ -65,7 +68,7 @@ def write_samples(w: Ros2McapWriter, tr: Trajectory) -> None:
         w.write(T.FORWARD_COMMANDS, float64_array(tr.u[k]), t_ns)
         w.write(T.CONTROLLER_STATE, joint_state(
             t_ns, labels, state_vector(tr.adaptive[k], tr.V_s[k], tr.x[k], tr.saturated[k],
-                                       tr.fault[k])), t_ns)
+                                       tr.fault[k], t[k])), t_ns)
 
 
 def read_trajectory(path: str, namespace: str = '') -> Trajectory:
