@@ -47,6 +47,16 @@ CASES = {'one_link': ('one_link_1khz.yaml', (0,), 6.0, 3.0, ()),
          'two_link': ('two_link_1khz.yaml', (0, 3), 6.0, 3.0, ('-p', 'parameters.cycles:=2'))}
 
 
+def interrupt(proc, limit: float = 20.0) -> None:
+    """SIGINT, and SIGKILL if it has not ended ``limit`` s later (nothing is left running)."""
+    proc.send_signal(2)
+    try:
+        proc.wait(limit)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+
+
 class Robot:
     """The stand-in robot's process: started first, its stdout watched for its first command."""
 
@@ -78,12 +88,7 @@ class Robot:
     def stop(self) -> dict:
         """SIGINT (SIGKILL after 20 s); return its log ({} if it wrote none)."""
         self.proc.stdin.close()
-        self.proc.send_signal(2)
-        try:
-            self.proc.wait(20)
-        except subprocess.TimeoutExpired:
-            self.proc.kill()
-            self.proc.wait()
+        interrupt(self.proc)
         if not os.path.exists(self.log):
             return {}
         with open(self.log, encoding='utf-8') as fh:
@@ -114,12 +119,7 @@ class Standby:
         return self.proc.returncode
 
     def stop(self) -> str:
-        self.proc.send_signal(2)
-        try:
-            self.proc.wait(20)
-        except subprocess.TimeoutExpired:
-            self.proc.kill()
-            self.proc.wait()
+        interrupt(self.proc)
         self.thread.join(10)
         return ''.join(self.lines)
 
