@@ -21,8 +21,9 @@ at or after that time, so that it falls at the same point of the trajectory in e
 It prints ``first command`` and ``first reference`` when each first arrived and whether the
 priority was applied, and at the end writes LOG.json: per state published its stamp, q, q',
 the effort applied over the period before it and whether that was a new command; the
-reference samples; per command, the time since the latest state was published (its
-latency, or more when it answers an older state); the stamp of the event's period; the
+reference samples; per command, the time since the latest state was published (the
+command's latency if it answers that state, less if it answers an older one: the controller
+reports how old the states it answered were); the stamp of the event's period; the
 publishes that took over 5 ms (stamp, ns).
 """
 
@@ -142,7 +143,7 @@ class StandInRobot(Node):
             with self.lock:
                 self.command, self.new_command = list(msg.data), True
             stamp, sent = self.last_sent
-            if stamp is not None:    # the latency of the answer to the latest state, at most
+            if stamp is not None:    # the latency if it answers the latest state
                 self.log['latency_ms'].append((time.monotonic_ns() - sent) * 1e-6)
 
     def read_events(self, stream):

@@ -9,7 +9,13 @@ README advises for real time); the trajectory begins at ~/start, once the contro
 answering, and the example's parameter change comes at a set time after it. Tracking is
 judged as the robot sees it: its q at each period against the reference at the same epoch
 time (interpolated between the generator's samples). Missed periods and the command latency
-(the latest state published to a command received) are reported with the error.
+(the latest state's publish to a command's arrival, and the controller's own report of how
+old the states it answered were) are reported with the error.
+
+Each run is preceded by a bare 1 kHz loop on this machine (``host_wakeups.py``: no ROS,
+nothing of the package, at the robot's priority). Where that loop wakes over a period late
+in more than 1 % of its periods (0.03-0.12 % measured here on 2026-12-13, 2-5 % on
+2026-12-17), the machine cannot run a 1 kHz loop and the test is skipped with the figures.
 """
 
 import json
@@ -29,6 +35,7 @@ from conftest import CONFIG
 from ros_helpers import call_service
 from ros_helpers import InProcess
 from ros_helpers import new_domain_id
+from ros_helpers import node_parameters
 from ros_helpers import node_process
 from ros_helpers import ros_env
 
@@ -42,9 +49,43 @@ RESTART_AT = 2.0                # s after ~/start
 #: on an idle machine.
 ROBOT_PRIORITY, NODE_PRIORITY = 50, 45
 # model, configuration, reference columns of each joint's q_r, the run after ~/start (s),
-# the parameter change (s after ~/start), the reference generator's own settings
+# the parameter change (s after ~/start), the reference generator's own settings (a second
+# file: a -p loses to the configuration's section for the node); two-link: moving throughout
 CASES = {'one_link': ('one_link_1khz.yaml', (0,), 6.0, 3.0, ()),
-         'two_link': ('two_link_1khz.yaml', (0, 3), 6.0, 3.0, ('-p', 'parameters.cycles:=2'))}
+         'two_link': ('two_link_1khz.yaml', (0, 3), 6.0, 3.0,
+                      node_parameters({'reference_generator': {'parameters': {'cycles': 2}}}))}
+
+
+#: the bare loop's largest share of wake-ups over a period late for a run to count
+LATE_WAKEUPS = 0.01
+#: the median age of the states the controller answered (ms, its own report): one that
+#: works through a queue answers states tens of ms old (15-360 ms measured), one that answers
+#: the newest within a period (0.6-1.5 ms measured, on a machine that woke a bare loop late
+#: in 2-5 % of its periods)
+MEDIAN_AGE_MS = 5.0
+
+
+def host_wakeups() -> dict:
+    """Run the bare 1 kHz loop for 2 s; skip the test if this machine cannot keep 1 kHz."""
+    out = subprocess.run([sys.executable, os.path.join(HERE, 'host_wakeups.py'), '--priority',
+                          str(ROBOT_PRIORITY)], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    host = json.loads(out.stdout)
+    figures = (f"a bare 1 kHz loop woke over a period late in {host['late_share']:.1%} of "
+               f"{host['periods']} periods (p99 {host['p99_ms']:.2f} ms, largest "
+               f"{host['max_ms']:.2f} ms)")
+    print(f'this machine: {figures}')
+    if host['late_share'] > LATE_WAKEUPS:
+        pytest.skip(f'this machine cannot run a 1 kHz loop now: {figures}, over '
+                    f'{LATE_WAKEUPS:.0%}')
+    return host
+
+
+def answer_ages(output: str) -> dict:
+    """Return what a controller's output reports of the ages of the states it answered."""
+    line = [x for x in output.splitlines() if x.startswith('ages of the states answered: ')]
+    assert len(line) == 1, output
+    return json.loads(line[0].partition(': ')[2])
 
 
 def interrupt(proc, limit: float = 20.0) -> None:
@@ -191,6 +232,7 @@ def latency_ms(log):
 
 def run(tmp_path, model, restart=None, seconds=None):
     """Robot first, then the reference (waiting) and the controller; ~/start once it answers."""
+    host_wakeups()
     config_name, columns, own_seconds, event, reference_args = CASES[model]
     seconds = seconds or own_seconds
     config = f'{CONFIG}/{config_name}'
@@ -276,17 +318,20 @@ def stalls(log) -> str:
 
 @pytest.mark.parametrize('model', sorted(CASES))
 def test_the_controller_tracks_a_wall_clock_robot(tmp_path, model):
-    log, t0_ns, _ = run(tmp_path, model)
+    log, t0_ns, out = run(tmp_path, model)
     seconds = CASES[model][2]
     err = tracking(log, CASES[model][1], t0_ns, seconds)
     lat = latency_ms(log)
     window = in_window(log, t0_ns, seconds)
     new = np.array(log['new'])[window]
     report(model, log, err, lat, new)
+    ages = answer_ages(out['controller'])
+    print(f'ages of the states answered (ms): {ages}')
     stamps = np.array(log['stamp'])[window]
     assert stamps[-1] - stamps[0] >= (seconds - 0.01) * 1e9     # the whole move was run
     assert log['event_stamp'] - t0_ns == pytest.approx(CASES[model][3] * 1e9, abs=1e6)
     assert new.mean() >= 0.7    # most periods had a fresh command (measured 0.99-1.00)
+    assert ages['p50_ms'] <= MEDIAN_AGE_MS         # the newest state answered, not a queue
     assert err.max() <= 1e-3, (err.max(axis=0), before_the_error(err, stamps, new))
 
 
@@ -366,8 +411,10 @@ def test_a_controller_stopped_and_restarted_while_the_robot_runs(tmp_path, resta
           f'max |e| before {err[:stopping].max():.3e}, while held '
           f'{err[start:back + 1].max():.3e}, '
           f'after {err[back:].max():.3e}, in the last second {err[-1000:].max():.3e}; '
-          f'{stalls(log)}')
+          f'ages of the states answered (ms) {answer_ages(out["controller"])}; {stalls(log)}')
     assert err[:stopping].max() <= 1e-3, before_the_error(err[:stopping, None], stamps, new)
+    for name in ('first', 'controller') if restart != 'lifecycle' else ('controller',):
+        assert answer_ages(out[name])['p50_ms'] <= MEDIAN_AGE_MS, out[name]   # no queue
     assert (u[held] == u[start]).all(), u[held]   # held, whatever it was
     assert np.abs(u[back:]).max() <= 30.0, np.abs(u[back:]).max()          # the limit
     if restart == 'standby':

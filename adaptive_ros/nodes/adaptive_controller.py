@@ -81,10 +81,11 @@ from adaptive_ros.nodes.cdr import JointStateReader
 from adaptive_ros.nodes.cdr import JointStateView
 from adaptive_ros.nodes.cdr import JointStateWriter
 from adaptive_ros.nodes.cdr import MalformedMessage
+from adaptive_ros.nodes.common import Ages
 from adaptive_ros.nodes.common import CountingPublisher
+from adaptive_ros.nodes.common import input_qos
 from adaptive_ros.nodes.common import ManagedNode
 from adaptive_ros.nodes.common import NameIndex
-from adaptive_ros.nodes.common import QOS
 from adaptive_ros.nodes.common import ros_parameters
 from adaptive_ros.nodes.common import run
 from adaptive_ros.nodes.common import StampClock
@@ -117,12 +118,14 @@ class AdaptiveControllerNode(ManagedNode):
         self.pub_command = CountingPublisher(self, JointState, 'effort_command')
         self.pub_forward = CountingPublisher(self, Float64MultiArray, 'effort_controller/commands')
         self.pub_state = CountingPublisher(self, JointState, '~/state')
-        # raw: the callbacks read the CDR themselves (nodes.cdr)
+        # raw: the callbacks read the CDR themselves (nodes.cdr); in real time the newest
+        # sample of each input only, so a slow moment skips states instead of queueing them
+        qos = input_qos(self.lock_step)
         self.readers = {'joint_states': JointStateReader(), 'reference': JointStateReader()}
-        self.sub_states = self.create_subscription(JointState, 'joint_states', self.on_state, QOS,
+        self.sub_states = self.create_subscription(JointState, 'joint_states', self.on_state, qos,
                                                    raw=True)
         self.sub_reference = self.create_subscription(JointState, 'reference', self.on_reference,
-                                                      QOS, raw=True)
+                                                      qos, raw=True)
         self.srv_reset = self.create_service(Trigger, '~/reset', self.on_reset)
         self.srv_freeze = self.create_service(SetBool, '~/freeze', self.on_freeze)
         self.state_names = state_labels(adaptive_state_names(law), law.n,
@@ -136,6 +139,8 @@ class AdaptiveControllerNode(ManagedNode):
         self.msg_state = JointStateWriter(self.state_names, (len(self.state_names), 0, 0),
                                           frame_id=self.instance)
         self.watchdog = None
+        # real time: how old the states answered were (printed at exit)
+        self.ages = None if self.lock_step else Ages()
         self.standby = None
         if p['takeover_from']:
             self.readers['watched'] = JointStateReader()
@@ -145,7 +150,7 @@ class AdaptiveControllerNode(ManagedNode):
             self.watched, self.heard_once = p['takeover_from'], False
             self.senders: dict[str, str | None] = {}     # frame_id: why not, or None
             self.sub_watched = self.create_subscription(
-                JointState, f'{self.watched}/state', self.on_watched, QOS, raw=True)
+                JointState, f'{self.watched}/state', self.on_watched, qos, raw=True)
         # live parameters: checked as at start, applied from the next sample on
         self._on_set = self.add_on_set_parameters_callback(self.on_set_parameters)
         self.get_logger().info(
@@ -304,8 +309,10 @@ class AdaptiveControllerNode(ManagedNode):
         if self.standby is not None and self.standing_by(t_ns):
             self.supervisor.shadow(t_ns, lambda: self.parse_state(msg))
             return
-        self.publish(self.supervisor.state(t_ns, lambda: self.parse_state(msg),
-                                           time.monotonic()))
+        commands = self.supervisor.state(t_ns, lambda: self.parse_state(msg), time.monotonic())
+        self.publish(commands)
+        if commands and self.ages is not None:
+            self.ages.add(time.time_ns() - t_ns)
 
     # ------------------------------------------------------------------ outputs
     def publish(self, commands) -> None:

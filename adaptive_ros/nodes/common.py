@@ -5,6 +5,7 @@ from __future__ import annotations
 import faulthandler
 import gc
 import json
+import math
 import os
 import signal
 import sys
@@ -43,6 +44,18 @@ from adaptive_ros.loop import index_map
 #: a monitor) is not overrun by a publisher that keeps only unacknowledged samples.
 QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
                  reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+#: A real-time loop's inputs (states, references, commands): the newest sample only, as
+#: ros2_control's realtime buffers hold. With QOS, a subscriber that fell behind worked through
+#: its queue in order and answered states up to 170 ms old (seen) while it seemed to answer
+#: every period.
+LATEST = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+
+
+def input_qos(lock_step: bool) -> QoSProfile:
+    """Return the QoS of a loop's input: every sample in lock-step, the newest in real time."""
+    return QOS if lock_step else LATEST
+
 
 _TYPES = {
     'integer': (ParameterType.PARAMETER_INTEGER, Parameter.Type.INTEGER),
@@ -305,6 +318,45 @@ def published_counts(node: Node) -> dict:
     return counts
 
 
+class Ages:
+    """
+    How old the states a real-time controller answered were, at its answer: a histogram.
+
+    The age is this host's clock (``time.time_ns()``) at the answer minus the state's stamp,
+    so it means the latency where the driver stamps with the same clock (a robot's ROS time,
+    the package's simulator). 0.05 ms bins up to 100 ms, older ones counted in the last;
+    bounded whatever the run's length. A queue the controller works through shows as ages
+    of many periods.
+    """
+
+    BIN_NS = 50_000
+    BINS = 2000
+
+    def __init__(self):
+        self.counts = [0] * (self.BINS + 1)
+        self.n = 0
+        self.max_ns = None
+
+    def add(self, age_ns: int) -> None:
+        self.counts[min(self.BINS, max(0, age_ns // self.BIN_NS))] += 1
+        self.n += 1
+        if self.max_ns is None or age_ns > self.max_ns:
+            self.max_ns = age_ns
+
+    def percentile(self, q: float) -> float:
+        """Return the upper edge (ms) of the bin that holds the q-th percentile, q in 0-100."""
+        need, seen = q / 100.0 * self.n, 0
+        for i, count in enumerate(self.counts):
+            seen += count
+            if count and seen >= need:
+                return (i + 1) * self.BIN_NS / 1e6
+        return math.nan
+
+    def summary(self) -> dict:
+        return {'answered': self.n, 'p50_ms': self.percentile(50), 'p99_ms': self.percentile(99),
+                'max_ms': self.max_ns / 1e6 if self.n else None}
+
+
 def to_ns(stamp) -> int:
     return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
 
@@ -427,6 +479,9 @@ def teardown(node, executor) -> None:
         if counts:
             # one JSON line: the recorder's completeness is checked against it
             print(f'published counts: {json.dumps(counts, sort_keys=True)}', flush=True)
+        ages = getattr(node, 'ages', None)
+        if ages is not None and ages.n:
+            print(f'ages of the states answered: {json.dumps(ages.summary())}', flush=True)
         node.destroy_node()
     rclpy.try_shutdown()
 

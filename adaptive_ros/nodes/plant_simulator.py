@@ -41,10 +41,10 @@ from adaptive_ros.nodes.cdr import JointStateView
 from adaptive_ros.nodes.cdr import JointStateWriter
 from adaptive_ros.nodes.cdr import MalformedMessage
 from adaptive_ros.nodes.common import CountingPublisher
+from adaptive_ros.nodes.common import input_qos
 from adaptive_ros.nodes.common import ManagedNode
 from adaptive_ros.nodes.common import NameIndex
 from adaptive_ros.nodes.common import published_counts
-from adaptive_ros.nodes.common import QOS
 from adaptive_ros.nodes.common import ros_parameters
 from adaptive_ros.nodes.common import run
 
@@ -92,8 +92,10 @@ class PlantSimulator(ManagedNode):
         self.last_tick = None
 
         self.pub_states = CountingPublisher(self, JointState, 'joint_states')
+        # in real time the newest command only (a robot's command buffer holds one)
         self.sub_command = self.create_subscription(JointState, 'effort_command',
-                                                    self.on_command, QOS, raw=True)
+                                                    self.on_command, input_qos(self.lock_step),
+                                                    raw=True)
         if self.lock_step:
             self.pub_clock = CountingPublisher(self, ClockMsg, '/clock')
             self.started = False
