@@ -2,11 +2,18 @@
 Can this machine run a 1 kHz loop? A bare loop's wake-ups, no ROS, nothing of the package.
 
     python tests/host_wakeups.py [--periods N] [--priority P]
+    python tests/host_wakeups.py --awake
 
 Sleeps to each 1 ms deadline of N periods (2000 by default) at SCHED_FIFO priority P (the
 stand-in robot's, 50, by default; 0: normal scheduling) and prints, as JSON, how late it
 woke: the median, p99 and largest lateness (ms) and the share of periods it woke over one
 period late. A robot loop, a controller and every message between them wake the same way.
+
+``--awake`` instead spins at SCHED_IDLE until it is stopped: one per core keeps the cores
+from halting, as the kernel's ``idle=poll`` does. On this machine (a VM) a halted core took
+milliseconds to wake: the loop above woke a period late in 2-7.5 % of its periods, and in
+0-0.1 % with both cores kept awake. SCHED_IDLE runs only when nothing else would: it takes
+no time from any other process.
 """
 
 import argparse
@@ -33,7 +40,16 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
     parser.add_argument('--periods', type=int, default=2000)
     parser.add_argument('--priority', type=int, default=50)
+    parser.add_argument('--awake', action='store_true', help='spin at SCHED_IDLE until stopped')
     args = parser.parse_args(argv)
+    if args.awake:
+        os.sched_setscheduler(0, os.SCHED_IDLE, os.sched_param(0))
+        print('awake', flush=True)
+        try:
+            while True:
+                pass
+        except KeyboardInterrupt:
+            return 0
     if args.priority:
         os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(args.priority))
     late = sorted(wakeups(args.periods))

@@ -222,17 +222,13 @@ def test_controller_killed_for_good_the_simulator_gives_up_instead_of_hanging():
     try:
         # Let the loop start (its log says so; read by a thread, so a silent simulator
         # cannot block the test), then kill the controller.
-        lines = []
-        reader = threading.Thread(target=lambda: lines.extend(
-            iter(lambda: simulator.stdout.readline().decode(), '')), daemon=True)
-        reader.start()
-        wait_for(lambda: any('starting' in line for line in lines), 60, 'the loop to start')
+        output = Output(simulator)
+        wait_for(lambda: output.has('starting'), 60, 'the loop to start')
         time.sleep(0.5)
         controller.send_signal(signal.SIGKILL)
         killed = time.monotonic()
         simulator.wait(30)
-        reader.join(10)
-        out = ''.join(lines)
+        out = output.text()
         assert time.monotonic() - killed < 2.0 + 5.0
         assert simulator.returncode == 1
         assert re.search(r'no effort_command for t = [\d.]+ s in 2.0 s: giving up', out)

@@ -12,10 +12,13 @@ time (interpolated between the generator's samples). Missed periods and the comm
 (the latest state's publish to a command's arrival, and the controller's own report of how
 old the states it answered were) are reported with the error.
 
-Each run is preceded by a bare 1 kHz loop on this machine (``host_wakeups.py``: no ROS,
-nothing of the package, at the robot's priority). Where that loop wakes over a period late
-in more than 1 % of its periods (0.03-0.12 % measured here on 2026-12-13, 2-5 % on
-2026-12-17), the machine cannot run a 1 kHz loop and the test is skipped with the figures.
+This machine is a VM whose idle cores take milliseconds to wake, so each run keeps the cores
+awake with a SCHED_IDLE loop apiece (``host_wakeups.py --awake``, what ``idle=poll`` does on
+a robot computer; they take no time from any other process). Each run is preceded by a bare
+1 kHz loop (``host_wakeups.py``: no ROS, nothing of the package, at the robot's priority).
+Where that loop wakes over a period late in more than 1 % of its periods (0-0.1 % measured
+with the cores awake, 2-7.5 % without them on 2026-12-17), the machine cannot run a 1 kHz
+loop and the test is skipped with the figures.
 """
 
 import json
@@ -35,7 +38,6 @@ from conftest import CONFIG
 from ros_helpers import call_service
 from ros_helpers import InProcess
 from ros_helpers import new_domain_id
-from ros_helpers import node_parameters
 from ros_helpers import node_process
 from ros_helpers import ros_env
 
@@ -50,10 +52,10 @@ RESTART_AT = 2.0                # s after ~/start
 ROBOT_PRIORITY, NODE_PRIORITY = 50, 45
 # model, configuration, reference columns of each joint's q_r, the run after ~/start (s),
 # the parameter change (s after ~/start), the reference generator's own settings (a second
-# file: a -p loses to the configuration's section for the node); two-link: moving throughout
+# file: a -p loses to the configuration's section for the node). Two-link: the file's one
+# cycle, out (1.5 s), a rest, back with the payload coming at 3 s, at rest from 4 s
 CASES = {'one_link': ('one_link_1khz.yaml', (0,), 6.0, 3.0, ()),
-         'two_link': ('two_link_1khz.yaml', (0, 3), 6.0, 3.0,
-                      node_parameters({'reference_generator': {'parameters': {'cycles': 2}}}))}
+         'two_link': ('two_link_1khz.yaml', (0, 3), 6.0, 3.0, ())}
 
 
 #: the bare loop's largest share of wake-ups over a period late for a run to count
@@ -65,10 +67,29 @@ LATE_WAKEUPS = 0.01
 MEDIAN_AGE_MS = 5.0
 
 
+HOST = os.path.join(HERE, 'host_wakeups.py')
+
+
+class Awake:
+    """A SCHED_IDLE busy loop per core while a run lasts: no core halts (``idle=poll``)."""
+
+    def __enter__(self):
+        self.procs = [subprocess.Popen([sys.executable, HOST, '--awake'], stdout=subprocess.PIPE,
+                                       text=True) for _ in range(os.cpu_count() or 1)]
+        for proc in self.procs:              # spinning (a Python start takes some 0.1 s)
+            assert proc.stdout.readline() == 'awake\n'
+        return self
+
+    def __exit__(self, *exc):
+        for proc in self.procs:
+            interrupt(proc)
+            proc.stdout.close()
+
+
 def host_wakeups() -> dict:
     """Run the bare 1 kHz loop for 2 s; skip the test if this machine cannot keep 1 kHz."""
-    out = subprocess.run([sys.executable, os.path.join(HERE, 'host_wakeups.py'), '--priority',
-                          str(ROBOT_PRIORITY)], capture_output=True, text=True, timeout=60)
+    out = subprocess.run([sys.executable, HOST, '--priority', str(ROBOT_PRIORITY)],
+                         capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stderr
     host = json.loads(out.stdout)
     figures = (f"a bare 1 kHz loop woke over a period late in {host['late_share']:.1%} of "
@@ -231,8 +252,14 @@ def latency_ms(log):
 
 
 def run(tmp_path, model, restart=None, seconds=None):
+    """Keep the cores awake; check the machine with the bare loop, then run the robot."""
+    with Awake():
+        host_wakeups()
+        return run_robot(tmp_path, model, restart, seconds)
+
+
+def run_robot(tmp_path, model, restart=None, seconds=None):
     """Robot first, then the reference (waiting) and the controller; ~/start once it answers."""
-    host_wakeups()
     config_name, columns, own_seconds, event, reference_args = CASES[model]
     seconds = seconds or own_seconds
     config = f'{CONFIG}/{config_name}'
