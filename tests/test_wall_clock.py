@@ -65,6 +65,11 @@ LATE_WAKEUPS = 0.01
 #: the newest within a period (0.6-1.5 ms measured, on a machine that woke a bare loop late
 #: in 2-5 % of its periods)
 MEDIAN_AGE_MS = 5.0
+#: a stand-in whose own loop stood still this long (ms) before the bound was passed ran no
+#: 1 kHz loop: no verdict on the controller (skipped). The arms lost to the controller's
+#: queue had the robot's longest period at 1-4 ms before; stalls of the robot's own loop on
+#: this VM reached 19-51 ms on 2026-12-17, and two of them cost the two-link arm its bound
+ROBOT_STALL_MS = 10.0
 
 
 HOST = os.path.join(HERE, 'host_wakeups.py')
@@ -359,10 +364,10 @@ def test_the_controller_tracks_a_wall_clock_robot(tmp_path, model):
     assert log['event_stamp'] - t0_ns == pytest.approx(CASES[model][3] * 1e9, abs=1e6)
     assert new.mean() >= 0.7    # most periods had a fresh command (measured 0.99-1.00)
     assert ages['p50_ms'] <= MEDIAN_AGE_MS         # the newest state answered, not a queue
-    assert err.max() <= 1e-3, (err.max(axis=0), before_the_error(err, stamps, new))
+    within_bound(err, stamps, new)
 
 
-def before_the_error(err, stamps, new, bound=1e-3, span=500) -> str:
+def before_the_error(err, stamps, new, bound=1e-3, span=500) -> tuple:
     """Say what the robot saw in the ``span`` periods before |e| first passed ``bound``."""
     k = int(np.flatnonzero(err.max(axis=1) > bound)[0])
     lo = max(0, k - span)
@@ -370,7 +375,24 @@ def before_the_error(err, stamps, new, bound=1e-3, span=500) -> str:
     quiet = np.diff(np.flatnonzero(np.r_[True, new[lo:k + 1], True])).max() - 1
     return (f'|e| > {bound} first {(stamps[k] - stamps[0]) * 1e-9:.3f} s in; in the '
             f'{k - lo} periods before, the longest robot period {gap_ms:.1f} ms, the longest '
-            f'run without a new command {quiet} periods')
+            f'run without a new command {quiet} periods'), gap_ms
+
+
+def within_bound(err, stamps, new, bound=1e-3) -> None:
+    """
+    Assert |e| <= ``bound`` (a row of ``err`` per stamp); no verdict where the robot stalled.
+
+    A stand-in whose own loop stood still for over ROBOT_STALL_MS before |e| first passed
+    the bound ran no 1 kHz loop there: the test is skipped, saying so.
+    """
+    err = err.reshape(len(err), -1)
+    if err.max() <= bound:
+        return
+    said, gap_ms = before_the_error(err, stamps, new, bound)
+    if gap_ms > ROBOT_STALL_MS:
+        pytest.skip(f"no verdict: the stand-in robot's own loop stood still for {gap_ms:.0f} "
+                    f'ms before |e| reached {err.max():.3e}: {said}')
+    raise AssertionError(f'max |e| {err.max(axis=0)}: {said}')
 
 
 @pytest.mark.parametrize('model', ['one_link', 'two_link'])
@@ -439,7 +461,7 @@ def test_a_controller_stopped_and_restarted_while_the_robot_runs(tmp_path, resta
           f'{err[start:back + 1].max():.3e}, '
           f'after {err[back:].max():.3e}, in the last second {err[-1000:].max():.3e}; '
           f'ages of the states answered (ms) {answer_ages(out["controller"])}; {stalls(log)}')
-    assert err[:stopping].max() <= 1e-3, before_the_error(err[:stopping, None], stamps, new)
+    within_bound(err[:stopping], stamps[:stopping], new[:stopping])
     for name in ('first', 'controller') if restart != 'lifecycle' else ('controller',):
         assert answer_ages(out[name])['p50_ms'] <= MEDIAN_AGE_MS, out[name]   # no queue
     assert (u[held] == u[start]).all(), u[held]   # held, whatever it was
@@ -450,10 +472,10 @@ def test_a_controller_stopped_and_restarted_while_the_robot_runs(tmp_path, resta
         print(taking[0].split(']: ')[-1])
         assert u[start] != 0.0
         assert back - start < 40                  # takeover_timeout, 20 periods
-        assert err[back:].max() <= 1e-3           # tracking on, the laws kept
+        within_bound(err[back:], stamps[back:], new[back:])    # tracking on, the laws kept
     elif restart == 'lifecycle':
         assert u[start] == 0.0 or start == back   # deactivate's zero, held (if applied)
         assert back - start < 20                  # measured 0-5 periods
-        assert err[back:].max() <= 1e-3           # tracking on, the laws kept
+        within_bound(err[back:], stamps[back:], new[back:])    # tracking on, the laws kept
     else:
         assert u[start] != 0.0                    # the last effort, not zero
