@@ -126,3 +126,20 @@ def send_one_link_sample(pub_ref, pub_js, t_ns: int, q: float, answers: dict,
         assert time.monotonic() < deadline, f'no answer to the sample at {t_ns} ns'
         time.sleep(0.005)
     return answers[t_ns]
+
+
+class Output:
+    """A process's output as it comes: a thread reads it, so a quiet process blocks no one."""
+
+    def __init__(self, proc):
+        self.lines = []
+        self.thread = threading.Thread(target=lambda: self.lines.extend(
+            iter(lambda: proc.stdout.readline().decode(), '')), daemon=True)
+        self.thread.start()
+
+    def has(self, text: str) -> bool:
+        return any(text in line for line in self.lines)
+
+    def text(self) -> str:
+        self.thread.join(10)
+        return ''.join(self.lines)

@@ -3,7 +3,6 @@
 import json
 import re
 import signal
-import threading
 import time
 
 import numpy as np
@@ -23,6 +22,7 @@ from ros_helpers import InProcess
 from ros_helpers import new_domain_id
 from ros_helpers import node_parameters
 from ros_helpers import node_process
+from ros_helpers import Output
 
 PARAMS = ['--params-file', f'{CONFIG}/one_link.yaml']
 # three processes and no recorder: the simulator waits for the controller and the reference
@@ -132,23 +132,6 @@ def test_controller_killed_then_restarted_the_loop_resumes():
         outs = stop(controller, reference, simulator)
         ros.close()
     assert controller.returncode == 0 and reference.returncode == 0, outs
-
-
-class Output:
-    """A process's output as it comes: a thread reads it, so a quiet process blocks no one."""
-
-    def __init__(self, proc):
-        self.lines = []
-        self.thread = threading.Thread(target=lambda: self.lines.extend(
-            iter(lambda: proc.stdout.readline().decode(), '')), daemon=True)
-        self.thread.start()
-
-    def has(self, text: str) -> bool:
-        return any(text in line for line in self.lines)
-
-    def text(self) -> str:
-        self.thread.join(10)
-        return ''.join(self.lines)
 
 
 class States(Node):

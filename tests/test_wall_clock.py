@@ -39,6 +39,7 @@ from ros_helpers import call_service
 from ros_helpers import InProcess
 from ros_helpers import new_domain_id
 from ros_helpers import node_process
+from ros_helpers import Output
 from ros_helpers import ros_env
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -62,8 +63,8 @@ CASES = {'one_link': ('one_link_1khz.yaml', (0,), 6.0, 3.0, ()),
 LATE_WAKEUPS = 0.01
 #: the median age of the states the controller answered (ms, its own report): one that
 #: works through a queue answers states tens of ms old (15-360 ms measured), one that answers
-#: the newest within a period (0.6-1.5 ms measured, on a machine that woke a bare loop late
-#: in 2-5 % of its periods)
+#: the newest 0.5-1.3 ms old (2.2-3.0 ms on 2026-12-17 when a bare loop woke late in 2-7 %
+#: of its periods)
 MEDIAN_AGE_MS = 5.0
 #: a stand-in whose own loop stood still this long (ms) before the bound was passed ran no
 #: 1 kHz loop: no verdict on the controller (skipped). The arms lost to the controller's
@@ -91,7 +92,7 @@ class Awake:
             proc.stdout.close()
 
 
-def host_wakeups() -> dict:
+def host_wakeups() -> None:
     """Run the bare 1 kHz loop for 2 s; skip the test if this machine cannot keep 1 kHz."""
     out = subprocess.run([sys.executable, HOST, '--priority', str(ROBOT_PRIORITY)],
                          capture_output=True, text=True, timeout=60)
@@ -104,7 +105,6 @@ def host_wakeups() -> dict:
     if host['late_share'] > LATE_WAKEUPS:
         pytest.skip(f'this machine cannot run a 1 kHz loop now: {figures}, over '
                     f'{LATE_WAKEUPS:.0%}')
-    return host
 
 
 def answer_ages(output: str) -> dict:
@@ -173,13 +173,10 @@ class Standby:
 
     def __init__(self, config, domain):
         self.proc = controller(config, domain, '-p', 'takeover_from:=/adaptive_controller')
-        self.lines = []
-        self.thread = threading.Thread(target=lambda: self.lines.extend(
-            line.decode() for line in self.proc.stdout), daemon=True)
-        self.thread.start()
+        self.output = Output(self.proc)
 
     def ready(self) -> bool:
-        return any('standing by: /adaptive_controller answers' in line for line in self.lines)
+        return self.output.has('standing by: /adaptive_controller answers')
 
     @property
     def returncode(self):
@@ -187,8 +184,7 @@ class Standby:
 
     def stop(self) -> str:
         interrupt(self.proc)
-        self.thread.join(10)
-        return ''.join(self.lines)
+        return self.output.text()
 
 
 def stop(proc) -> str:
