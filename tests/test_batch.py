@@ -145,12 +145,16 @@ def test_batched_structures_are_the_one_run_forms(name):
     for i in range(50):
         for got, want in zip(batched, structure.evaluate(0.37, q[i], w[i], ref)):
             np.testing.assert_allclose(got[i], want, rtol=1e-15, atol=1e-15)
-    gain = structure.input_gain_batch(q)
-    if gain is None:
-        assert structure.input_gain(q[0]) is None
-    else:
-        for i in range(50):
-            np.testing.assert_array_equal(gain[i], structure.input_gain(q[i]))
+    # the gain of the positions just evaluated (the two-link arm keeps M_hat from there),
+    # then of others: formed from those
+    other = rng.uniform(-2, 2, (50, nj))
+    for positions in (q, other):
+        gain = structure.input_gain_batch(positions)
+        if gain is None:
+            assert structure.input_gain(positions[0]) is None
+        else:
+            for i in range(50):
+                np.testing.assert_array_equal(gain[i], structure.input_gain(positions[i]))
 
 
 def test_trials_done_leave_the_arrays_without_changing_any_figure():
@@ -233,6 +237,37 @@ def test_the_batched_rk4_is_one_runs_column_by_column(name):
         one = rk4_zoh_floats(lambda t, x, u: cls.equations(t, x, u, plant._p, math), 0.3,
                              X[:, j].tolist(), U[:, j].tolist(), 1e-3, 3)
         assert np.array(one).tolist() == rows[:, j].tolist()
+
+
+def test_the_batched_rk4_takes_numbers_among_the_rows():
+    # a right-hand side may give a number, or an integer array, for a row (a constant rate):
+    # rk4_zoh_rows broadcasts it, each column what rk4_zoh_floats gives for that system
+    from adaptive_ros.core.integrate import rk4_zoh_floats
+    from adaptive_ros.core.integrate import rk4_zoh_rows
+    N = 3
+    X = np.array([[0.1, 0.2, 0.3], [1.0, -1.0, 0.5], [0.0, 0.0, 0.0]])
+    U = np.array([[0.5, 1.5, -2.0]])
+    offsets = np.arange(N)
+
+    rows = rk4_zoh_rows(lambda t, x, u: (x[1], u[0] - 0.3 * x[1] - x[0], 2), 0.0, X, U,
+                        1e-2, 2)
+    ints = rk4_zoh_rows(lambda t, x, u: (x[1], u[0] - 0.3 * x[1] - x[0], offsets), 0.0, X, U,
+                        1e-2, 2)
+    for j in range(N):
+        for got, constant in ((rows, 2), (ints, int(offsets[j]))):
+            one = rk4_zoh_floats(lambda t, x, u, c=constant: (x[1], u[0] - 0.3 * x[1] - x[0], c),
+                                 0.0, X[:, j].tolist(), U[:, j].tolist(), 1e-2, 2)
+            assert got[:, j].tolist() == list(one)
+    assert ints[2].tolist() != rows[2].tolist()
+    # every row a number, or every row an integer array: no (n, N) float array to take as is
+    X2 = X[:2]
+    for rates, per_column in (((1, -2.5), lambda j: (1, -2.5)),
+                              ((offsets, 2 * offsets), lambda j: (j, 2 * j))):
+        got = rk4_zoh_rows(lambda t, x, u, r=rates: r, 0.0, X2, U, 1e-2, 2)
+        for j in range(N):
+            one = rk4_zoh_floats(lambda t, x, u, r=per_column(j): r, 0.0, X2[:, j].tolist(),
+                                 U[:, j].tolist(), 1e-2, 2)
+            assert got[:, j].tolist() == list(one)
 
 
 def test_integral_trials_are_their_single_runs():

@@ -31,6 +31,25 @@ def _times(M: np.ndarray, v: np.ndarray) -> np.ndarray:
     return v @ M.T if M.ndim == 2 else np.einsum('tij,tj->ti', M, v)
 
 
+def _outer(b: np.ndarray, v: np.ndarray, like: np.ndarray) -> np.ndarray:
+    """
+    Return b_t v_t^T for every trial, (N, m, k), in the memory layout of ``like``.
+
+    b (N, m), v (N, k). Formed in the layout of the view it is added to (a group of the
+    column-major parameters): broadcast into a row-major result, it cost four times as much.
+    """
+    out = np.empty_like(like)
+    return np.multiply(b[:, :, None], v[:, None, :], out=out)
+
+
+def _transposed_times(w_bar: np.ndarray, g: np.ndarray) -> np.ndarray:
+    """Return w_bar_t^T g_t for every trial, (N, p): the sum over d written out (einsum: 2x)."""
+    out = w_bar[:, 0, :] * g[:, :1]
+    for i in range(1, w_bar.shape[1]):
+        out += w_bar[:, i, :] * g[:, i:i + 1]
+    return out
+
+
 class BatchLaw:
     """
     Theorem 2.1's law for N trials: the effort (5), the laws (6)-(9) by forward Euler.
@@ -65,10 +84,16 @@ class BatchLaw:
         self._normalised = bool((self.normalisation > 0.0).any())
         self._fuse()
         self.initial = np.array([lw.initial_state.vector for lw in laws])   # (N, P)
-        # the one-input laws write each group as a block: column-major, a parameter per
-        # column, keeps each block contiguous; the general path's (N, m, s) views want rows
-        self._order = 'F' if self._G is not None else 'C'
-        self.vector = np.array(self.initial, order=self._order)
+        # column-major, a parameter per column: each group's update runs along the trials
+        # on contiguous memory (the one-input laws write each group as one block; the general
+        # path's (N, m, s) views keep the trials innermost, and its products are formed in
+        # their layout, _outer)
+        self.vector = np.array(self.initial, order='F')
+        # diagonal gains shared by the trials (every example's): v M is v times the diagonal
+        self._diagonals = {name: np.diagonal(M).copy() for name, M in
+                           (('Y', self.Y), ('Z', self.Z), ('P1_inv', self.P1_inv),
+                            ('P2_inv', self.P2_inv))
+                           if M.ndim == 2 and not np.count_nonzero(M - np.diag(np.diag(M)))}
         m, s, d, p = self.m, self.s, self.d, self.p
         ms, md = m * s, m * d
         self._wT_eye = np.vstack([np.zeros((p, d)), np.eye(d)])
@@ -84,7 +109,8 @@ class BatchLaw:
         Then (6)-(9) are one product, theta += dt z G with z = [-b F, -b w_hat, w_bar^T g, g]
         per trial (AdaptiveLaw's one-input step, row-wise); the P2^-1 block is zero with
         theta2 off. None where the general path is needed (several inputs, per-trial gains,
-        leakage or projection).
+        leakage or projection). The batch keeps z's sign in G: z = [b F, b w_hat, ...] and
+        G's rows of K and Phi negated, the same products (a negation is exact) one pass fewer.
         """
         self._G = None
         gains = (self.Y, self.Z, self.P1_inv, self.P2_inv)
@@ -93,11 +119,29 @@ class BatchLaw:
         from scipy.linalg import block_diag
         self._G = block_diag(self.Y, self.Z, self.P1_inv,
                              self.P2_inv if self.use_theta2 else np.zeros((self.d,) * 2))
-        self._G_dt, self._dt = self._G, None                         # dt G, for the last dt
-        self._diagonal = not np.count_nonzero(self._G - np.diag(np.diag(self._G)))
         s, d = self.s, self.d
+        self._G[:s + d] *= -1.0
+        self._diagonal = not np.count_nonzero(self._G - np.diag(np.diag(self._G)))
+        self._gains = (None, None)        # (key, dt G): its diagonal as rows, or the matrix
         self._z_columns = (slice(0, s), slice(s, s + d), slice(s + d, s + d + self.p),
                            slice(s + d + self.p, None))
+
+    def _step_gain(self, dt) -> np.ndarray:
+        """
+        Return dt G for a step of N trials, formed once per period length and N.
+
+        (One run's law forms dt G once per period length too.) With diagonal gains (every
+        example's): its diagonal repeated as (N, columns), column-major as z, so that z G is
+        one flat product (a row broadcast over the trials costs 2.5 times that); otherwise
+        the matrix. ``dt`` None: G itself (the normalised step scales z instead).
+        """
+        key = (dt, self.N)
+        if self._gains[0] != key:
+            G = self._G if dt is None else dt * self._G
+            if self._diagonal:
+                G = np.tile(np.diagonal(G), (self.N, 1)).copy(order='F')
+            self._gains = (key, G)
+        return self._gains[1]
 
     def keep(self, idx: np.ndarray) -> None:
         """Keep only the trials ``idx`` (a batch dropping the trials it is done with)."""
@@ -108,8 +152,13 @@ class BatchLaw:
         for name in ('sigma', 'e_modification', 'projection_bound', 'dead_zone', 'initial',
                      'normalisation'):
             setattr(self, name, getattr(self, name)[idx])
-        self.vector = np.array(self.vector[idx], order=self._order)
+        self.vector = np.array(self.vector[idx], order='F')
         self.N = len(idx)
+
+    def _gain(self, name: str, v: np.ndarray) -> np.ndarray:
+        """Return M_t v_t for gain ``name`` (Y, Z, P1_inv, P2_inv) and every trial, (N, r)."""
+        diagonal = self._diagonals.get(name)
+        return v * diagonal if diagonal is not None else _times(getattr(self, name), v)
 
     def group(self, name: str, vector: np.ndarray | None = None) -> np.ndarray:
         """Return the view of parameter group ``name`` of every trial, (N, ...shape)."""
@@ -124,7 +173,9 @@ class BatchLaw:
             a = self._slices['theta1_hat'][0]
             M = self._wT_eye                 # [w_bar^T; I], its identity block kept
             M[:self.p] = w_bar[0].T
-            return self.vector[:, a:] @ M
+            # column-major, as the parameters: the laws' products with it keep one layout
+            return np.matmul(self.vector[:, a:], M,
+                             out=np.empty((len(self.vector), self.d), order='F'))
         return np.einsum('tdp,tp->td', w_bar, self.group('theta1_hat')) \
             + self.group('theta2_hat')
 
@@ -154,22 +205,25 @@ class BatchLaw:
         if self._dead_zone:
             adapt = adapt & ~((self.dead_zone > 0.0)
                               & (np.linalg.norm(x, axis=1) <= self.dead_zone))
-        if not adapt.any():
+        everyone = adapt.all()
+        if not everyone and not adapt.any():
             return
         m = self.m
-        bg = _times(self.BD0tP, x)                                   # [B0^T P x; D0^T P x]
+        if self.BD0tP.ndim == 2:             # [B0^T P x; D0^T P x], column-major as x
+            bg = (self.BD0tP @ x.T).T
+        else:
+            bg = _times(self.BD0tP, x)
         g = bg[:, m:]
         if self._normalised:                 # AdaptiveLaw.normalised, per trial: (N, 1)
             size = (np.einsum('ts,ts->t', F, F) + np.einsum('td,td->t', w_hat, w_hat)
                     + np.einsum('tdp,tdp->t', w_bar, w_bar))
             dt = (dt / (1.0 + self.normalisation * size))[:, None]
-        everyone = adapt.all()
         if self._G is not None:              # one input: (6)-(9) as one product
-            nb = -bg[:, :1]
             zK, zPhi, z1, z2 = self._z_columns
+            b = bg[:, :1]
             z = np.empty((len(x), self._G.shape[0]), order='F')   # in place, no concat
-            np.multiply(nb, F, out=z[:, zK])
-            np.multiply(nb, w_hat, out=z[:, zPhi])
+            np.multiply(b, F, out=z[:, zK])
+            np.multiply(b, w_hat, out=z[:, zPhi])
             if _shared(w_bar):
                 np.matmul(g, w_bar[0], out=z[:, z1])
             else:
@@ -177,20 +231,19 @@ class BatchLaw:
             z[:, z2] = g
             if self._normalised:                 # dt per trial, (N, 1)
                 z *= dt
-                G = self._G
+                G = self._step_gain(None)
             else:
-                if dt != self._dt:               # dt G once per period length, as one run's law
-                    self._G_dt, self._dt = dt * self._G, dt
-                G = self._G_dt
-            # diagonal gains (every example's): each entry's one product, exactly what the
-            # matrix product gives, at a seventh of its cost
-            step = z * np.diagonal(G) if self._diagonal else z @ G
+                G = self._step_gain(dt)
+            if self._diagonal:                   # each entry's one product, as z G gives it
+                z *= G
+            else:
+                z = z @ G
             if everyone:
-                self.vector += step
+                self.vector += z
             else:
-                self.vector[adapt] += step[adapt]
+                self.vector[adapt] += z[adapt]
             return
-        new = self.vector if everyone else self.vector.copy()    # in place when all adapt
+        new = self.vector if everyone else self.vector.copy(order='K')   # in place if all adapt
         if self._leak:
             leak = self.sigma + np.where(
                 self.e_modification > 0.0,
@@ -200,12 +253,12 @@ class BatchLaw:
             new[leaking] *= (1.0 - step * leak[leaking])[:, None]
         b = dt * bg[:, :m]
         K, Phi = self.group('K', new), self.group('Phi', new)
-        K -= b[:, :, None] * _times(self.Y, F)[:, None, :]                      # (6)
-        Phi -= b[:, :, None] * _times(self.Z, w_hat)[:, None, :]                # (7)
+        K -= _outer(b, self._gain('Y', F), K)                                   # (6)
+        Phi -= _outer(b, self._gain('Z', w_hat), Phi)                           # (7)
         th1 = self.group('theta1_hat', new)
-        th1 += _times(self.P1_inv, np.einsum('tdp,td->tp', w_bar, dt * g))      # (8)
+        th1 += self._gain('P1_inv', _transposed_times(w_bar, dt * g))          # (8)
         if self.use_theta2:
-            self.group('theta2_hat', new)[...] += _times(self.P2_inv, dt * g)   # (9)
+            self.group('theta2_hat', new)[...] += self._gain('P2_inv', dt * g)  # (9)
         bound = self.projection_bound
         if self._projection:
             for name in self._slices:
@@ -318,7 +371,7 @@ class BatchController:
             held = self.anti_windup & saturated
             self.sigma[~held] += dt * error[~held]
         # sums, as the supervisor checks (an overflowing sum is a divergence too)
-        finite = np.isfinite(u.sum(axis=1) + law.sums())
+        finite = np.isfinite((u[:, 0] if law.m == 1 else u.sum(axis=1)) + law.sums())
         bound = self.fault_error_bound
         latched = None if finite.all() else running & ~finite
         if self._bounded:

@@ -140,14 +140,18 @@ class BatchPlant:
         return self.cls.equations(t, x, u, self._p, np)
 
     def step(self, U: np.ndarray, dt_ns: int, live: np.ndarray) -> np.ndarray:
-        """Hold U (N, m) over one period; return the trials whose state stayed finite."""
+        """
+        Hold U (N, m) over one period; return the trials whose state stayed finite.
+
+        Called under :func:`run_batch`'s ``np.errstate(all='ignore')``: a trial that
+        overflows is a result, not a warning.
+        """
         if self.vectorised:
             if self.pending:
                 self.pending.append(U)
                 U = self.pending.pop(0)
-            with np.errstate(all='ignore'):
-                self.X = rk4_zoh_rows(self._rhs, self.t_ns * 1e-9, self.X, U.T, dt_ns * 1e-9,
-                                      self.substeps)
+            self.X = rk4_zoh_rows(self._rhs, self.t_ns * 1e-9, self.X, U.T, dt_ns * 1e-9,
+                                  self.substeps)
             self.t_ns += int(dt_ns)
             applied = self._next_event
             while self._next_event < len(self.events) and \
@@ -197,6 +201,7 @@ def _columns(idx: np.ndarray, width: int):
     return slice(None) if idx.tolist() == list(range(width)) else idx
 
 
+@np.errstate(all='ignore')      # a trial that overflows is a result; one context, not one a step
 def run_batch(trials: list[tuple], dt_ns: int, steps: int, record: bool = False) -> BatchResult:
     """
     Run ``steps`` lock-step periods of every trial of ``trials`` (:func:`build_trials`).
@@ -248,9 +253,8 @@ def run_batch(trials: list[tuple], dt_ns: int, steps: int, record: bool = False)
         t_ns = k * int(dt_ns)
         pos, vel = plants.measure()
         ref = np.asarray(reference.sample(t_ns * 1e-9))[r_idx]
-        with np.errstate(all='ignore'):
-            u, x, V, params, saturated, faulted = ctl.sample(
-                t_ns, pos[:, j_idx], vel[:, j_idx], ref, live, record)
+        u, x, V, params, saturated, faulted = ctl.sample(
+            t_ns, pos[:, j_idx], vel[:, j_idx], ref, live, record)
         ok = live & ~faulted
         ax = np.abs(x)
         if ok.all():                          # the common case: no masks to apply
@@ -280,7 +284,7 @@ def run_batch(trials: list[tuple], dt_ns: int, steps: int, record: bool = False)
             cur['samples'][gone] = k + 1
             live &= finite
         done = ~live | faulted
-        if not record and done.sum() > len(rows) // 4:
+        if not record and np.count_nonzero(done) > len(rows) // 4:
             flush(done)
             keep = np.flatnonzero(~done)
             if not len(keep):

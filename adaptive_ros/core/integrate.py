@@ -55,8 +55,12 @@ def rk4_zoh_rows(rhs: Callable, t: float, x: np.ndarray, u: np.ndarray, dt: floa
 
     def f(ti, xi):
         rows = rhs(ti, xi, u)
-        if all(type(r) is np.ndarray and r.shape == (N,) for r in rows):
-            return np.array(rows)                        # one copy of the n rows
+        try:            # n arrays (N,): one copy, its result checked (checking each row costs 2x)
+            out = np.array(rows)
+            if out.shape == (n, N) and out.dtype == np.float64:
+                return out
+        except ValueError:                               # numbers among the rows
+            pass
         out = np.empty((n, N))
         for row, value in zip(out, rows):
             row[...] = value

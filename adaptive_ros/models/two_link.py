@@ -60,13 +60,15 @@ def base_parameters(p: dict) -> tuple:
             h2 * p['g'], p['fv1'], p['fv2'])
 
 
-def inertia(a, q2, lib=math) -> tuple:
+def inertia(a, q2, lib=math, c2=None) -> tuple:
     """
     Return M(q) as (M11, M12, M22) for base parameters ``a``; it depends on q2 only.
 
-    Floats with ``lib = math``; (N,) arrays (one per trial) with ``lib = numpy``.
+    Floats with ``lib = math``; (N,) arrays (one per trial) with ``lib = numpy``. ``c2``:
+    cos q2 if the caller has it already.
     """
-    c2 = lib.cos(q2)
+    if c2 is None:
+        c2 = lib.cos(q2)
     return a[0] + 2.0 * a[1] * c2, a[2] + a[1] * c2, a[2]
 
 
@@ -91,10 +93,20 @@ def regressor(q1: float, q2: float, w1: float, w2: float, a1: float, a2: float) 
     ])
 
 
-def regressor_batch(q1, q2, w1, w2, a1, a2) -> np.ndarray:
-    """Return :func:`regressor` for N trials, (N, 2, 7): q, q' (N,) arrays, a1, a2 floats."""
-    s2, c2, c12 = np.sin(q2), np.cos(q2), np.cos(q1 + q2)
-    Y = np.zeros((len(q1), 2, 7))            # filled column by column, as regressor() reads
+def regressor_batch(q1, q2, w1, w2, a1, a2, c2=None) -> np.ndarray:
+    """
+    Return :func:`regressor` for N trials, (N, 2, 7): q, q' (N,) arrays, a1, a2 floats.
+
+    ``c2``: cos q2 if the caller has it already (a sixth of the time is each cosine).
+
+    The trial axis is the last in memory (a (2, 7, N) array seen as (N, 2, 7)): each entry's
+    N values are contiguous, so that filling them and the products with them run on
+    contiguous rows (row-major, its products cost three times as much).
+    """
+    s2, c12 = np.sin(q2), np.cos(q1 + q2)
+    if c2 is None:
+        c2 = np.cos(q2)
+    Y = np.zeros((2, 7, len(q1))).transpose(2, 0, 1)     # filled entry by entry
     Y[:, 0, 0] = a1
     Y[:, 0, 1] = c2 * (2.0 * a1 + a2) - s2 * w2 * (2.0 * w1 + w2)
     Y[:, 0, 2] = a2

@@ -305,6 +305,7 @@ class TwoLinkStructure(Structure):
     def __init__(self, parameters=None):
         super().__init__(parameters)
         self.a_hat = base_parameters(self.params)
+        self._last_inertia = None        # (positions, M_hat entries) of the last batch
 
     def input_gain(self, positions):
         m11, m12, m22 = inertia(self.a_hat, float(positions[1]))
@@ -321,9 +322,15 @@ class TwoLinkStructure(Structure):
         return x, x.copy(), M_inv @ regressor(q1, q2, w1, w2, r[2], r[5])
 
     def input_gain_batch(self, positions):
-        m11, m12, m22 = inertia(self.a_hat, positions[:, 1], np)
-        m22 = np.full_like(m11, m22)
-        return np.stack([np.stack([m11, m12], -1), np.stack([m12, m22], -1)], -2)
+        # M_hat of the positions evaluate_batch was just given: formed there (the batch asks
+        # for both at each sample), held with the very array it came from
+        if self._last_inertia is not None and self._last_inertia[0] is positions:
+            m11, m12, m22 = self._last_inertia[1]
+        else:
+            m11, m12, m22 = inertia(self.a_hat, positions[:, 1], np)
+        out = np.empty((len(m11), 2, 2))         # entry by entry (nested stacks cost 2.4x)
+        out[:, 0, 0], out[:, 0, 1], out[:, 1, 0], out[:, 1, 1] = m11, m12, m12, m22
+        return out
 
     def evaluate_batch(self, t, positions, velocities, reference):
         q1, q2 = positions[:, 0], positions[:, 1]
@@ -331,12 +338,14 @@ class TwoLinkStructure(Structure):
         r = reference.tolist()
         x = np.empty((len(q1), 4))
         x[:, 0], x[:, 1], x[:, 2], x[:, 3] = q1 - r[0], q2 - r[3], w1 - r[1], w2 - r[4]
-        m11, m12, m22 = inertia(self.a_hat, q2, np)
+        c2 = np.cos(q2)                          # once, for M_hat and Y
+        m11, m12, m22 = inertia(self.a_hat, q2, np, c2)
+        self._last_inertia = (positions, (m11, m12, m22))
         det = m11 * m22 - m12 * m12
-        Y = regressor_batch(q1, q2, w1, w2, r[2], r[5])
+        Y = regressor_batch(q1, q2, w1, w2, r[2], r[5], c2)
         # M_hat^-1 Y by hand, the 2 x 2 product's terms in evaluate's order
         i11, i12, i22 = (m22 / det)[:, None], (-m12 / det)[:, None], (m11 / det)[:, None]
-        w_bar = np.empty_like(Y)
+        w_bar = np.empty((2, 7, len(q1))).transpose(2, 0, 1)     # Y's layout
         w_bar[:, 0] = i11 * Y[:, 0] + i12 * Y[:, 1]
         w_bar[:, 1] = i12 * Y[:, 0] + i22 * Y[:, 1]
         return x, x.copy(), w_bar

@@ -178,14 +178,19 @@ def bench_offline(name, steps=2000, rounds=5):
             'max_effort_difference': u_diff}
 
 
-def bench_batch(name, trials=1000, steps=300):
-    """Trial-steps/s of the batched loop (adaptive_ros.batch) on ``trials`` copies of ``name``."""
+def bench_batch(name, trials=1000, steps=300, rounds=3):
+    """
+    Trial-steps/s of the batched loop (adaptive_ros.batch) on ``trials`` copies of ``name``.
+
+    The best of ``rounds`` runs, as :func:`bench_offline` keeps the best of its rounds: one
+    run beside a best of five is biased against the batch where load comes and goes.
+    """
     from adaptive_ros.batch import build_trials
     from adaptive_ros.batch import run_batch
     exp = load_experiment(os.path.join(CONFIG, f'{name}.yaml'))
-    result = run_batch(build_trials(exp, [{}] * trials), exp.sample_period_ns, steps)
-    return {'example': name, 'trials': trials,
-            'trial_steps_per_s': trials * steps / result.wall_time}
+    best = min(run_batch(build_trials(exp, [{}] * trials), exp.sample_period_ns,
+                         steps).wall_time for _ in range(rounds))
+    return {'example': name, 'trials': trials, 'trial_steps_per_s': trials * steps / best}
 
 
 def plain_flexible_joint_batch(trials=1000, steps=300, name='flexible_joint'):
@@ -265,7 +270,7 @@ def bench_batch_beside_plain(trials=1000, steps=300, repeats=3):
     plain, ours = [], []
     for _ in range(repeats):
         plain.append(plain_flexible_joint_batch(trials, steps)['trial_steps_per_s'])
-        ours.append(bench_batch('flexible_joint', trials, steps)['trial_steps_per_s'])
+        ours.append(bench_batch('flexible_joint', trials, steps, 1)['trial_steps_per_s'])
     return {'trials': trials, 'trial_steps_per_s': max(ours),
             'plain_trial_steps_per_s': max(plain), 'ratio': max(ours) / max(plain)}
 
