@@ -286,6 +286,8 @@ def test_a_standby_stands_by_takes_over_and_gives_control_back(monkeypatch):
             ref, js = one_link_sample(t_ns, 0.01)
             node.on_reference(wire(ref))
             node.on_state(wire(js))
+            if node.sub_shadow is not None:      # standing by: every state kept, in turn
+                node.on_shadow(wire(js))
             if heard:
                 values[node.state_names.index('t')] = k * 1e-3
                 node.on_watched(other.pack(t_ns, position=values))

@@ -6,17 +6,20 @@ nothing spins (a process that was descheduled, a slow moment), then the node spi
 time the controller answers the newest state of the burst only and the simulator applies the
 newest command: with a queue they had worked through the burst in order, answering states
 up to 170 ms old on a loaded machine while they seemed to answer every period. In lock-step
-every sample counts, and every one is taken.
+every sample counts, and every one is taken. A standby keeps every state all the same (it
+repeats the old controller's last step from the state of its stamp).
 """
 
 import time
 
+import numpy as np
 import pytest
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
+from adaptive_ros.core.supervisor import state_vector
 from adaptive_ros.nodes.adaptive_controller import AdaptiveControllerNode
 from adaptive_ros.nodes.cdr import JointStateReader
 from adaptive_ros.nodes.common import Ages
@@ -100,6 +103,92 @@ def test_the_controller_answers_the_newest_state_of_a_burst_in_real_time(mode):
             loop.burst(references, [reference(k) for k in range(BURST)])
             assert answered == [k * MS for k in range(BURST)]
             assert node.ages is None                   # simulated time: no age to tell
+    finally:
+        loop.close()
+
+
+class StandbyLoop(Loop):
+    """A standby controller (real time), its take-overs recorded, and the old one's ~/state."""
+
+    TIMEOUT = 1.0
+
+    def __init__(self):
+        super().__init__(AdaptiveControllerNode, 'real_time', '-p', 'watchdog_timeout:=0.0',
+                         '-p', 'takeover_from:=/old_controller',
+                         '-p', f'takeover_timeout:={self.TIMEOUT}')
+        node = self.node
+        node.pub_command.publish = lambda data: None
+        self.taken = []              # (the stamp handed over, the state answered, the log)
+        take_over = node.supervisor.take_over
+        node.supervisor.take_over = lambda handover, t_ns: self.taken.append(
+            (handover.t_ns, t_ns, take_over(handover, t_ns))) or self.taken[-1][2]
+        self.states, self.references = self.publisher('joint_states'), self.publisher('reference')
+        self.watched = self.publisher('/old_controller/state')
+
+    def spin(self, seconds):
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
+            self.executor.spin_once(timeout_sec=0.005)
+
+    def old_answered(self, k):
+        """Publish the old controller's ~/state of state k (its parameters before that step)."""
+        law = self.node.controller.law
+        msg = JointState(name=self.node.state_names, position=list(state_vector(
+            law.state.vector, 0.0, np.zeros(law.n), False, False, 1e-3 * k)))
+        msg.header.stamp, msg.header.frame_id = to_stamp(k * MS), 'the-old-process'
+        self.watched.publish(msg)
+        self.spin(0.05)
+
+
+def test_a_standby_keeps_every_state_of_a_burst_to_repeat_the_last_step():
+    # The old controller's last ~/state is of state 10 of a burst the standby took while it
+    # did not spin. Answering takes the newest state only, but a standby keeps them all (a
+    # second subscription, with a queue), so that at its take-over it repeats the old one's
+    # last step from the state of that stamp: with the newest only it had state 19 alone and
+    # could not ("its last step not repeated").
+    loop = StandbyLoop()
+    try:
+        loop.burst(loop.references, [reference(k) for k in range(BURST + 5)])
+        loop.old_answered(10)
+        loop.burst(loop.states, [state(k) for k in range(BURST)])
+        assert sorted(loop.node.supervisor.shadowed) == [k * MS for k in range(BURST)]
+        assert not loop.taken                           # the old one is not silent yet
+        time.sleep(loop.TIMEOUT)                        # now it is, for over the timeout
+        for k in range(BURST, BURST + 5):
+            loop.states.publish(state(k))
+            loop.spin(0.05)
+        assert len(loop.taken) == 1
+        handed, at, said = loop.taken[0]
+        assert handed == 10 * MS and at > (BURST - 1) * MS
+        assert '1 of its steps repeated' in said, said
+    finally:
+        loop.close()
+
+
+def test_a_standby_takes_over_once_the_states_kept_reach_the_last_stamp():
+    # Silence is over, and a burst comes: the newest state (19) is answered before the queue
+    # of the states kept has reached state 10, the old one's last; the take-over waits for
+    # it (the next state), then repeats that step. Taking over at once, it could not.
+    loop = StandbyLoop()
+    try:
+        loop.burst(loop.references, [reference(k) for k in range(BURST + 5)])
+        loop.old_answered(10)
+        for k in range(5):                              # the states a take-over needs seen
+            loop.states.publish(state(k))
+            loop.spin(0.02)
+        time.sleep(loop.TIMEOUT)
+        for k in range(5, BURST):
+            loop.states.publish(state(k))
+        time.sleep(0.1)                                 # delivered, nothing spinning
+        loop.spin(0.3)
+        assert not loop.taken                           # state 19: the kept ones were behind
+        assert sorted(loop.node.supervisor.shadowed)[-1] == (BURST - 1) * MS
+        loop.states.publish(state(BURST))
+        loop.spin(0.1)
+        assert len(loop.taken) == 1
+        handed, at, said = loop.taken[0]
+        assert (handed, at) == (10 * MS, BURST * MS)
+        assert '1 of its steps repeated' in said, said
     finally:
         loop.close()
 

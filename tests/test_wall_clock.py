@@ -417,6 +417,25 @@ def test_the_stand_in_is_the_packages_robot(model, changed):
                                    rtol=1e-12, atol=1e-12)
 
 
+#: ms of the robot's clock without a new command that a standby's take-over shows (its
+#: timeout is 20 ms; the robot's own gaps without one last 3-5 periods)
+QUIET_MS = 15
+
+
+def quiet_from(new, stamps, ms) -> int:
+    """Return the first period of the first run without a new command ``ms`` long or more."""
+    k = 0
+    while k < len(new):
+        if new[k]:
+            k += 1
+            continue
+        end = k + np.argmax(np.append(new[k:], True))       # the next new command, or the end
+        if end < len(new) and (stamps[end] - stamps[k]) * 1e-6 >= ms:
+            return k
+        k = end
+    raise AssertionError(f'no run of {ms} ms without a new command')
+
+
 @pytest.mark.parametrize('restart', ['lifecycle', 'process', 'standby'])
 def test_a_controller_stopped_and_restarted_while_the_robot_runs(tmp_path, restart):
     # The robot holds the last effort while no controller answers (forward_command_controller;
@@ -445,11 +464,14 @@ def test_a_controller_stopped_and_restarted_while_the_robot_runs(tmp_path, resta
             back = start + 1 + np.flatnonzero(new[start + 1:] & (u[start + 1:] != 0.0))[0]
         else:                  # the first answer after activate came within the zero's period
             start = back = stopping
-    else:                      # a cold start is gone for seconds, a standby for its timeout
-        # (20 ms); runs of 3-5 periods without a new command come about once a second
-        quiet = 5 if restart == 'process' else 15
+    elif restart == 'process':  # a cold start is gone for seconds; runs of 3-5 periods
+        quiet = 5               # without a new command come about once a second
         runs = np.convolve(~new[stopping:], np.ones(quiet, dtype=int), 'valid')
         start = stopping + np.flatnonzero(runs == quiet)[0]
+        back = start + np.flatnonzero(new[start:])[0]
+    else:                      # a standby, for its timeout (20 ms): counted on the robot's
+        # clock, not in periods (a 9 ms stall of the robot's loop left 14 periods, seen)
+        start = stopping + quiet_from(new[stopping:], stamps[stopping:], QUIET_MS)
         back = start + np.flatnonzero(new[start:])[0]
     held = slice(start, back)
     print(f'{restart} restart: {back - start} periods on the held effort {u[start]:.3f} N m, '

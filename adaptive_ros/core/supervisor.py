@@ -344,6 +344,10 @@ class Supervisor:
         """
         _remember(self.shadowed, t_ns, (read, self.latest_reference, self.previous_reference))
 
+    def newest_shadowed(self) -> int | None:
+        """Return the newest stamp :meth:`shadow` kept (None: none)."""
+        return max(self.shadowed) if self.shadowed else None
+
     def reference(self, t_ns: int, values) -> list[Command]:
         """Return a reference sample; in lock-step it answers the state waiting for its stamp."""
         values = np.asarray(values, dtype=float)

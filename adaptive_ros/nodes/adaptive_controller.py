@@ -45,7 +45,10 @@ restart in a new process without the gap of its start-up and discovery (start th
 wait for its 'standing by' line, stop the old one). If the old one answers again (it only
 paused), the standby stands by again. ~/state's header.frame_id names the process that
 published it (pid and a random part), so a standby of the same node name tells its own
-messages from the old one's.
+messages from the old one's. In real time a standby keeps every state while it stands by (a
+second joint_states subscription with a queue: answering takes the newest only), so that it
+can repeat the old one's last step from the state of its stamp; a take-over waits for the
+states kept to reach that stamp (one more timeout at most).
 """
 
 from __future__ import annotations
@@ -86,6 +89,7 @@ from adaptive_ros.nodes.common import CountingPublisher
 from adaptive_ros.nodes.common import input_qos
 from adaptive_ros.nodes.common import ManagedNode
 from adaptive_ros.nodes.common import NameIndex
+from adaptive_ros.nodes.common import QOS
 from adaptive_ros.nodes.common import ros_parameters
 from adaptive_ros.nodes.common import run
 from adaptive_ros.nodes.common import StampClock
@@ -142,8 +146,10 @@ class AdaptiveControllerNode(ManagedNode):
         # real time: how old the states answered were (printed at exit)
         self.ages = None if self.lock_step else Ages()
         self.standby = None
+        self.sub_shadow = None
         if p['takeover_from']:
             self.readers['watched'] = JointStateReader()
+            self.readers['shadow'] = JointStateReader()
             self.standby = Standby(self.state_names, len(adaptive_state_names(law)),
                                    self.controller.integral_states, p['takeover_timeout'],
                                    read=self.read_watched)
@@ -151,6 +157,7 @@ class AdaptiveControllerNode(ManagedNode):
             self.senders: dict[str, str | None] = {}     # frame_id: why not, or None
             self.sub_watched = self.create_subscription(
                 JointState, f'{self.watched}/state', self.on_watched, qos, raw=True)
+            self.shadow_states(True)
         # live parameters: checked as at start, applied from the next sample on
         self._on_set = self.add_on_set_parameters_callback(self.on_set_parameters)
         self.get_logger().info(
@@ -180,6 +187,7 @@ class AdaptiveControllerNode(ManagedNode):
             self.remove_on_set_parameters_callback(self._on_set)
             self._on_set = None
         self.disarm_watchdog()
+        self.shadow_states(False)              # it may have been made after configure
         super().release()
 
     @property
@@ -271,6 +279,7 @@ class AdaptiveControllerNode(ManagedNode):
         standby.heard(now, data)
         if standby.taken:
             standby.taken = False
+            self.shadow_states(True)
             self.get_logger().warning(f'{self.watched} answers again (it had paused): '
                                       'standing by again')
         elif not self.heard_once:
@@ -291,8 +300,14 @@ class AdaptiveControllerNode(ManagedNode):
                                'yet, answering nothing', 'standby')
             return True
         silence = standby.silence(now)
-        taken = self.supervisor.take_over(standby.handover(), t_ns)
+        handover = standby.handover()
+        # the states kept lag the newest (a slow moment): the one to repeat is on its way
+        if (self.sub_shadow is not None and handover.stepped and silence < 2 * standby.timeout
+                and (self.supervisor.newest_shadowed() or -1) < handover.t_ns):
+            return True
+        taken = self.supervisor.take_over(handover, t_ns)
         standby.taken = True
+        self.shadow_states(False)
         self.get_logger().info(f'taking over from {self.watched}, silent for '
                                f'{silence * 1e3:.1f} ms: {taken}')
         return False
@@ -307,12 +322,40 @@ class AdaptiveControllerNode(ManagedNode):
         if self.sim_clock is not None:
             self.sim_clock.set_time(t_ns)
         if self.standby is not None and self.standing_by(t_ns):
-            self.supervisor.shadow(t_ns, lambda: self.parse_state(msg))
+            if self.sub_shadow is None:        # lock-step: this subscription takes every state
+                self.supervisor.shadow(t_ns, lambda: self.parse_state(msg))
             return
         commands = self.supervisor.state(t_ns, lambda: self.parse_state(msg), time.monotonic())
         self.publish(commands)
         if commands and self.ages is not None:
             self.ages.add(time.time_ns() - t_ns)
+
+    def shadow_states(self, on: bool) -> None:
+        """
+        Real time: keep every joint state while standing by (a subscription with a queue).
+
+        The answering subscription keeps the newest only; a standby that missed the state
+        the old controller last answered (a slow moment, a burst) could not repeat its last
+        step. Made while standing by, destroyed on taking over (no second callback per state
+        in the loop). Lock-step needs none: its one subscription takes every state.
+        """
+        if not on:                 # also from release(), after a configure that failed early
+            if getattr(self, 'sub_shadow', None) is not None:
+                self.destroy_subscription(self.sub_shadow)
+                self.sub_shadow = None
+        elif not self.lock_step and self.standby is not None and self.sub_shadow is None:
+            self.sub_shadow = self.create_subscription(JointState, 'joint_states',
+                                                       self.on_shadow, QOS, raw=True)
+
+    def on_shadow(self, data: bytes) -> None:
+        """Keep a state a standby does not answer (real time; on_state reports a bad one)."""
+        if not self.active or self.standby.taken:
+            return
+        try:
+            msg = self.readers['shadow'](data)
+        except MalformedMessage:
+            return
+        self.supervisor.shadow(msg.stamp_ns, lambda: self.parse_state(msg))
 
     # ------------------------------------------------------------------ outputs
     def publish(self, commands) -> None:
