@@ -239,6 +239,24 @@ def test_the_batched_rk4_is_one_runs_column_by_column(name):
         assert np.array(one).tolist() == rows[:, j].tolist()
 
 
+def test_a_trial_is_saturated_where_any_of_its_efforts_is_clipped():
+    # the two-link arm with one joint's limit low: the samples where that joint clips are
+    # the trial's saturated samples (and held laws, with anti-windup), as in its single run
+    exp = load_experiment(f'{CONFIG}/two_link.yaml')
+    overrides = [{'adaptive_controller': {'effort_limit': limit, 'anti_windup': True}}
+                 for limit in ([18.0, 1000.0], [1000.0, 6.0], [1000.0, 1000.0])]
+    steps = steps_of(0.3, exp.sample_period_ns)
+    batch = run_batch(build_trials(exp, overrides), exp.sample_period_ns, steps, record=True)
+    for i, over in enumerate(overrides):
+        single = one_run(exp, over, steps)
+        np.testing.assert_array_equal(batch.record['saturated'][i], single.saturated)
+        assert batch.saturated_samples[i] == int(single.saturated.sum())
+        assert max(differences(batch, i, single).values()) <= REL
+    # measured: 191 and 114 of the 301 samples (the shoulder, the elbow), none unclipped
+    assert 0 < batch.saturated_samples[0] < steps and 0 < batch.saturated_samples[1] < steps
+    assert batch.saturated_samples[2] == 0
+
+
 def test_the_batched_rk4_takes_numbers_among_the_rows():
     # a right-hand side may give a number, or an integer array, for a row (a constant rate):
     # rk4_zoh_rows broadcasts it, each column what rk4_zoh_floats gives for that system

@@ -356,7 +356,10 @@ class BatchController:
         used = law.vector.copy() if params else None
         if self._limited:
             clipped = np.clip(u, -self.limit, self.limit)
-            saturated = np.any(clipped != u, axis=1)        # NaN counts, as in the clip
+            changed = clipped != u                          # NaN counts, as in the clip
+            saturated = changed[:, 0].copy()                # any() per trial, a column at a
+            for j in range(1, self.law.m):                  # time (a reduce over m costs 3x)
+                saturated |= changed[:, j]
             u = clipped
         else:
             saturated = np.zeros(self.N, dtype=bool)

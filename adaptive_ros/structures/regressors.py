@@ -336,8 +336,11 @@ class TwoLinkStructure(Structure):
         q1, q2 = positions[:, 0], positions[:, 1]
         w1, w2 = velocities[:, 0], velocities[:, 1]
         r = reference.tolist()
-        x = np.empty((len(q1), 4))
-        x[:, 0], x[:, 1], x[:, 2], x[:, 3] = q1 - r[0], q2 - r[3], w1 - r[1], w2 - r[4]
+        x = np.empty((4, len(q1))).T            # column-major, as the batched law's arrays
+        np.subtract(q1, r[0], out=x[:, 0])
+        np.subtract(q2, r[3], out=x[:, 1])
+        np.subtract(w1, r[1], out=x[:, 2])
+        np.subtract(w2, r[4], out=x[:, 3])
         c2 = np.cos(q2)                          # once, for M_hat and Y
         m11, m12, m22 = inertia(self.a_hat, q2, np, c2)
         self._last_inertia = (positions, (m11, m12, m22))
@@ -348,7 +351,7 @@ class TwoLinkStructure(Structure):
         w_bar = np.empty((2, 7, len(q1))).transpose(2, 0, 1)     # Y's layout
         w_bar[:, 0] = i11 * Y[:, 0] + i12 * Y[:, 1]
         w_bar[:, 1] = i12 * Y[:, 0] + i22 * Y[:, 1]
-        return x, x.copy(), w_bar
+        return x, x.copy(order='F'), w_bar
 
 
 STRUCTURES = {
