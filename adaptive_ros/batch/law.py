@@ -44,6 +44,8 @@ def _outer(b: np.ndarray, v: np.ndarray, like: np.ndarray) -> np.ndarray:
 
 def _transposed_times(w_bar: np.ndarray, g: np.ndarray) -> np.ndarray:
     """Return w_bar_t^T g_t for every trial, (N, p): the sum over d written out (einsum: 2x)."""
+    if not w_bar.shape[1]:
+        return np.zeros((len(w_bar), w_bar.shape[2]))
     out = w_bar[:, 0, :] * g[:, :1]
     for i in range(1, w_bar.shape[1]):
         out += w_bar[:, i, :] * g[:, i:i + 1]
