@@ -31,6 +31,11 @@ def _times(M: np.ndarray, v: np.ndarray) -> np.ndarray:
     return v @ M.T if M.ndim == 2 else np.einsum('tij,tj->ti', M, v)
 
 
+def _is_diagonal(M: np.ndarray) -> bool:
+    """Return whether the matrix M (r, r) has nothing off its diagonal."""
+    return not np.count_nonzero(M - np.diag(np.diag(M)))
+
+
 def _outer(b: np.ndarray, v: np.ndarray, like: np.ndarray) -> np.ndarray:
     """
     Return b_t v_t^T for every trial, (N, m, k), in the memory layout of ``like``.
@@ -95,7 +100,7 @@ class BatchLaw:
         self._diagonals = {name: np.diagonal(M).copy() for name, M in
                            (('Y', self.Y), ('Z', self.Z), ('P1_inv', self.P1_inv),
                             ('P2_inv', self.P2_inv))
-                           if M.ndim == 2 and not np.count_nonzero(M - np.diag(np.diag(M)))}
+                           if M.ndim == 2 and _is_diagonal(M)}
         m, s, d, p = self.m, self.s, self.d, self.p
         ms, md = m * s, m * d
         self._wT_eye = np.vstack([np.zeros((p, d)), np.eye(d)])
@@ -123,7 +128,7 @@ class BatchLaw:
                              self.P2_inv if self.use_theta2 else np.zeros((self.d,) * 2))
         s, d = self.s, self.d
         self._G[:s + d] *= -1.0
-        self._diagonal = not np.count_nonzero(self._G - np.diag(np.diag(self._G)))
+        self._diagonal = _is_diagonal(self._G)
         self._gains = (None, None)        # (key, dt G): its diagonal as rows, or the matrix
         self._z_columns = (slice(0, s), slice(s, s + d), slice(s + d, s + d + self.p),
                            slice(s + d + self.p, None))

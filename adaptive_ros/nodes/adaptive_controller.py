@@ -149,7 +149,6 @@ class AdaptiveControllerNode(ManagedNode):
         self.sub_shadow = None
         if p['takeover_from']:
             self.readers['watched'] = JointStateReader()
-            self.readers['shadow'] = JointStateReader()
             self.standby = Standby(self.state_names, len(adaptive_state_names(law)),
                                    self.controller.integral_states, p['takeover_timeout'],
                                    read=self.read_watched)
@@ -352,7 +351,7 @@ class AdaptiveControllerNode(ManagedNode):
         if not self.active or self.standby.taken:
             return
         try:
-            msg = self.readers['shadow'](data)
+            msg = self.readers['joint_states'](data)      # the same topic, one thread
         except MalformedMessage:
             return
         self.supervisor.shadow(msg.stamp_ns, lambda: self.parse_state(msg))
