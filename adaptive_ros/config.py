@@ -121,6 +121,9 @@ NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
         'wait_for_start': Spec('bool', False, "real time: publish the reference's t = 0 sample "
                                'until ~/start is called, then run from the call (a trajectory '
                                'begun when the robot is ready); false: from the node start'),
+        'min_subscribers': Spec('integer', 1, 'lock-step: reference subscribers matched on this '
+                                'side before /clock is subscribed to, so that the first tick '
+                                'reaches them all (the controller; 2 with the recorder)'),
     },
     'adaptive_controller': {
         **_COMMON,
@@ -186,6 +189,14 @@ NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
                               "origin (core.standby; '': off)"),
         'takeover_timeout': Spec('double', 0.02, 'hot standby: s without the watched '
                                  "controller's ~/state after which this one takes over"),
+        'min_subscribers.effort_command': Spec(
+            'integer', 0, 'lock-step: effort_command subscribers matched on this side before a '
+            "state is answered (until then states are left to the simulator's retry), so the "
+            'first answers reach them all (the simulator and the recorder: 2; 0: none)'),
+        'min_subscribers.effort_controller_commands': Spec(
+            'integer', 0, 'lock-step: the same for effort_controller/commands (the recorder: 1)'),
+        'min_subscribers.state': Spec('integer', 0, 'lock-step: the same for ~/state (the '
+                                      'recorder: 1)'),
     },
 }
 
@@ -299,6 +310,9 @@ def validate_node(node: str, params: dict) -> dict:
     if out['mode'] not in MODES:
         raise ConfigurationError(f'{node}.mode', f'one of {list(MODES)}', out['mode'])
     check_thread_priority(f'{node}.thread_priority', out['thread_priority'])
+    for key in out:
+        if key.startswith(('min_subscribers', 'min_clock_subscribers')) and out[key] < 0:
+            raise ConfigurationError(f'{node}.{key}', 'an integer >= 0', out[key])
     return out
 
 

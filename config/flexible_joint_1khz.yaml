@@ -26,6 +26,7 @@
 /**/reference_generator:
   ros__parameters:
     reference: flexible_joint_trajectory
+    min_subscribers: 2            # lock-step: the first tick waits for the controller and recorder
     parameters:
       V_m: 2.38
       T_a: 0.333
@@ -35,6 +36,10 @@
 /**/adaptive_controller:
   ros__parameters:
     structure: flexible_joint
+    min_subscribers:              # lock-step: the first answer waits for the simulator and
+      effort_command: 2           # the recorder (a late match would lose it from the file)
+      effort_controller_commands: 1
+      state: 1
     parameters:
       I: 0.00067478               # nominal values: the map to [th1, th1', th1'', th1''']
       J: 0.007362                 # and G_hat = I J / K

@@ -29,6 +29,7 @@
 /**/reference_generator:
   ros__parameters:
     reference: reference_model    # (27): q_r'' = -16 q_r - 8 q_r' + r, r = sin(20 t)
+    min_subscribers: 2            # lock-step: the first tick waits for the controller and recorder
     parameters:
       a0: 16.0
       a1: 8.0
@@ -38,6 +39,10 @@
 /**/adaptive_controller:
   ros__parameters:
     structure: one_link           # F = e, w_bar = [q_r, q_r', cos q, sin q, r]
+    min_subscribers:              # lock-step: the first answer waits for the simulator and
+      effort_command: 2           # the recorder (a late match would lose it from the file)
+      effort_controller_commands: 1
+      state: 1
     # A_c = [[0, 1], [-p^2, -2 p]], a double pole at -p: reachable, unlike the printed one
     # (paper-notes section 3). p = 100.09 rad/s and the gains below are the tuner's best
     # (config/tuning/one_link_1khz.yaml, the plants' commands three periods late, a margin

@@ -35,6 +35,7 @@
 /**/reference_generator:
   ros__parameters:
     reference: point_to_point
+    min_subscribers: 2            # lock-step: the first tick waits for the controller and recorder
     parameters:
       start_1: -1.0
       goal_1: 1.0
@@ -47,6 +48,10 @@
 /**/adaptive_controller:
   ros__parameters:
     structure: two_link           # x = [e; e'], F = x, w_bar = M_hat^-1 Y, gain M_hat(q)
+    min_subscribers:              # lock-step: the first answer waits for the simulator and
+      effort_command: 2           # the recorder (a late match would lose it from the file)
+      effort_controller_commands: 1
+      state: 1
     # A_c = [[0, I], [-Kp I, -Kd I]], Kp = 1e4, Kd = 200: a double pole at -100 rad/s per joint
     A_c: [0.0, 0.0, 1.0, 0.0,
           0.0, 0.0, 0.0, 1.0,

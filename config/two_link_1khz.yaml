@@ -37,6 +37,7 @@
 /**/reference_generator:
   ros__parameters:
     reference: point_to_point
+    min_subscribers: 2            # lock-step: the first tick waits for the controller and recorder
     parameters:
       start_1: -1.0
       goal_1: 1.0
@@ -49,6 +50,10 @@
 /**/adaptive_controller:
   ros__parameters:
     structure: two_link           # x = [e; e'], F = x, w_bar = M_hat^-1 Y, gain M_hat(q)
+    min_subscribers:              # lock-step: the first answer waits for the simulator and
+      effort_command: 2           # the recorder (a late match would lose it from the file)
+      effort_controller_commands: 1
+      state: 1
     # A_c = [[0, I], [-Kp I, -Kd I]], a double pole at -185.5 rad/s per joint, and the
     # gains below: the best of two searches (config/tuning/two_link_1khz.yaml), the first
     # from two_link.yaml's gains with forward Euler (p95 1.16e-3 rad on its set, 1.8e-3 and

@@ -36,6 +36,7 @@
 /**/reference_generator:
   ros__parameters:
     reference: point_to_point
+    min_subscribers: 2            # lock-step: the first tick waits for the controller and recorder
     parameters:
       start_1: -1.0
       goal_1: 1.0
@@ -48,6 +49,10 @@
 /**/adaptive_controller:
   ros__parameters:
     structure: two_link           # x = [e; e'], F = x, w_bar = M_hat^-1 Y, gain M_hat(q)
+    min_subscribers:              # lock-step: the first answer waits for the simulator and
+      effort_command: 2           # the recorder (a late match would lose it from the file)
+      effort_controller_commands: 1
+      state: 1
     # A_c = [[0, I], [-Kp I, -Kd I]], a double pole at -144.7 rad/s per joint, and the
     # gains below: the tuner's best (factors 1.15 on the poles, 0.0225 on R, 1.53 on Y, 283
     # on Z, 0.011 on P1, 0.042 on mu from two_link_1khz.yaml's and mu = 0.01)

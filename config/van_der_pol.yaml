@@ -22,10 +22,15 @@
 /**/reference_generator:
   ros__parameters:
     reference: none               # regulation to the origin
+    min_subscribers: 2            # lock-step: the first tick waits for the controller and recorder
 
 /**/adaptive_controller:
   ros__parameters:
     structure: van_der_pol        # F = [x2, x1^2 x2], w_bar = cos(omega t) I_2
+    min_subscribers:              # lock-step: the first answer waits for the simulator and
+      effort_command: 2           # the recorder (a late match would lose it from the file)
+      effort_controller_commands: 1
+      state: 1
     parameters:
       omega: 2.463
       disturbance_dim: 2          # theta1 = [0, q], D0 = I_2, as in the paper

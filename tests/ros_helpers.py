@@ -84,6 +84,15 @@ def node_parameters(values: dict) -> list:
     return ['--params-file', path]
 
 
+#: The experiment files' start-up waits less the recorder's (a lock-step loop of three nodes).
+WITHOUT_RECORDER = ['--params-file', os.path.join(ROOT, 'config', 'without_recorder.yaml')]
+
+#: A lock-step controller in the test's process, its publish replaced: no subscribers to wait
+#: for before it answers (the experiment files wait for the simulator's and the recorder's).
+ANSWER_AT_ONCE = node_parameters({'adaptive_controller': {'min_subscribers': {
+    'effort_command': 0, 'effort_controller_commands': 0, 'state': 0}}})
+
+
 def call_service(client, request, limit: float = 10.0):
     """Return the response of ``client`` to ``request`` (an executor spins the client's node)."""
     import time

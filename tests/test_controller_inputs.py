@@ -24,6 +24,7 @@ from adaptive_ros.nodes.adaptive_controller import AdaptiveControllerNode
 from adaptive_ros.nodes.common import to_ns
 from adaptive_ros.nodes.common import to_stamp
 from conftest import CONFIG
+from ros_helpers import ANSWER_AT_ONCE
 from ros_helpers import new_domain_id
 from ros_helpers import one_link_sample
 
@@ -67,7 +68,7 @@ def controller(request):
     rclpy.init(context=context, domain_id=new_domain_id(), args=[
         '--ros-args', '--params-file', f'{CONFIG}/one_link.yaml', '-p',
         f'mode:={request.param}', '-p', f'effort_limit:=[{LIMIT}]', '-p',
-        'watchdog_timeout:=0.0', '-p', 'fault_error_bound:=100.0'])
+        'watchdog_timeout:=0.0', '-p', 'fault_error_bound:=100.0', *ANSWER_AT_ONCE])
     node = AdaptiveControllerNode(context=context)
     node.captured_command = Captured(JointState)
     node.captured_forward = Captured(Float64MultiArray)
@@ -266,7 +267,7 @@ def test_a_standby_stands_by_takes_over_and_gives_control_back(monkeypatch):
     rclpy.init(context=context, domain_id=new_domain_id(), args=[
         '--ros-args', '--params-file', f'{CONFIG}/one_link_1khz.yaml', '-p',
         'mode:=real_time', '-p', 'takeover_from:=/adaptive_controller', '-p',
-        'watchdog_timeout:=0.1'])
+        'watchdog_timeout:=0.1', *ANSWER_AT_ONCE])
     node = AdaptiveControllerNode(context=context)
     try:
         commands, own = [], []

@@ -23,10 +23,11 @@ from ros_helpers import new_domain_id
 from ros_helpers import node_parameters
 from ros_helpers import node_process
 from ros_helpers import Output
+from ros_helpers import WITHOUT_RECORDER
 
-PARAMS = ['--params-file', f'{CONFIG}/one_link.yaml']
-# three processes and no recorder: the simulator waits for the controller and the reference
-RING = node_parameters({'plant_simulator': {'min_subscribers': 1, 'min_clock_subscribers': 2}})
+# three processes and no recorder; the controller on sim time is a second /clock subscriber
+PARAMS = ['--params-file', f'{CONFIG}/one_link.yaml', *WITHOUT_RECORDER]
+RING = node_parameters({'plant_simulator': {'min_clock_subscribers': 2}})
 
 
 def start_ring(domain, duration='1.0', command_timeout='4.0'):

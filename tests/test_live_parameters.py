@@ -21,6 +21,7 @@ from sensor_msgs.msg import JointState
 from adaptive_ros.nodes.common import QOS
 from adaptive_ros.nodes.common import to_ns
 from conftest import CONFIG
+from ros_helpers import ANSWER_AT_ONCE
 from ros_helpers import call_service
 from ros_helpers import InProcess
 from ros_helpers import new_domain_id
@@ -68,7 +69,7 @@ class Operator(Node):
 def running():
     domain = new_domain_id()
     controller = node_process('adaptive_controller', '--params-file', f'{CONFIG}/one_link.yaml',
-                              domain_id=domain)
+                              *ANSWER_AT_ONCE, domain_id=domain)
     ros = InProcess(domain)
     operator = ros.add(Operator(ros.context))
     ros.start()

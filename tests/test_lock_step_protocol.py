@@ -5,22 +5,29 @@ The reference sent one tick ahead, and the controller's and reference generator'
 simulated time without use_sim_time.
 """
 
+import time
+
 from builtin_interfaces.msg import Time
 import pytest
 import rclpy
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.serialization import deserialize_message
 from rclpy.serialization import serialize_message
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
 
 from adaptive_ros.config import load_experiment
 from adaptive_ros.nodes.adaptive_controller import AdaptiveControllerNode
+from adaptive_ros.nodes.common import QOS
 from adaptive_ros.nodes.common import to_ns
 from adaptive_ros.nodes.common import to_stamp
 from adaptive_ros.nodes.plant_simulator import PlantSimulator
 from adaptive_ros.nodes.reference_generator import ReferenceGenerator
 from conftest import CONFIG
+from ros_helpers import ANSWER_AT_ONCE
 from ros_helpers import new_domain_id
+from ros_helpers import one_link_sample
 
 CFG = f'{CONFIG}/flexible_joint.yaml'
 DT = load_experiment(CFG).sample_period_ns
@@ -29,7 +36,8 @@ DT = load_experiment(CFG).sample_period_ns
 @pytest.fixture
 def context():
     ctx = rclpy.Context()
-    rclpy.init(context=ctx, domain_id=new_domain_id(), args=['--ros-args', '--params-file', CFG])
+    rclpy.init(context=ctx, domain_id=new_domain_id(),
+               args=['--ros-args', '--params-file', CFG, *ANSWER_AT_ONCE])
     yield ctx
     rclpy.try_shutdown(context=ctx)
 
@@ -142,3 +150,80 @@ def test_unreadable_bytes_are_logged_and_change_nothing(context, generator):
     finally:
         sim.destroy_node()
         controller.destroy_node()
+
+
+def test_clock_is_followed_only_once_the_reference_subscribers_are_matched(context):
+    # The simulator's first tick waits for its /clock subscribers, so a generator that
+    # subscribes to /clock only once min_subscribers (2 in the file: the controller and the
+    # recorder) reference readers are matched on its own side sends its first samples to all.
+    node = ReferenceGenerator(context=context)
+    probe = rclpy.create_node('probe', context=context)
+    executor = SingleThreadedExecutor(context=context)
+    for n in (node, probe):
+        executor.add_node(n)
+    clock = probe.create_publisher(Clock, '/clock', QOS)
+
+    def spin(seconds, until=lambda: False):
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline and not until():
+            executor.spin_once(timeout_sec=0.01)
+
+    try:
+        assert node.get_parameter('min_subscribers').value == 2
+        readers = []
+        for matched in (0, 1):
+            spin(0.5)
+            assert node.pub.get_subscription_count() == matched
+            assert node.sub_clock is None and clock.get_subscription_count() == 0, matched
+            readers.append(probe.create_subscription(JointState, 'reference', lambda m: None,
+                                                     QOS))
+        spin(10.0, until=lambda: clock.get_subscription_count() == 1)
+        assert node.sub_clock is not None and clock.get_subscription_count() == 1
+        assert node.pub.get_subscription_count() == 2
+    finally:
+        executor.shutdown()
+        probe.destroy_node()
+        node.destroy_node()
+
+
+def test_a_state_is_answered_only_once_each_output_has_its_subscribers():
+    # The experiment file's lock-step controller waits for the simulator's and the recorder's
+    # readers of effort_command (2) and the recorder's of its other outputs (1 each); the
+    # simulator repeats its first sample meanwhile, and the answer then reaches them all.
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, domain_id=new_domain_id(),
+               args=['--ros-args', '--params-file', f'{CONFIG}/one_link.yaml'])
+    node = AdaptiveControllerNode(context=ctx)
+    probe = rclpy.create_node('probe', context=ctx)
+    dt = node.get_parameter('sample_period_ns').value
+    sent = []
+    node.pub_command.publish = lambda data: sent.append(sample(data)[0])
+    node.pub_forward.publish = node.pub_state.publish = lambda data: None
+    outputs = [(JointState, 'effort_command'), (Float64MultiArray, 'effort_controller/commands'),
+               (JointState, 'adaptive_controller/state'), (JointState, 'effort_command')]
+
+    def answer(k):
+        ref, js = one_link_sample(k * dt, 0.1)
+        node.on_reference(serialize_message(ref))
+        node.on_state(serialize_message(js))
+
+    def matched():
+        return [pub.get_subscription_count() for pub in
+                (node.pub_command, node.pub_forward, node.pub_state)]
+
+    try:
+        readers = []
+        for k, (cls, topic) in enumerate(outputs):
+            time.sleep(0.2)
+            answer(k)
+            assert sent == [], (topic, matched())     # left to the simulator's retry
+            readers.append(probe.create_subscription(cls, topic, lambda m: None, QOS))
+        deadline = time.monotonic() + 10.0
+        while matched() != [2, 1, 1] and time.monotonic() < deadline:
+            time.sleep(0.01)
+        answer(len(outputs))
+        assert sent == [len(outputs) * dt] and node.counts['answered'] == 1, matched()
+    finally:
+        probe.destroy_node()
+        node.destroy_node()
+        rclpy.try_shutdown(context=ctx)

@@ -22,6 +22,7 @@ from adaptive_ros.tools.discovery import PROFILE
 from adaptive_ros.tools.discovery import PROFILE_VARIABLE
 from conftest import CONFIG
 from conftest import ROOT
+from ros_helpers import ANSWER_AT_ONCE
 from ros_helpers import call_service
 from ros_helpers import InProcess
 from ros_helpers import new_domain_id
@@ -55,6 +56,8 @@ BAD = {
          'plant_simulator.substeps'),
         (lambda t: section(t, 'plant_simulator').update(plant='pendulum'),
          'plant_simulator.plant'),
+        (lambda t: section(t, 'plant_simulator').update(min_clock_subscribers=-1),
+         'plant_simulator.min_clock_subscribers'),
     ],
     'reference_generator': [
         (lambda t: section(t, 'reference_generator')['parameters'].update(a0=-16.0),
@@ -63,6 +66,8 @@ BAD = {
          'reference_generator.reference'),
         (lambda t: section(t, 'reference_generator').update(shape=1.0),
          'reference_generator.shape'),
+        (lambda t: section(t, 'reference_generator').update(min_subscribers=-1),
+         'reference_generator.min_subscribers'),
     ],
     'adaptive_controller': [
         (lambda t: section(t, 'adaptive_controller').update(A_c=[1.0, 2.0, 3.0]),
@@ -231,7 +236,7 @@ class Probe(Node):
 def test_reset_and_freeze_on_a_running_controller():
     domain = new_domain_id()
     controller = node_process('adaptive_controller', '--params-file',
-                              f'{CONFIG}/one_link.yaml', domain_id=domain)
+                              f'{CONFIG}/one_link.yaml', *ANSWER_AT_ONCE, domain_id=domain)
     ros = InProcess(domain)
     probe = ros.add(Probe(ros.context))
     ros.start()

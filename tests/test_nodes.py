@@ -57,6 +57,14 @@ class Collector(Node):
         return out
 
 
+# the collector is a third subscriber of joint_states, reference and effort_command, each
+# waited for on the publisher's side as the recorder is
+COUNTING_THE_COLLECTOR = {
+    'plant_simulator': {'min_subscribers': 3}, 'reference_generator': {'min_subscribers': 3},
+    'adaptive_controller': {'min_subscribers': {
+        'effort_command': 3, 'effort_controller_commands': 1, 'state': 1}}}
+
+
 def run_with_collector(name, duration, tmp_path):
     domain = new_domain_id()
     ros = InProcess(domain)
@@ -65,7 +73,7 @@ def run_with_collector(name, duration, tmp_path):
     try:
         summary = run_experiment(f'{CONFIG}/{name}.yaml', str(tmp_path), duration=duration,
                                  domain_id=domain, plot=False,
-                                 extra_args={'plant_simulator': {'min_subscribers': 3}})
+                                 extra_args=COUNTING_THE_COLLECTOR)
     finally:
         ros.close()
     return summary, collector.by_stamp()
@@ -99,28 +107,22 @@ def test_every_process_exits_cleanly(experiment):
 
 
 def test_bounds_on_what_a_subscriber_received(experiment):
-    # The simulator waits for this subscriber on joint_states, so it sees every state; its
-    # reference and effort_command subscriptions may match the other nodes a little later, so the
-    # bounds are taken where it holds all three, and on the complete recording too.
+    # The simulator, the reference generator and the controller wait for this subscriber, each
+    # on its own side (COUNTING_THE_COLLECTOR), so it holds every sample of the three topics;
+    # the bounds hold on them and on the recording too.
     name, summary, data = experiment
     js, ref, cmd = data['joint_states'], data['reference'], data['effort_command']
     samples = steps_of(CASES[name], load_experiment(f'{CONFIG}/{name}.yaml').sample_period_ns) + 1
-    assert len(js) == samples
+    assert len(js) == samples and set(cmd) == set(js)
+    assert name == 'van_der_pol' or set(ref) >= set(js)
     recorded = read_trajectory(summary['mcap'])
     if name == 'flexible_joint_1khz':      # integral action: x = [sigma, e1, ...]
-        # its 1 500 samples can be over before this subscriber's effort_command and reference
-        # subscriptions match (none held in a CI run): the recording, which the simulator
-        # waits for, holds them all
         assert recorded.integral_states == 1 and len(recorded.t_ns) == samples
         e1 = recorded.positions[:, 0] - recorded.reference[:, 0]
         assert np.abs(e1).max() == pytest.approx(RATE_CASES[name][0][0], rel=1e-3)
         assert np.array_equal(np.abs(recorded.x[:, 1]), np.abs(e1))
         return
-    stamps = sorted(set(js) & set(cmd) & (set(ref) if name != 'van_der_pol' else set(js)))
-    # (at 1 kHz the two-link run is 4 s of wall time, and discovery took up to 3.1 s of them
-    # on a slow machine: 889 of 4 001 samples held; there at least half a second of samples;
-    # the recording below holds every one of them)
-    assert len(stamps) > min(samples // 2, 500) and stamps[-1] == max(js)
+    stamps = sorted(js)
     u = np.array([cmd[t].effort[0] for t in stamps])
     # within the figures the offline runs are held to (test_examples.FIGURES): the same
     # numbers reach a subscriber in another process

@@ -29,6 +29,7 @@ from adaptive_ros.recording.run_file import write_trajectory
 from adaptive_ros.tools import rerun
 from adaptive_ros.tools import sim
 from conftest import CONFIG
+from ros_helpers import ANSWER_AT_ONCE
 from ros_helpers import new_domain_id
 from ros_helpers import one_link_sample
 
@@ -103,7 +104,8 @@ def test_anti_windup_holds_the_laws_while_the_effort_saturates():
 def test_a_non_finite_effort_latches_the_fault_until_reset():
     context = rclpy.Context()
     rclpy.init(context=context, domain_id=new_domain_id(), args=[
-        '--ros-args', '--params-file', f'{CONFIG}/one_link.yaml', '-p', 'watchdog_timeout:=0.0'])
+        '--ros-args', '--params-file', f'{CONFIG}/one_link.yaml', '-p', 'watchdog_timeout:=0.0',
+        *ANSWER_AT_ONCE])
     node = AdaptiveControllerNode(context=context)
     sent = []
     node.pub_command.publish = lambda data: sent.append(data)

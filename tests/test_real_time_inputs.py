@@ -27,6 +27,7 @@ from adaptive_ros.nodes.common import QOS
 from adaptive_ros.nodes.common import to_stamp
 from adaptive_ros.nodes.plant_simulator import PlantSimulator
 from conftest import CONFIG
+from ros_helpers import ANSWER_AT_ONCE
 from ros_helpers import new_domain_id
 
 BURST = 20
@@ -40,7 +41,7 @@ class Loop:
         self.context = rclpy.Context()
         rclpy.init(context=self.context, domain_id=new_domain_id(), args=[
             '--ros-args', '--params-file', f'{CONFIG}/one_link.yaml', '-p', f'mode:={mode}',
-            *args])
+            *args, *ANSWER_AT_ONCE])
         self.node = node_class(context=self.context)
         self.source = Node('burst_source', context=self.context)
         self.executor = SingleThreadedExecutor(context=self.context)

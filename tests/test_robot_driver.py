@@ -24,6 +24,7 @@ from adaptive_ros.nodes.common import to_stamp
 from conftest import CONFIG
 from ros_helpers import InProcess
 from ros_helpers import new_domain_id
+from ros_helpers import node_parameters
 from ros_helpers import node_process
 
 DT_NS = 100_000
@@ -123,6 +124,7 @@ def test_controller_drives_a_stand_in_robot_in_real_time_mode():
     # preview off: the controller answers with its latest reference, which is then the
     # tick's own (with the preview it would be the next tick's)
     reference = node_process('reference_generator', *params, '-p', 'preview:=false',
+                             *node_parameters({'reference_generator': {'min_subscribers': 1}}),
                              domain_id=domain)
     ros = InProcess(domain)
     robot = ros.add(OneLinkRobot(ros.context))

@@ -13,7 +13,10 @@ initial values) and ``~/freeze`` (std_srvs/SetBool: hold them while true).
 lock_step: a state stamped t_k is answered once the reference of stamp t_k is
 held; the same stamp seen again is answered with the same command (the law
 steps once per sample). The node's clock follows the states' stamps (simulated
-time, without use_sim_time's /clock subscription). real_time: each state is
+time, without use_sim_time's /clock subscription). With ``min_subscribers.*``,
+no state is answered until each output has that many subscribers matched on
+this side (the simulator repeats the first sample meanwhile), so the first
+answers reach the recorder too. real_time: each state is
 answered with the latest reference; an input older than ``max_input_age`` gives
 ``stale_policy``; the last stamp seen again (a driver's retry) gets the same
 command.
@@ -122,6 +125,12 @@ class AdaptiveControllerNode(ManagedNode):
         self.pub_command = CountingPublisher(self, JointState, 'effort_command')
         self.pub_forward = CountingPublisher(self, Float64MultiArray, 'effort_controller/commands')
         self.pub_state = CountingPublisher(self, JointState, '~/state')
+        # lock-step: the subscribers each output waits for (a reader that has matched this
+        # writer does not prove this writer has matched it)
+        self.min_subscribers = [(pub, p[f'min_subscribers.{key}']) for pub, key in (
+            (self.pub_command, 'effort_command'), (self.pub_forward, 'effort_controller_commands'),
+            (self.pub_state, 'state')) if self.lock_step and p[f'min_subscribers.{key}'] > 0]
+        self.outputs_matched = not self.min_subscribers
         # raw: the callbacks read the CDR themselves (nodes.cdr); in real time the newest
         # sample of each input only, so a slow moment skips states instead of queueing them
         qos = input_qos(self.lock_step)
@@ -311,8 +320,20 @@ class AdaptiveControllerNode(ManagedNode):
                                f'{silence * 1e3:.1f} ms: {taken}')
         return False
 
+    def match_outputs(self) -> bool:
+        """Lock-step: return True once every output has its min_subscribers matched."""
+        counts = [(pub, pub.get_subscription_count(), k) for pub, k in self.min_subscribers]
+        self.outputs_matched = all(n >= k for _, n, k in counts)
+        text = ', '.join(f'{pub.topic_name} {n}/{k}' for pub, n, k in counts)
+        if self.outputs_matched:
+            self.get_logger().info(f'subscribers matched ({text}): answering')
+        else:
+            self.get_logger().info(f'waiting for subscribers: {text}; a state until then is '
+                                   "left to the simulator's retry", throttle_duration_sec=2.0)
+        return self.outputs_matched
+
     def on_state(self, data: bytes) -> None:
-        if not self.active:
+        if not self.active or not (self.outputs_matched or self.match_outputs()):
             return
         msg = self.read(data, 'joint_states')
         if msg is None:

@@ -7,13 +7,18 @@ r_d_4`` for r_d and its derivatives) and whose ``position`` holds their values.
 
 lock_step: driven by ``/clock`` on a reliable subscription of its own (no tick
 lost to rclpy's best-effort one); the node's clock follows the ticks (simulated
-time without use_sim_time). With ``preview`` (default) the tick t_k brings the
-sample of t_k+1, stamped t_k + sample_period_ns: the reference is a known
-function of time, so the controller holds it before the state of t_k+1 reaches
-it and the loop waits on one chain of messages per step (the simulator's), not
-two. A tick the previous one did not announce (the first, one after a lost tick,
-a retry, a clock that jumped) brings its own sample first. Without the preview,
-each tick brings its own sample only.
+time without use_sim_time). /clock is subscribed to only once ``min_subscribers``
+reference subscribers are matched on this side; the simulator's first tick waits
+for that subscription (its min_clock_subscribers), so the first samples reach them
+all. A subscriber that has matched this writer does not prove this writer has
+matched it (a recorder's gate lost samples 0 and 1 of a run so).
+With ``preview`` (default) the tick t_k brings the sample of t_k+1, stamped
+t_k + sample_period_ns: the reference is a known function of time, so the
+controller holds it before the state of t_k+1 reaches it and the loop waits on
+one chain of messages per step (the simulator's), not two. A tick the previous
+one did not announce (the first, one after a lost tick, a retry, a clock that
+jumped) brings its own sample first. Without the preview, each tick brings its
+own sample only.
 real_time: one message per sample period on a wall-clock timer, stamped now (the
 robot's ROS time). The reference's time t counts from the node's start, or, with
 ``wait_for_start``, from the call of ``~/start`` (std_srvs/Trigger; until then the
@@ -55,17 +60,35 @@ class ReferenceGenerator(Node):
         signals = self.reference.signals
         self.msg = JointStateWriter(signals, (len(signals), 0, 0))   # serialised once
         self.pub = CountingPublisher(self, JointState, 'reference')
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
         if p['mode'] == 'lock_step':
             self.sim_clock = StampClock(self)
-            self.sub_clock = self.create_subscription(ClockMsg, '/clock', self.on_clock, QOS,
-                                                      raw=True)
+            self.min_subscribers = p['min_subscribers']
+            self.sub_clock = None
+            self.wait_timer = self.create_timer(0.01, self.subscribe_clock, clock=steady)
         else:
             self.t0_ns = None if p['wait_for_start'] else self.get_clock().now().nanoseconds
             self.srv_start = self.create_service(Trigger, '~/start', self.on_start)
             self.timer = self.create_timer(p['sample_period_ns'] * 1e-9, self.on_timer,
-                                           clock=Clock(clock_type=ClockType.STEADY_TIME))
+                                           clock=steady)
         self.get_logger().info(f'{type(self.reference).__name__} publishing '
                                f'{list(self.reference.signals)}, {p["mode"]}')
+        if p['mode'] == 'lock_step':
+            self.subscribe_clock()
+
+    def subscribe_clock(self) -> None:
+        """Lock-step: subscribe to /clock once the reference's subscribers are matched."""
+        if self.sub_clock is not None:
+            return
+        matched = self.pub.get_subscription_count()
+        if matched < self.min_subscribers:
+            self.get_logger().info(f'waiting for reference subscribers: {matched}/'
+                                   f'{self.min_subscribers}', throttle_duration_sec=2.0)
+            return
+        self.destroy_timer(self.wait_timer)
+        self.sub_clock = self.create_subscription(ClockMsg, '/clock', self.on_clock, QOS,
+                                                  raw=True)
+        self.get_logger().info(f'reference subscribers matched ({matched}): following /clock')
 
     def publish(self, stamp_ns: int, t: float) -> None:
         self.pub.publish(self.msg.pack(stamp_ns, position=self.reference.sample(t)))

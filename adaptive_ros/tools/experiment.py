@@ -157,7 +157,10 @@ def run_experiment(config: str, output: str, duration: float | None = None,
                                 'ready_topics': list(READY), 'gate_topics': [RECORDED[0]],
                                 'config_file': os.path.abspath(config),
                                 'use_sim_time': True},
-              'adaptive_controller': {'autostart': False}, 'reference_generator': {}}
+              'adaptive_controller': {'autostart': False, 'min_subscribers': {
+                  'effort_command': 2 if record else 1,
+                  'effort_controller_commands': int(record), 'state': int(record)}},
+              'reference_generator': {'min_subscribers': 2 if record else 1}}
     for node, extra in (extra_args or {}).items():
         values[node].update(extra)
     if thread_priority:
