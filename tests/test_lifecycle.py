@@ -126,6 +126,19 @@ def test_every_transition_and_no_effort_unless_active(managed_controller):
     assert client.state(node) == 'finalized'
 
 
+def test_transitions_requested_at_once_are_taken_in_turn(managed_controller):
+    # change_in_turn sends them all before any answer: the node takes them in the order sent
+    # (out of order, activate before configure is no transition of the state machine, and
+    # rclpy's lifecycle node answers that with an exception, not a response)
+    client, probe, _ = managed_controller
+    node = '/adaptive_controller'
+    assert client.change_in_turn(node, ['configure', 'activate', 'deactivate',
+                                        'activate']) == [True, True, True, True]
+    assert client.state(node) == 'active'
+    matched(probe)
+    assert len(settle(probe, samples=1)) == 1                # answering
+
+
 def test_a_bad_configuration_is_refused_and_the_node_stays_unconfigured():
     domain = new_domain_id()
     bad = node_parameters({'adaptive_controller': {'R': [1.0, 2.0, 2.0, 1.0]}})

@@ -308,8 +308,11 @@ def run_robot(tmp_path, model, restart=None, seconds=None):
             assert lifecycle.state('/adaptive_controller') == 'active'   # discovered
             time.sleep(max(0.0, (restart_ns - time.time_ns()) * 1e-9))
             outputs['stopped_ns'] = time.time_ns()
-            for transition in ('deactivate', 'activate'):
-                assert lifecycle.change('/adaptive_controller', transition)
+            # both at once, taken in turn: inactive for the controller's own handling (two
+            # calls, one after the other, took 17 periods in a CI run, and the sag under
+            # zero effort alone passed the bound)
+            assert lifecycle.change_in_turn('/adaptive_controller',
+                                            ['deactivate', 'activate']) == [True, True]
         while time.time_ns() < t0_ns + (seconds + 0.3) * 1e9:
             time.sleep(0.1)
     finally:                                 # every process stopped before any check
