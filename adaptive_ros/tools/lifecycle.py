@@ -76,7 +76,10 @@ class LifecycleClient:
 
         The node takes them in turn, so a deactivate and an activate leave it inactive for
         its own handling only, not for a round trip of this process as well (a loaded
-        one's took 17 ms, in which an arm at zero effort sagged 1.4e-3 rad).
+        one's took 17 ms, in which an arm at zero effort sagged 1.4e-3 rad). A transition
+        the node cannot take from where the earlier ones left it (one of them refused) gets
+        no answer: rclpy's lifecycle node raises in its service instead, so this raises
+        LifecycleError after ``timeout``.
         """
         requests = []
         for transition in transitions:
