@@ -18,7 +18,6 @@ from sensor_msgs.msg import JointState
 
 from adaptive_ros.nodes.common import QOS
 from adaptive_ros.tools.lifecycle import LifecycleClient
-from adaptive_ros.tools.lifecycle import LifecycleError
 from conftest import CONFIG
 from ros_helpers import ANSWER_AT_ONCE
 from ros_helpers import InProcess
@@ -133,13 +132,6 @@ def test_transitions_requested_at_once_are_taken_in_turn(managed_controller):
     # rclpy's lifecycle node answers that with an exception, not a response)
     client, probe, _ = managed_controller
     node = '/adaptive_controller'
-    # one that does not start where the node is, or where the earlier ones lead: refused
-    # before anything is sent, not an answer awaited for the timeout
-    for wrong, where in ((['activate'], "activate is no transition from 'unconfigured'"),
-                         (['configure', 'configure'], "from 'inactive'")):
-        with pytest.raises(LifecycleError, match=where):
-            client.change_in_turn(node, wrong, timeout=3.0)
-    assert client.state(node) == 'unconfigured'
     assert client.change_in_turn(node, ['configure', 'activate', 'deactivate',
                                         'activate']) == [True, True, True, True]
     assert client.state(node) == 'active'

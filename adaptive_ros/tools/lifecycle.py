@@ -22,10 +22,6 @@ TRANSITIONS = {'configure': Transition.TRANSITION_CONFIGURE,
                'deactivate': Transition.TRANSITION_DEACTIVATE,
                'cleanup': Transition.TRANSITION_CLEANUP,
                'shutdown': Transition.TRANSITION_INACTIVE_SHUTDOWN}
-#: the primary state each transition starts from and the one it leads to
-PRIMARY = {'configure': ('unconfigured', 'inactive'), 'activate': ('inactive', 'active'),
-           'deactivate': ('active', 'inactive'), 'cleanup': ('inactive', 'unconfigured'),
-           'shutdown': ('inactive', 'finalized')}
 
 
 class LifecycleError(RuntimeError):
@@ -80,21 +76,11 @@ class LifecycleClient:
 
         The node takes them in turn, so a deactivate and an activate leave it inactive for
         its own handling only, not for a round trip of this process as well (a loaded
-        one's took 17 ms, in which an arm at zero effort sagged 1.4e-3 rad).
-
-        A transition that does not start from the state the node is in, or the earlier ones
-        lead to, raises LifecycleError before anything is sent: rclpy's lifecycle node
-        answers such a request with an exception in its service, not with a response. (One
-        after a transition the node refused still gets no answer: LifecycleError after
-        ``timeout``.)
+        one's took 17 ms, in which an arm at zero effort sagged 1.4e-3 rad). A transition
+        the node cannot take from where the earlier ones left it (one of them refused) gets
+        no answer: rclpy's lifecycle node raises in its service instead, so this raises
+        LifecycleError after ``timeout``.
         """
-        state = self.state(node, timeout)
-        for transition in transitions:
-            start, end = PRIMARY[transition]
-            if state != start:
-                raise LifecycleError(f'{node}: {transition} is no transition from {state!r} '
-                                     f'(it starts from {start!r})')
-            state = end
         requests = []
         for transition in transitions:
             requests.append(ChangeState.Request())
