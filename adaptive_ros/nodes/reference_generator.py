@@ -66,6 +66,7 @@ class ReferenceGenerator(Node):
             self.min_subscribers = p['min_subscribers']
             self.sub_clock = None
             self.wait_timer = self.create_timer(0.01, self.subscribe_clock, clock=steady)
+            self.subscribe_clock()
         else:
             self.t0_ns = None if p['wait_for_start'] else self.get_clock().now().nanoseconds
             self.srv_start = self.create_service(Trigger, '~/start', self.on_start)
@@ -73,13 +74,9 @@ class ReferenceGenerator(Node):
                                            clock=steady)
         self.get_logger().info(f'{type(self.reference).__name__} publishing '
                                f'{list(self.reference.signals)}, {p["mode"]}')
-        if p['mode'] == 'lock_step':
-            self.subscribe_clock()
 
     def subscribe_clock(self) -> None:
         """Lock-step: subscribe to /clock once the reference's subscribers are matched."""
-        if self.sub_clock is not None:
-            return
         matched = self.pub.get_subscription_count()
         if matched < self.min_subscribers:
             self.get_logger().info(f'waiting for reference subscribers: {matched}/'
