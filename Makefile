@@ -39,7 +39,7 @@ $(FOXGLOVE): tests/foxglove/package.json tests/foxglove/package-lock.json
 	touch $(FOXGLOVE)
 
 test: $(STAMP) $(FOXGLOVE)
-	$(BIN)/python -m pytest -q tests
+	$(BIN)/python tests/run_suite.py
 
 clean:
 	rm -rf $(VENV) $(RUNS) build install log tests/foxglove/node_modules

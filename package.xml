@@ -12,7 +12,10 @@
   <license>Apache-2.0</license>
 
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>ament_index_python</exec_depend>
   <exec_depend>builtin_interfaces</exec_depend>
+  <exec_depend>lifecycle_msgs</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
@@ -21,8 +24,14 @@
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
-  <!-- mcap, mcap-ros2-support and rosbags have no rosdep key: requirements.txt installs them
-       with pip. -->
+  <!-- recordings (mcap-ros2-support brings mcap with it), MuJoCo plants: rosdep's pip keys -->
+  <exec_depend>mcap-ros2-support</exec_depend>
+  <exec_depend>python3-rosbags-pip</exec_depend>
+  <exec_depend>python3-mujoco-pip</exec_depend>
+  <!-- any arm from its description: Pinocchio, released for Jazzy -->
+  <exec_depend>pinocchio</exec_depend>
+  <!-- pyarrow, dask, distributed, optuna and cmaes (campaigns, the gain search) have no
+       rosdep key: requirements-ros.txt, with pip (doc/getting_started.md) -->
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>

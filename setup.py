@@ -15,13 +15,18 @@ setup(
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
         (os.path.join('share', package_name, 'config'), glob('config/*.yaml')),
-        (os.path.join('share', package_name, 'config', 'models'), glob('config/models/*.xml')),
+        (os.path.join('share', package_name, 'config', 'models'),
+         glob('config/models/*.xml') + glob('config/models/*.urdf')),
         (os.path.join('share', package_name, 'config', 'campaigns'),
          glob('config/campaigns/*.yaml')),
         (os.path.join('share', package_name, 'config', 'tuning'), glob('config/tuning/*.yaml')),
     ],
-    install_requires=['setuptools', 'numpy', 'scipy', 'PyYAML', 'mcap', 'mcap-ros2-support',
-                      'rosbags', 'matplotlib'],
+    # What the package imports at run time beside ROS 2 itself (rclpy and the message
+    # packages come from ROS: package.xml); requirements-ros.txt pins the ones rosdep has
+    # no key for, requirements.txt every one for this repository's own environment.
+    install_requires=['setuptools', 'numpy', 'scipy', 'PyYAML', 'matplotlib', 'mcap',
+                      'mcap-ros2-support', 'rosbags', 'mujoco', 'pin', 'pyarrow', 'dask',
+                      'distributed', 'optuna', 'cmaes'],
     zip_safe=True,
     # colcon test runs pytest when 'test' extras name it (the template's tests_require is
     # gone from setuptools >= 72, which warns on it)

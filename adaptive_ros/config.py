@@ -284,9 +284,12 @@ def parameter_specs(node: str, params: dict) -> dict[str, Spec]:
     """All parameters ``node`` accepts, given its chosen class (for ``parameters.*``)."""
     cls = class_for(node, params)
     specs = dict(NODE_PARAMETERS[node])
-    for key, p in getattr(cls, 'PARAMETERS', {}).items():
-        kind = {float: 'double', int: 'integer', bool: 'bool', str: 'string'}[type(p.default)]
-        specs[f'parameters.{key}'] = Spec(kind, p.default, p.description)
+    declared = getattr(cls, 'PARAMETERS', {})
+    if hasattr(cls, 'parameters_for'):          # a class whose parameters its model decides
+        with node_names(node):
+            declared = cls.parameters_for(_class_parameters(params))
+    for key, p in declared.items():
+        specs[f'parameters.{key}'] = Spec(p.kind, p.default, p.description)
     return specs
 
 
@@ -376,6 +379,13 @@ def build_controller(params: dict) -> AdaptiveController:
         raise ConfigurationError(name + 'integral_states', f"0 to the structure's "
                                  f'n = {structure.n}', k)
     n, m, s, d, pp = structure.n + k, structure.m, structure.s + k, structure.d, structure.p
+    # what the structure derives of its model where the file sets nothing (an arm's A_c and
+    # nominal start from its description): its x, without integral states
+    if not k and hasattr(structure, 'defaults'):
+        p = dict(p)
+        for key, value in structure.defaults().items():
+            if p.get(key) is None:
+                p[key] = value
     for key in ('A_c', 'R', 'B0', 'D0', 'Y', 'Z', 'P1'):
         if p[key] is None:
             raise ConfigurationError(name + key, 'a value (it has no default)', None)

@@ -15,6 +15,33 @@ import os
 MCAP_MAGIC = b'\x89MCAP0\r\n'
 
 
+def package_file(path: str) -> str:
+    """
+    Return the file ``path`` names: as given, else one of this package's own.
+
+    A relative path is tried from the working directory first, then from the package's
+    root (the source tree's, or the install's share/adaptive_ros), so that a shipped file
+    ('config/record.yaml', 'config/models/two_link.xml') is found from anywhere, then from
+    the share directory robot description wheels install into (``cmeel.prefix/share`` of
+    the environment: 'example-robot-data/robots/ur_description/urdf/ur5_robot.urdf'). A path
+    found nowhere is returned as given, for the caller's own error.
+    """
+    if not path or os.path.isabs(path) or os.path.isfile(path):
+        return path
+    import sysconfig
+    roots = [os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+             os.path.join(sysconfig.get_paths()['purelib'], 'cmeel.prefix', 'share')]
+    try:
+        from ament_index_python.packages import get_package_share_directory
+        roots.append(get_package_share_directory('adaptive_ros'))
+    except Exception:        # noqa: BLE001 - not installed as a ROS package (a venv install)
+        pass
+    for root in roots:
+        if os.path.isfile(os.path.join(root, path)):
+            return os.path.join(root, path)
+    return path
+
+
 class BadInput(ValueError):
     """An input that cannot be used: ``argument``, what was expected, what was received."""
 

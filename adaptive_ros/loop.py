@@ -50,6 +50,9 @@ class Trajectory:
     fault: np.ndarray = None      # (N+1,) bool: a fault was latched (zero effort, x NaN)
     true_positions: np.ndarray = None  # (N+1, joints): the plant's, before measurement noise
     integral_states: int = 0     # x's first columns that are the controller's sigma
+    #: the joints whose position errors the columns of x after sigma are, in that order
+    #: (the structure's error_joints; none known: the first column, unnamed)
+    error_joints: tuple = ()
     wall_time: float = 0.0
 
     diverged_at_ns: int | None = None
@@ -72,17 +75,34 @@ class Trajectory:
     def t(self) -> np.ndarray:
         return self.t_ns * 1e-9
 
+    def position_errors(self) -> tuple[tuple, np.ndarray]:
+        """
+        Return the error joints and |their position errors|, (N+1, joints).
+
+        The columns of x past the integral states that the structure names (its
+        error_joints); without names, the first such column, as 'x_0'.
+        """
+        k, joints = self.integral_states, self.error_joints or ('x_0',)
+        return tuple(joints), np.abs(self.x[:, k:k + len(joints)])
+
     def summary(self) -> dict:
-        """Figures of merit: error (x_0, past any integral state), effort, speed."""
-        e1 = np.abs(self.x[:, self.integral_states])
+        """
+        Figures of merit: position error (over every joint, and per joint), effort, speed.
+
+        ``max_position_error`` and ``final_position_error`` are the largest over the joints;
+        ``..._by_joint`` give each joint's by name.
+        """
+        joints, e = self.position_errors()
         xn = np.linalg.norm(self.x, axis=1)
         steps = len(self.t_ns) - 1
         return {
             'samples': int(len(self.t_ns)),
             'duration_s': float(self.t[-1]),
             'final_error_norm': float(xn[-1]),
-            'final_position_error': float(e1[-1]),
-            'max_position_error': float(e1.max()),
+            'final_position_error': float(e[-1].max()),
+            'max_position_error': float(e.max()),
+            'max_position_error_by_joint': {j: float(v) for j, v in zip(joints, e.max(axis=0))},
+            'final_position_error_by_joint': {j: float(v) for j, v in zip(joints, e[-1])},
             'max_abs_effort': float(np.abs(self.u).max()),
             'max_abs_x': [float(v) for v in np.abs(self.x).max(axis=0)],        # per x_i
             'max_abs_u': [float(v) for v in np.abs(self.u).max(axis=0)],        # per input
@@ -125,7 +145,8 @@ def run_closed_loop(plant, reference, controller, dt_ns: int, steps: int,
         x=np.zeros((N, law.n)), V_s=np.zeros(N), state_names=adaptive_state_names(law),
         adaptive=np.zeros((N, len(adaptive_state_names(law)))), saturated=np.zeros(N, bool),
         fault=np.zeros(N, bool), true_positions=np.zeros((N, nj)),
-        integral_states=getattr(controller, 'integral_states', 0))
+        integral_states=getattr(controller, 'integral_states', 0),
+        error_joints=tuple(getattr(st, 'error_joints', ())))
     applied = np.zeros(nj)
     # Identity maps are common (the structure reads the plant's joints in its order).
     j_sel = None if np.array_equal(j_idx, np.arange(nj)) else j_idx

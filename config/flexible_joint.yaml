@@ -1,8 +1,8 @@
 # Example C: flexible-joint robot (31)-(42) tracking the piecewise trajectory (41)-(42),
 # tuned gains: A_c with all four poles at -80 rad/s, the linear disturbance regressor (the
 # row [r_d', r_d'', r_d''', r_d''''] in the last row of w_bar, the term the derivation leaves
-# over, paper-notes section 4), G_hat = I J / K (nominal). Y, Z, P1, P2 from a grid search
-# at 10 kHz (README: 1.09e-3 rad with |u| <= 0.78 N m; the notes' gains give 3.63e-3, 2.05).
+# over, doc/paper.md), G_hat = I J / K (nominal). Y, Z, P1, P2 from a grid search
+# at 10 kHz (doc/examples.md: 1.09e-3 rad with |u| <= 0.78 N m; gains of ten times less give 3.63e-3, 2.05).
 /**:
   ros__parameters:
     sample_period_ns: 100000      # 10 kHz
@@ -10,10 +10,6 @@
 
 /**/plant_simulator:
   ros__parameters:
-    # lock-step: the first sample waits for the controller and the recorder (joint_states)
-    # and for the reference generator and the recorder's time source (/clock)
-    min_subscribers: 2
-    min_clock_subscribers: 2
     plant: flexible_joint         # joints: link (theta1), motor (theta2)
     substeps: 2
     parameters:
@@ -26,7 +22,6 @@
 /**/reference_generator:
   ros__parameters:
     reference: flexible_joint_trajectory
-    min_subscribers: 2            # lock-step: the first tick waits for the controller and recorder
     parameters:
       V_m: 2.38
       T_a: 0.333
@@ -36,10 +31,6 @@
 /**/adaptive_controller:
   ros__parameters:
     structure: flexible_joint
-    min_subscribers:              # lock-step: the first answer waits for the simulator and
-      effort_command: 2           # the recorder (a late match would lose it from the file)
-      effort_controller_commands: 1
-      state: 1
     parameters:
       I: 0.00067478               # nominal values: the map to [th1, th1', th1'', th1''']
       J: 0.007362                 # and G_hat = I J / K
@@ -61,15 +52,3 @@
     Z: [30.0]                     # 30 I_4
     P1: [0.001]                   # 10^-3 I_4: adaptation gain P1^-1 = 1000
     P2: [0.3]                     # 0.3 I_4
-
-# What a run records (ros2 run adaptive_ros mcap_recorder --ros-args --params-file FILE
-# -p output:=run.mcap): joint_states only once the other topics are matched, so the
-# simulator, which waits for it, starts the loop with the recording ready.
-/**/mcap_recorder:
-  ros__parameters:
-    use_sim_time: true
-    topics: [joint_states, reference, effort_command, effort_controller/commands,
-             adaptive_controller/state]
-    ready_topics: [reference, effort_command, effort_controller/commands,
-                   adaptive_controller/state]
-    gate_topics: [joint_states]

@@ -1,6 +1,6 @@
 # Example B: one-link robot on a tilted surface (26)-(30), the paper's gains,
 # with the mass change m: 1 -> 0.8 at t = 0.5 s. Misprints of (29) corrected as in
-# paper-notes section 3; the tilt phi is not given in the paper: pi/6 here.
+# doc/paper.md; the tilt phi is not given in the paper: pi/6 here.
 /**:
   ros__parameters:
     sample_period_ns: 100000      # 10 kHz: these gains diverge at 1 kHz
@@ -8,10 +8,6 @@
 
 /**/plant_simulator:
   ros__parameters:
-    # lock-step: the first sample waits for the controller and the recorder (joint_states)
-    # and for the reference generator and the recorder's time source (/clock)
-    min_subscribers: 2
-    min_clock_subscribers: 2
     plant: one_link
     initial_state: [0.0, 0.0]     # e(0) = 0 with q_r(0) = 0
     substeps: 2
@@ -29,7 +25,6 @@
 /**/reference_generator:
   ros__parameters:
     reference: reference_model    # (27): q_r'' = -16 q_r - 8 q_r' + r, r = sin(20 t)
-    min_subscribers: 2            # lock-step: the first tick waits for the controller and recorder
     parameters:
       a0: 16.0
       a1: 8.0
@@ -39,11 +34,7 @@
 /**/adaptive_controller:
   ros__parameters:
     structure: one_link           # F = e, w_bar = [q_r, q_r', cos q, sin q, r]
-    min_subscribers:              # lock-step: the first answer waits for the simulator and
-      effort_command: 2           # the recorder (a late match would lose it from the file)
-      effort_controller_commands: 1
-      state: 1
-    # A_c as printed: Hurwitz, so it yields P, though no K_g reaches it (paper-notes section 3).
+    # A_c as printed: Hurwitz, so it yields P, though no K_g reaches it (doc/paper.md).
     A_c: [-2.0, 1.0, 0.5, -3.0]
     R: [100.0, 500.0]
     B0: [0.0, 1.0]
@@ -51,15 +42,3 @@
     Y: [6000.0]
     Z: [8000.0]
     P1: [10.0, 0.1, 0.02, 0.05, 0.02]
-
-# What a run records (ros2 run adaptive_ros mcap_recorder --ros-args --params-file FILE
-# -p output:=run.mcap): joint_states only once the other topics are matched, so the
-# simulator, which waits for it, starts the loop with the recording ready.
-/**/mcap_recorder:
-  ros__parameters:
-    use_sim_time: true
-    topics: [joint_states, reference, effort_command, effort_controller/commands,
-             adaptive_controller/state]
-    ready_topics: [reference, effort_command, effort_controller/commands,
-                   adaptive_controller/state]
-    gate_topics: [joint_states]

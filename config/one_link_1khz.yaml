@@ -1,7 +1,7 @@
 # Example B at 1 kHz, a robot's rate: the one-link robot of one_link.yaml (mass 1 -> 0.8 at
 # t = 0.5 s), with a controller that starts from the nominal model (m = l = d = 1, g = 9.8,
 # phi = pi/6) and adapts from there. Gains from adaptive-ros-tune
-# (config/tuning/one_link_1khz.yaml: every physical parameter +-20 %); README, Results.
+# (config/tuning/one_link_1khz.yaml: every physical parameter +-20 %); doc/robot_rates.md.
 /**:
   ros__parameters:
     sample_period_ns: 1000000     # 1 kHz
@@ -9,8 +9,6 @@
 
 /**/plant_simulator:
   ros__parameters:
-    min_subscribers: 2
-    min_clock_subscribers: 2
     plant: one_link
     initial_state: [0.0, 0.0]
     substeps: 4
@@ -29,7 +27,6 @@
 /**/reference_generator:
   ros__parameters:
     reference: reference_model    # (27): q_r'' = -16 q_r - 8 q_r' + r, r = sin(20 t)
-    min_subscribers: 2            # lock-step: the first tick waits for the controller and recorder
     parameters:
       a0: 16.0
       a1: 8.0
@@ -39,17 +36,14 @@
 /**/adaptive_controller:
   ros__parameters:
     structure: one_link           # F = e, w_bar = [q_r, q_r', cos q, sin q, r]
-    min_subscribers:              # lock-step: the first answer waits for the simulator and
-      effort_command: 2           # the recorder (a late match would lose it from the file)
-      effort_controller_commands: 1
-      state: 1
-    # A_c = [[0, 1], [-p^2, -2 p]], a double pole at -p: reachable, unlike the printed one
-    # (paper-notes section 3). p = 100.09 rad/s and the gains below are the tuner's best
-    # (config/tuning/one_link_1khz.yaml, the plants' commands three periods late, a margin
-    # of two over the one a robot loop gives: a loaded machine's commands land 2-3 ms late),
-    # found in four searches from p = 50, R = diag(100, 500), Y = 60, Z = 80,
-    # P1 = diag(1000, 10, 2, 5, 2); the third, with a margin of one period (p = 120), lost
-    # the arm on the wall-clock robot when the machine was loaded.
+    # A_c = [[0, 1], [-p^2, -2 p]], a double pole at -p (p = 100.09 rad/s): reachable,
+    # unlike the printed one (doc/paper.md). The search ran with the commands three
+    # periods late, a margin of two over the one a robot loop gives (a loaded machine's
+    # commands land 2-3 ms late; gains searched with a margin of one lost the arm there).
+    # The gains (A_c with K0, R, Y, Z, P1) are what its tune file gives
+    # (the search, its start and its plants are in that file):
+    #   adaptive-ros-tune config/tuning/one_link_1khz.yaml --output runs/tune_one_link_1khz \
+    #       --apply config/one_link_1khz.yaml
     A_c: [0.0, 1.0, -10017.978370068826, -200.179702799732]
     R: [1.0427097094773545, 5.2142659752865095]
     B0: [0.0, 1.0]
@@ -60,7 +54,7 @@
          2135.030062666038]
     # The nominal start: with m l^2 = 1, e'' = u - d e' + w_bar theta1, so K_g = [-p^2,
     # -2 p + d], Phi = -1 and theta1 = [16, 8 - d, -(g/l) cos phi, (g/l) sin phi, -1]
-    # (paper-notes section 3) make A + B0 K_g = A_c and cancel w exactly.
+    # (doc/paper.md) make A + B0 K_g = A_c and cancel w exactly.
     K0: [-10017.978370068826, -199.179702799732]
     Phi0: [-1.0]
     theta1_0: [16.0, 7.0, -8.487048957087499, 4.9, -1.0]
@@ -69,12 +63,3 @@
     reference_timing: extrapolate
     effort_limit: [30.0]          # above what the campaigns needed (18.6 N m at most)
     anti_windup: true             # the laws hold while the effort is clipped (a restart)
-
-/**/mcap_recorder:
-  ros__parameters:
-    use_sim_time: true
-    topics: [joint_states, reference, effort_command, effort_controller/commands,
-             adaptive_controller/state]
-    ready_topics: [reference, effort_command, effort_controller/commands,
-                   adaptive_controller/state]
-    gate_topics: [joint_states]

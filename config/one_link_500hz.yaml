@@ -1,7 +1,7 @@
 # Example B at 500 Hz: one_link_1khz.yaml sampled at 2 ms, each command a period (2 ms)
 # late, with the normalised adaptation (forward Euler of (6)-(9) fails on a quarter of the
 # +-20 % plants at this rate). The gains, mu included, from adaptive-ros-tune
-# (config/tuning/one_link_500hz.yaml) starting from the 1 kHz ones; README, Results.
+# (config/tuning/one_link_500hz.yaml); doc/robot_rates.md.
 /**:
   ros__parameters:
     sample_period_ns: 2000000     # 500 Hz
@@ -9,8 +9,6 @@
 
 /**/plant_simulator:
   ros__parameters:
-    min_subscribers: 2
-    min_clock_subscribers: 2
     plant: one_link
     initial_state: [0.0, 0.0]
     substeps: 4
@@ -29,7 +27,6 @@
 /**/reference_generator:
   ros__parameters:
     reference: reference_model    # (27): q_r'' = -16 q_r - 8 q_r' + r, r = sin(20 t)
-    min_subscribers: 2            # lock-step: the first tick waits for the controller and recorder
     parameters:
       a0: 16.0
       a1: 8.0
@@ -39,25 +36,24 @@
 /**/adaptive_controller:
   ros__parameters:
     structure: one_link           # F = e, w_bar = [q_r, q_r', cos q, sin q, r]
-    min_subscribers:              # lock-step: the first answer waits for the simulator and
-      effort_command: 2           # the recorder (a late match would lose it from the file)
-      effort_controller_commands: 1
-      state: 1
-    # A_c = [[0, 1], [-p^2, -2 p]], a double pole at -p: p = 104.3 rad/s and the gains
-    # below are the tuner's best (factors 0.869 on the poles, 45.6 on R, 3.00 on Y, 0.213
-    # on Z, 0.429 on P1, 2.17 on mu from one_link_1khz.yaml's gains and mu = 0.1).
-    A_c: [0.0, 1.0, -10882.64, -208.6398]
-    R: [331.57, 1658.1]
+    # A_c = [[0, 1], [-p^2, -2 p]], a double pole at -p (p = 110.6 rad/s).
+    # The gains (A_c with K0, R, Y, Z, P1, normalisation) are what its tune file gives
+    # (the search, its start and its plants are in that file):
+    #   adaptive-ros-tune config/tuning/one_link_500hz.yaml --output runs/tune_one_link_500hz \
+    #       --apply config/one_link_500hz.yaml
+    A_c: [0.0, 1.0, -12227.777415316961, -221.15857786831498]
+    R: [10493.708726799056, 52476.45577074378]
     B0: [0.0, 1.0]
     D0: [0.0, 1.0]
-    Y: [6385.3]
-    Z: [1050.4]
-    P1: [7843.5, 78.435, 15.685, 39.222, 15.685]
+    Y: [3836.836316162893]
+    Z: [72.82679123292355]
+    P1: [134274.59490213904, 1342.7459490213903, 268.5149513661058, 671.4500109965828,
+         268.5149513661058]
     # The nominal start: with m l^2 = 1, e'' = u - d e' + w_bar theta1, so K_g = [-p^2,
     # -2 p + d], Phi = -1 and theta1 = [16, 8 - d, -(g/l) cos phi, (g/l) sin phi, -1]
-    # (paper-notes section 3) make A + B0 K_g = A_c and cancel w exactly.
-    normalisation: 0.2165         # each step dt / (1 + mu (|F|^2 + |w_hat|^2 + |w_bar|^2))
-    K0: [-10882.64, -207.6398]
+    # (doc/paper.md) make A + B0 K_g = A_c and cancel w exactly.
+    normalisation: 0.5330369748126059  # each step dt / (1 + mu (|F|^2 + |w_hat|^2 + |w_bar|^2))
+    K0: [-12227.777415316961, -220.15857786831498]
     Phi0: [-1.0]
     theta1_0: [16.0, 7.0, -8.487048957087499, 4.9, -1.0]
     # real time: the reference carried to each state's stamp (a robot's reference samples
@@ -65,12 +61,3 @@
     reference_timing: extrapolate
     effort_limit: [30.0]          # above what the campaigns needed (18.6 N m at most)
     anti_windup: true             # the laws hold while the effort is clipped (a restart)
-
-/**/mcap_recorder:
-  ros__parameters:
-    use_sim_time: true
-    topics: [joint_states, reference, effort_command, effort_controller/commands,
-             adaptive_controller/state]
-    ready_topics: [reference, effort_command, effort_controller/commands,
-                   adaptive_controller/state]
-    gate_topics: [joint_states]

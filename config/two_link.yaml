@@ -1,6 +1,6 @@
 # Example D: a two-link arm in a vertical plane (models.two_link), both joints moving about
 # +-1 rad and back (minimum-jerk legs of 1.5 s), a 0.5 kg payload added at the tip at t = 1 s.
-# At 1 kHz, a robot's rate. The controller starts from the nominal model (README, Results):
+# At 1 kHz, a robot's rate. The controller starts from the nominal model (doc/robot_rates.md):
 # K(0) = K_g, Phi(0) = -I, theta1_hat(0) = -a_hat, and adapts from there.
 /**:
   ros__parameters:
@@ -9,8 +9,6 @@
 
 /**/plant_simulator:
   ros__parameters:
-    min_subscribers: 2
-    min_clock_subscribers: 2
     plant: two_link
     initial_state: [-1.0, 0.0, 1.0, 0.0]   # [q1, q1', q2, q2']: at the reference's start
     substeps: 4
@@ -35,7 +33,6 @@
 /**/reference_generator:
   ros__parameters:
     reference: point_to_point
-    min_subscribers: 2            # lock-step: the first tick waits for the controller and recorder
     parameters:
       start_1: -1.0
       goal_1: 1.0
@@ -48,10 +45,6 @@
 /**/adaptive_controller:
   ros__parameters:
     structure: two_link           # x = [e; e'], F = x, w_bar = M_hat^-1 Y, gain M_hat(q)
-    min_subscribers:              # lock-step: the first answer waits for the simulator and
-      effort_command: 2           # the recorder (a late match would lose it from the file)
-      effort_controller_commands: 1
-      state: 1
     # A_c = [[0, I], [-Kp I, -Kd I]], Kp = 1e4, Kd = 200: a double pole at -100 rad/s per joint
     A_c: [0.0, 0.0, 1.0, 0.0,
           0.0, 0.0, 0.0, 1.0,
@@ -61,7 +54,7 @@
     B0: [0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0]
     D0: [0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0]
     # Adaptation gains 3000 (P1 = I / 3000): the best of 300, 1000 and 3000 at 1 kHz;
-    # at 500 Hz they diverge (README, Results)
+    # at 500 Hz they diverge (doc/robot_rates.md)
     Y: [3000.0]                   # 3000 I (one number: times the identity)
     Z: [3000.0]
     P1: [0.0003333333333333333]
@@ -70,12 +63,3 @@
     Phi0: [-1.0, 0.0, 0.0, -1.0]
     theta1_0: [-1.6666666666666665, -0.5, -0.3333333333333333, -14.715, -4.905, -0.5, -0.5]
     effort_limit: [80.0, 40.0]
-
-/**/mcap_recorder:
-  ros__parameters:
-    use_sim_time: true
-    topics: [joint_states, reference, effort_command, effort_controller/commands,
-             adaptive_controller/state]
-    ready_topics: [reference, effort_command, effort_controller/commands,
-                   adaptive_controller/state]
-    gate_topics: [joint_states]

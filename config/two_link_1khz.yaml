@@ -2,7 +2,7 @@
 # t = 1 s), with each command applied one period after its state, as on a robot whose
 # controller runs in another process (input_delay: 1). The controller starts from the
 # nominal model and adapts, with the normalised laws; its gains from adaptive-ros-tune
-# (config/tuning/two_link_1khz.yaml: every physical parameter +-20 %). README, Results.
+# (config/tuning/two_link_1khz.yaml: every physical parameter +-20 %). doc/robot_rates.md.
 /**:
   ros__parameters:
     sample_period_ns: 1000000     # 1 kHz
@@ -10,8 +10,6 @@
 
 /**/plant_simulator:
   ros__parameters:
-    min_subscribers: 2
-    min_clock_subscribers: 2
     plant: two_link
     initial_state: [-1.0, 0.0, 1.0, 0.0]   # [q1, q1', q2, q2']: at the reference's start
     substeps: 4
@@ -37,7 +35,6 @@
 /**/reference_generator:
   ros__parameters:
     reference: point_to_point
-    min_subscribers: 2            # lock-step: the first tick waits for the controller and recorder
     parameters:
       start_1: -1.0
       goal_1: 1.0
@@ -50,28 +47,25 @@
 /**/adaptive_controller:
   ros__parameters:
     structure: two_link           # x = [e; e'], F = x, w_bar = M_hat^-1 Y, gain M_hat(q)
-    min_subscribers:              # lock-step: the first answer waits for the simulator and
-      effort_command: 2           # the recorder (a late match would lose it from the file)
-      effort_controller_commands: 1
-      state: 1
-    # A_c = [[0, I], [-Kp I, -Kd I]], a double pole at -185.5 rad/s per joint, and the
-    # gains below: the best of two searches (config/tuning/two_link_1khz.yaml), the first
-    # from two_link.yaml's gains with forward Euler (p95 1.16e-3 rad on its set, 1.8e-3 and
-    # 2.5e-3 rad on the wall-clock robot), the second from its best with the normalised laws
-    # and the commands two periods late as a margin (factors 1.48 on the poles, 19.6 on R,
-    # 12.3 on Y, 81.6 on Z, 1.19 on P1, 4.75 on mu = 0.001): p95 5.4e-4 on its set
+    # A_c = [[0, I], [-Kp I, -Kd I]], a double pole at -185.5 rad/s per joint. The search
+    # ran with the commands two periods late, a margin of one (it loses the bound at
+    # three: two_link_1khz_margin.yaml has the larger margin).
+    # The gains (A_c with K0, R, Y, Z, P1, normalisation) are what its tune file gives
+    # (the search, its start and its plants are in that file):
+    #   adaptive-ros-tune config/tuning/two_link_1khz.yaml --output runs/tune_two_link_1khz \
+    #       --apply config/two_link_1khz.yaml
     A_c: [0.0, 0.0, 1.0, 0.0,
           0.0, 0.0, 0.0, 1.0,
-          -34424.30, 0.0, -371.0757, 0.0,
-          0.0, -34424.30, 0.0, -371.0757]
+          -34424.3, 0.0, -371.0757, 0.0,
+          0.0, -34424.3, 0.0, -371.0757]
     R: [387980.0, 387980.0, 38.798, 38.798]
     B0: [0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0]
     D0: [0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0]
     Y: [4.2154]                   # times the identity
     Z: [71.918]
     P1: [0.00027166]              # theta1's gain P1^-1 = 3681 I
-    K0: [-34424.30, 0.0, -371.0757, 0.0,
-         0.0, -34424.30, 0.0, -371.0757]      # K_g: A + B0 K_g = A_c
+    K0: [-34424.3, 0.0, -371.0757, 0.0,
+         0.0, -34424.3, 0.0, -371.0757]       # K_g: A + B0 K_g = A_c
     Phi0: [-1.0, 0.0, 0.0, -1.0]
     theta1_0: [-1.6666666666666665, -0.5, -0.3333333333333333, -14.715, -4.905, -0.5, -0.5]
     effort_limit: [80.0, 40.0]
@@ -79,12 +73,3 @@
     # are up to a period old when its state comes)
     reference_timing: extrapolate
     normalisation: 0.0047534      # each step dt / (1 + mu (|F|^2 + |w_hat|^2 + |w_bar|^2))
-
-/**/mcap_recorder:
-  ros__parameters:
-    use_sim_time: true
-    topics: [joint_states, reference, effort_command, effort_controller/commands,
-             adaptive_controller/state]
-    ready_topics: [reference, effort_command, effort_controller/commands,
-                   adaptive_controller/state]
-    gate_topics: [joint_states]

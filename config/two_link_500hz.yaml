@@ -1,7 +1,7 @@
 # Example D at 500 Hz: two_link_1khz.yaml sampled at 2 ms, each command a period (2 ms)
 # late, with the normalised adaptation (forward Euler of (6)-(9) diverges at this rate).
-# The gains, mu included, from adaptive-ros-tune (config/tuning/two_link_500hz.yaml)
-# starting from the 1 kHz ones and mu = 0.01; README, Results.
+# The gains, mu included, from adaptive-ros-tune (config/tuning/two_link_500hz.yaml);
+# doc/robot_rates.md.
 /**:
   ros__parameters:
     sample_period_ns: 2000000     # 500 Hz
@@ -9,8 +9,6 @@
 
 /**/plant_simulator:
   ros__parameters:
-    min_subscribers: 2
-    min_clock_subscribers: 2
     plant: two_link
     initial_state: [-1.0, 0.0, 1.0, 0.0]   # [q1, q1', q2, q2']: at the reference's start
     substeps: 4
@@ -36,7 +34,6 @@
 /**/reference_generator:
   ros__parameters:
     reference: point_to_point
-    min_subscribers: 2            # lock-step: the first tick waits for the controller and recorder
     parameters:
       start_1: -1.0
       goal_1: 1.0
@@ -49,13 +46,11 @@
 /**/adaptive_controller:
   ros__parameters:
     structure: two_link           # x = [e; e'], F = x, w_bar = M_hat^-1 Y, gain M_hat(q)
-    min_subscribers:              # lock-step: the first answer waits for the simulator and
-      effort_command: 2           # the recorder (a late match would lose it from the file)
-      effort_controller_commands: 1
-      state: 1
-    # A_c = [[0, I], [-Kp I, -Kd I]], a double pole at -144.7 rad/s per joint, and the
-    # gains below: the tuner's best (factors 1.15 on the poles, 0.0225 on R, 1.53 on Y, 283
-    # on Z, 0.011 on P1, 0.042 on mu from two_link_1khz.yaml's and mu = 0.01)
+    # A_c = [[0, I], [-Kp I, -Kd I]], a double pole at -144.7 rad/s per joint.
+    # The gains (A_c with K0, R, Y, Z, P1, normalisation) are what its tune file gives
+    # (the search, its start and its plants are in that file):
+    #   adaptive-ros-tune config/tuning/two_link_500hz.yaml --output runs/tune_two_link_500hz \
+    #       --apply config/two_link_500hz.yaml
     A_c: [0.0, 0.0, 1.0, 0.0,
           0.0, 0.0, 0.0, 1.0,
           -20938.51, 0.0, -289.4029, 0.0,
@@ -75,12 +70,3 @@
     # are up to a period old when its state comes)
     reference_timing: extrapolate
     normalisation: 0.00042358     # each step dt / (1 + mu (|F|^2 + |w_hat|^2 + |w_bar|^2))
-
-/**/mcap_recorder:
-  ros__parameters:
-    use_sim_time: true
-    topics: [joint_states, reference, effort_command, effort_controller/commands,
-             adaptive_controller/state]
-    ready_topics: [reference, effort_command, effort_controller/commands,
-                   adaptive_controller/state]
-    gate_topics: [joint_states]

@@ -1,9 +1,10 @@
 """Helpers for tests that start ROS 2 processes: own domain id, loopback discovery."""
 
-import itertools
+import fcntl
 import os
 import subprocess
 import sys
+import tempfile
 import threading
 
 import rclpy
@@ -13,12 +14,58 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 os.environ.setdefault('RCUTILS_LOGGING_BUFFERED_STREAM', '0')
 
-_ids = itertools.count()
+#: The domain ids a test may take: ROS's 0-101 and 215-232 on Linux (the others' ports
+#: reach the ephemeral range), less 0 (the id of anything started without one) and 232
+#: (:func:`isolated_env`'s).
+DOMAIN_IDS = (*range(1, 102), *range(215, 232))
+ISOLATED_DOMAIN = 232
+#: Where a run marks the ids it used (tests/run_suite.py sets it for the run's every phase;
+#: a bare pytest makes its own in conftest).
+RUN_DIRECTORY = 'ADAPTIVE_ROS_TEST_RUN'
+#: Machine-wide locks: an id another run on this machine holds is not taken.
+LOCKS = os.path.join(tempfile.gettempdir(), 'adaptive_ros_domains')
+_held: list = []          # the lock files of the ids this process took, open until it exits
 
 
 def new_domain_id() -> int:
-    """Return a domain id for one test, different for each test and for concurrent runs."""
-    return 1 + (os.getpid() * 7 + next(_ids)) % 100
+    """
+    Return a ROS domain id no other test of this run had, and no other run now holds.
+
+    Each id is marked in the run's directory (never taken twice in a run, whatever the
+    process) and locked on this machine while this process lives. A run that needs more
+    ids than there are fails here rather than share one.
+    """
+    run = os.environ[RUN_DIRECTORY]
+    os.makedirs(LOCKS, exist_ok=True)
+    for domain in DOMAIN_IDS:
+        try:
+            os.close(os.open(os.path.join(run, f'domain_{domain}'),
+                             os.O_CREAT | os.O_EXCL | os.O_WRONLY))
+        except FileExistsError:
+            continue                                   # this run had it
+        lock = open(os.path.join(LOCKS, f'{domain}.lock'), 'w')
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            lock.close()                               # another run's: skipped, still marked
+            continue
+        _held.append(lock)
+        return domain
+    raise RuntimeError(f'every ROS domain id {DOMAIN_IDS[0]}-{DOMAIN_IDS[-1]} was taken in '
+                       'this run: a test must not share one')
+
+
+def isolated_env() -> dict:
+    """
+    Return an environment whose ROS processes discover nothing and send nothing.
+
+    For a process that must refuse its input before it does anything: with the discovery
+    range OFF it meets no other participant, so it needs no domain of its own.
+    """
+    env = dict(os.environ)
+    env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'OFF'
+    env['ROS_DOMAIN_ID'] = str(ISOLATED_DOMAIN)
+    return env
 
 
 def ros_env(domain_id: int) -> dict:
@@ -28,19 +75,44 @@ def ros_env(domain_id: int) -> dict:
     return env
 
 
-def node_process(node: str, *ros_args: str, domain_id: int, **kw) -> subprocess.Popen:
+def node_process(node: str, *ros_args: str, domain_id: int | None, **kw) -> subprocess.Popen:
+    """Start ``node`` on ``domain_id``; None: :func:`isolated_env` (a node that must refuse)."""
+    env = isolated_env() if domain_id is None else ros_env(domain_id)
     return subprocess.Popen([sys.executable, '-m', f'adaptive_ros.nodes.{node}', '--ros-args',
-                             *ros_args], env=ros_env(domain_id), stdout=subprocess.PIPE,
+                             *ros_args], env=env, stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, **kw)
 
 
-class InProcess:
-    """An rclpy context of the test's own, spun in a thread."""
+def init_in_process(context, args=None) -> None:
+    """
+    ``rclpy.init`` of ``context`` for a test whose nodes all live in that one context.
 
-    def __init__(self, domain_id: int):
-        os.environ['ROS_DOMAIN_ID'] = str(domain_id)
+    With the discovery range OFF a context's nodes meet each other and no other participant
+    (not even another context of this process), so the test needs no domain id of its own:
+    a run has only :data:`DOMAIN_IDS`, kept for the tests that start processes.
+    """
+    saved = os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE']
+    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'OFF'       # rcl reads it in rclpy.init
+    try:
+        rclpy.init(context=context, domain_id=ISOLATED_DOMAIN, args=args)
+    finally:
+        os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = saved
+
+
+class InProcess:
+    """
+    An rclpy context of the test's own, spun in a thread.
+
+    ``domain_id`` None: its nodes meet only each other (:func:`init_in_process`).
+    """
+
+    def __init__(self, domain_id: int | None):
         self.context = rclpy.Context()
-        rclpy.init(context=self.context, domain_id=domain_id)
+        if domain_id is None:
+            init_in_process(self.context)
+        else:
+            os.environ['ROS_DOMAIN_ID'] = str(domain_id)
+            rclpy.init(context=self.context, domain_id=domain_id)
         self.executor = SingleThreadedExecutor(context=self.context)
         self._stop = threading.Event()
         self._thread = None
@@ -82,15 +154,6 @@ def node_parameters(values: dict) -> list:
     with os.fdopen(fd, 'w') as fh:
         yaml.safe_dump({f'/**/{node}': {'ros__parameters': v} for node, v in values.items()}, fh)
     return ['--params-file', path]
-
-
-#: The experiment files' start-up waits less the recorder's (a lock-step loop of three nodes).
-WITHOUT_RECORDER = ['--params-file', os.path.join(ROOT, 'config', 'without_recorder.yaml')]
-
-#: A lock-step controller in the test's process, its publish replaced: no subscribers to wait
-#: for before it answers (the experiment files wait for the simulator's and the recorder's).
-ANSWER_AT_ONCE = node_parameters({'adaptive_controller': {'min_subscribers': {
-    'effort_command': 0, 'effort_controller_commands': 0, 'state': 0}}})
 
 
 def call_service(client, request, limit: float = 10.0):

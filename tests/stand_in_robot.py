@@ -13,6 +13,7 @@ joint, as joint_state_broadcaster does. A period woken late is integrated all th
 
     python tests/stand_in_robot.py {one_link,two_link} --duration S --output LOG.json
         [--priority N]     every thread of the process at SCHED_FIFO priority N
+        [--joints A,B]     the joints' names (a robot's own: the model's by default)
 
 A line ``event EPOCH_NS`` on its standard input schedules the example's parameter change
 (one-link: m 1 -> 0.8; two-link: a 0.5 kg payload at the tip) for the first period stamped
@@ -224,6 +225,8 @@ def main(argv=None) -> int:
     parser.add_argument('--output', required=True)
     parser.add_argument('--priority', type=int, default=0,
                         help='SCHED_FIFO priority of every thread of the process')
+    parser.add_argument('--joints', help="the joints' names, comma-separated (the model's "
+                        'own if not given)')
     args, ros_args = parser.parse_known_args(argv)
     # the loop thread gets the interpreter within 0.2 ms of asking (5 ms by default: periods
     # missed while the executor's thread runs callbacks)
@@ -234,6 +237,10 @@ def main(argv=None) -> int:
     gc.disable()
     rclpy.init(args=ros_args)
     model = OneLink() if args.model == 'one_link' else TwoLink()
+    if args.joints:
+        names = tuple(args.joints.split(','))
+        assert len(names) == len(model.joints), f'{len(model.joints)} joint names'
+        model.joints = names
     node = StandInRobot(model, args.duration)
     threading.Thread(target=node.read_events, args=(sys.stdin,), daemon=True).start()
     # rclpy's events executor: the single-threaded one took a whole core for the 2 kHz of

@@ -1,12 +1,16 @@
 """
 Every executable answers bad input with one line and exit code 2, before doing any work.
 
-Each row runs one executable as a separate process on one bad input: the exit code is 2,
-stderr and stdout hold no traceback, and exactly one line names the argument, what was
-expected and what was received. Every console script of setup.py must have rows here.
+Each row runs one executable's ``main`` on one bad input, as its console script does: the
+exit code is 2, stderr and stdout hold no traceback, and exactly one line names the
+argument, what was expected and what was received. The rows run in one process
+(tests/refusals.py: start-up is most of a refusal's cost), and each executable's first row
+again as a process of its own, through its installed console script. Every console script
+of setup.py must have rows here. A refusal meets no one: discovery is off for them all.
 """
 
 import ast
+import json
 import os
 import subprocess
 import sys
@@ -15,22 +19,27 @@ import pytest
 
 from conftest import CONFIG
 from conftest import ROOT
-from ros_helpers import new_domain_id
-from ros_helpers import ros_env
+from ros_helpers import isolated_env
 
 BIN = os.path.dirname(sys.executable)
 NODES = {'plant_simulator', 'reference_generator', 'adaptive_controller', 'mcap_recorder',
          'mcap_replayer'}
 
 
-def console_scripts() -> set:
+def entry_points() -> dict:
+    """Return {console script: 'module:function'} of setup.py."""
     tree = ast.parse(open(os.path.join(ROOT, 'setup.py'), encoding='utf-8').read())
     for node in ast.walk(tree):
         if isinstance(node, ast.Dict):
             for key, value in zip(node.keys, node.values):
                 if isinstance(key, ast.Constant) and key.value == 'console_scripts':
-                    return {ast.literal_eval(v).split('=')[0].strip() for v in value.elts}
+                    pairs = [ast.literal_eval(v).split('=') for v in value.elts]
+                    return {name.strip(): entry.strip() for name, entry in pairs}
     raise AssertionError('no console_scripts in setup.py')
+
+
+def console_scripts() -> set:
+    return set(entry_points())
 
 
 @pytest.fixture(scope='module')
@@ -101,7 +110,7 @@ def rows():
         add(exe, ['{d}/print_plant.yaml'], 'plant_simulator.plant',
             'a subclass of adaptive_ros.models.base.Plant', 'builtins:print')
         add(exe, ['{d}/mj_missing.yaml'], 'plant_simulator.parameters.model',
-            'an existing MJCF file', 'missing.xml')
+            'an existing MJCF or URDF file', 'missing.xml')
         add(exe, ['{d}/mj_not_mjcf.yaml'], 'plant_simulator.parameters.model',
             'an MJCF file MuJoCo loads', 'notes.txt')
         add(exe, ['{d}/mj_position.yaml'], 'plant_simulator.parameters.model',
@@ -164,7 +173,7 @@ def rows():
             'a parameter file rcl can parse')
     add('plant_simulator', ['--ros-args', '--params-file', '{d}/print_plant.yaml'],
         'plant_simulator.plant', 'a subclass of adaptive_ros.models.base.Plant')
-    for case, expected in (('mj_missing', 'an existing MJCF file'),
+    for case, expected in (('mj_missing', 'an existing MJCF or URDF file'),
                            ('mj_not_mjcf', 'an MJCF file MuJoCo loads'),
                            ('mj_position', 'motor (effort) actuators only')):
         add('plant_simulator', ['--ros-args', '--params-file', f'{{d}}/{case}.yaml'],
@@ -191,14 +200,11 @@ def test_every_executable_is_in_the_table():
     assert {exe for exe, _, _ in ROWS} == console_scripts()
 
 
-@pytest.mark.parametrize('exe, args, expected', ROWS,
-                         ids=[f'{r[0]} {" ".join(r[1])}'.replace('{d}/', '') for r in ROWS])
-def test_bad_input_gets_one_line_and_exit_code_2(files, tmp_path, exe, args, expected):
-    argv = [os.path.join(BIN, exe)] + [a.format(d=files) for a in args]
-    done = subprocess.run(argv, capture_output=True, text=True, timeout=60, cwd=tmp_path,
-                          env=ros_env(new_domain_id()), stdin=subprocess.DEVNULL)
-    text = done.stdout + done.stderr
-    assert done.returncode == 2, text
+IDS = [f'{r[0]} {" ".join(r[1])}'.replace('{d}/', '') for r in ROWS]
+
+
+def assert_one_line_refusal(code, text, expected, files, cwd):
+    assert code == 2, text
     assert 'Traceback' not in text, text
     lines = [line for line in text.splitlines() if 'expected' in line]
     assert len(lines) == 1, text
@@ -206,4 +212,41 @@ def test_bad_input_gets_one_line_and_exit_code_2(files, tmp_path, exe, args, exp
     assert 'received' in lines[0], lines[0]
     # before any work: nothing written where an output would go
     assert not (files / 'out.mcap').exists()
-    assert not list(tmp_path.iterdir()), list(tmp_path.iterdir())
+    assert not list(cwd.iterdir()), list(cwd.iterdir())
+
+
+@pytest.fixture(scope='module')
+def refused(files, tmp_path_factory):
+    """Run every row in one process: [(exit code, output, working directory)] in ROWS order."""
+    entries = entry_points()
+    cwds = [tmp_path_factory.mktemp('row') for _ in ROWS]
+    rows = [{'entry': entries[exe], 'argv': [a.format(d=files) for a in args], 'cwd': str(cwd)}
+            for (exe, args, _), cwd in zip(ROWS, cwds)]
+    batch = tmp_path_factory.mktemp('batch')
+    (batch / 'rows.json').write_text(json.dumps(rows))
+    done = subprocess.run([sys.executable, os.path.join(ROOT, 'tests', 'refusals.py'),
+                           str(batch / 'rows.json'), str(batch / 'results.json')],
+                          capture_output=True, text=True, timeout=600, env=isolated_env(),
+                          stdin=subprocess.DEVNULL)
+    assert done.returncode == 0, done.stdout + done.stderr
+    results = json.loads((batch / 'results.json').read_text())
+    return [(r['code'], r['output'], cwd) for r, cwd in zip(results, cwds)]
+
+
+@pytest.mark.parametrize('i', range(len(ROWS)), ids=IDS)
+def test_bad_input_gets_one_line_and_exit_code_2(files, refused, i):
+    code, text, cwd = refused[i]
+    assert_one_line_refusal(code, text, ROWS[i][2], files, cwd)
+
+
+FIRST_ROWS = {exe: i for i, (exe, _, _) in reversed(list(enumerate(ROWS)))}
+
+
+@pytest.mark.parametrize('exe', sorted(FIRST_ROWS))
+def test_each_console_script_refuses_as_a_process_of_its_own(files, tmp_path, exe):
+    _, args, expected = ROWS[FIRST_ROWS[exe]]
+    argv = [os.path.join(BIN, exe)] + [a.format(d=files) for a in args]
+    done = subprocess.run(argv, capture_output=True, text=True, timeout=60, cwd=tmp_path,
+                          env=isolated_env(), stdin=subprocess.DEVNULL)
+    assert_one_line_refusal(done.returncode, done.stdout + done.stderr, expected, files,
+                            tmp_path)

@@ -134,7 +134,7 @@ def test_a_trial_that_diverges_or_faults_is_its_own_result():
 @pytest.mark.parametrize('name', sorted(STRUCTURES))
 def test_batched_structures_are_the_one_run_forms(name):
     files = {'van_der_pol': 'van_der_pol', 'one_link': 'one_link',
-             'flexible_joint': 'flexible_joint', 'two_link': 'two_link'}
+             'flexible_joint': 'flexible_joint', 'two_link': 'two_link', 'arm': 'ur5_1khz'}
     exp = load_experiment(f'{CONFIG}/{files[name]}.yaml')
     structure = exp.build()[2].structure
     rng = np.random.default_rng(4)
@@ -200,7 +200,7 @@ def test_an_input_delay_applies_each_command_that_many_periods_late(delay):
 @pytest.mark.parametrize('name, period_ns, mu',
                          [('one_link', 1_000_000, 10.0), ('two_link', 2_000_000, 0.01)])
 def test_normalised_trials_are_their_single_runs(name, period_ns, mu):
-    # the slow rates where forward Euler breaks and the normalised laws hold (README)
+    # the slow rates where forward Euler breaks and the normalised laws hold (doc/robot_rates.md)
     exp = load_experiment(f'{CONFIG}/{name}.yaml')
     overs = [{node: {'sample_period_ns': period_ns} for node in
               ('plant_simulator', 'reference_generator', 'adaptive_controller')}
@@ -308,3 +308,51 @@ def test_integral_trials_are_their_single_runs():
         sigma.append(single.x[:, 0])
     assert batch.saturated_samples[2] > 0 and batch.saturated_samples[3] > 0
     assert not np.array_equal(sigma[2], sigma[3])         # anti-windup held sigma
+
+
+#: each drift protection at a level that acts within the run: the noisy van der Pol of
+#: test_drift (its first 5 s) and the two-link arm (the general, several-input path: 1.5 s,
+#: its K starting at a Frobenius norm of 14 145, which the projection's bound sits below)
+PROTECTIONS = {'van_der_pol': [('sigma', 0.05), ('e_modification', 0.01),
+                               ('projection_bound', 3.0), ('dead_zone', 0.5)],
+               'two_link': [('sigma', 0.05), ('e_modification', 0.01),
+                            ('projection_bound', 14100.0), ('dead_zone', 1e-3)]}
+
+
+@pytest.mark.parametrize('name', list(PROTECTIONS))
+def test_trials_with_drift_protections_are_their_single_runs(name):
+    exp = load_experiment(f'{CONFIG}/{name}.yaml')
+    noise = {'noise.position_std': 0.2, 'noise.velocity_std': 0.2} if name == 'van_der_pol' \
+        else {'noise.position_std': 1e-4, 'noise.velocity_std': 1e-3}
+    overs = [{'plant_simulator': {**noise, 'noise.seed': 1 + i},
+              'adaptive_controller': {key: value}}
+             for i, (key, value) in enumerate(PROTECTIONS[name])]
+    steps = 5000 if name == 'van_der_pol' else 1500
+    batch = run_batch(build_trials(exp, overs), exp.sample_period_ns, steps, record=True)
+    for i, over in enumerate(overs):
+        single = one_run(exp, over, steps)
+        assert not single.fault.any()
+        assert max(differences(batch, i, single).values()) <= REL, PROTECTIONS[name][i]
+        plain = one_run(exp, {'plant_simulator': over['plant_simulator']}, steps)
+        moved = np.abs(single.adaptive - plain.adaptive).max() / np.abs(plain.adaptive).max()
+        assert moved > 1e-6, PROTECTIONS[name][i]          # it acted in this run
+
+
+def test_trials_done_leave_the_arrays_with_an_input_delay_too():
+    # dropping finished trials keeps each remaining trial's queue of late commands
+    exp = load_experiment(f'{CONFIG}/one_link_1khz.yaml')
+    overs = [{'plant_simulator': {'input_delay': 2, 'parameters.m': m}} for m in
+             (1.0, 0.9, 1.1, 0.95)]
+    overs[1]['adaptive_controller'] = {'fault_error_bound': 1e-6}     # latches at once
+    overs[2]['adaptive_controller'] = {'fault_error_bound': 5e-5}     # latches later
+    kept = run_batch(build_trials(exp, overs), exp.sample_period_ns, 1500, record=True)
+    dropped = run_batch(build_trials(exp, overs), exp.sample_period_ns, 1500)
+    running = np.isnan(kept.fault_at_s)
+    assert list(running) == [True, False, False, True]
+    for name in ('max_abs_x', 'final_abs_x', 'max_abs_u'):
+        np.testing.assert_allclose(getattr(dropped, name)[running],
+                                   getattr(kept, name)[running], rtol=1e-12, err_msg=name)
+    for i in np.flatnonzero(running):
+        single = one_run(exp, overs[i], 1500)
+        np.testing.assert_allclose(dropped.max_abs_x[i], np.abs(single.x).max(axis=0),
+                                   rtol=1e-12)

@@ -159,9 +159,12 @@ def dask_cluster(tmp_path):
         assert address.startswith('tcp://127.0.0.1:') and hosts == {'127.0.0.1'}
         assert listening(procs) and all(ip == '127.0.0.1' for ip in listening(procs))
         yield address
+        with Client(address, timeout='10s') as client:
+            client.shutdown()            # the scheduler stops its workers: no SIGINT grace
     finally:
         for proc in reversed(procs):
-            proc.send_signal(signal.SIGINT)
+            if proc.poll() is None:
+                proc.send_signal(signal.SIGINT)
         for proc in procs:
             try:
                 proc.wait(timeout=20)
@@ -182,7 +185,11 @@ def test_ctrl_c_leaves_a_valid_table_of_the_chunks_finished(tmp_path):
     out = tmp_path / 'out'
     proc = subprocess.Popen([sys.executable, '-m', 'adaptive_ros.tools.campaign', spec,
                              '--output', str(out), '--workers', '1'],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            # SIGINT handled as a terminal does, even if this test was started
+                            # from a shell that ignores it in background jobs (a child inherits
+                            # an ignored signal)
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 60
     while not (out / 'trials.parquet').exists():       # the first chunk is in
         assert time.monotonic() < deadline and proc.poll() is None
@@ -234,3 +241,153 @@ def test_the_error_of_an_integral_controller_is_the_link_s_not_sigma(tmp_path):
                                                                               rel=1e-9)
         assert rows['final_error'][i] == rows['final_abs_x1'][i]
         assert tr.summary()['max_position_error'] == np.abs(tr.x[:, 1]).max()
+
+
+# ------------------------------------------------------------------ outcomes, independently
+def edited(tmp_path, name, **params) -> str:
+    """Return a copy of config/<name>.yaml with ``params`` ({'node.key': value}) written in."""
+    tree = yaml.safe_load(open(f'{CONFIG}/{name}.yaml', encoding='utf-8'))
+    for key, value in params.items():
+        node, _, param = key.partition('.')
+        section = tree['/**' if node == '/**' else f'/**/{node}']['ros__parameters']
+        *parents, last = param.split('.')
+        for part in parents:
+            section = section.setdefault(part, {})
+        section[last] = value
+    path = tmp_path / f'{name}_{len(list(tmp_path.iterdir()))}.yaml'
+    path.write_text(yaml.safe_dump(tree))
+    return str(path)
+
+
+def single_run(path, duration):
+    exp = load_experiment(path)
+    plant, reference, controller = exp.build()
+    return run_closed_loop(plant, reference, controller, exp.sample_period_ns,
+                           int(round(duration * 1e9 / exp.sample_period_ns)),
+                           exp.supervisor(controller))
+
+
+#: the one-link example over a grid whose points end in each way a trial can: a plant whose
+#: damping is so negative that it overflows within a few samples diverges under the laws
+#: frozen at zero (zero effort) and faults first under the adapting ones (their parameters
+#: go non-finite); an effort limit below gravity's torque saturates; the rest track
+FAILING = {'experiment': f'{CONFIG}/one_link.yaml', 'trials': 2, 'seed': 5, 'chunk': 5,
+           'duration': 0.05, 'worst': 4,
+           'draw': {'plant_simulator.parameters.m': {'uniform': [0.8, 1.2]},
+                    'adaptive_controller.Y': {'scale': {'log_uniform': [0.5, 2.0]}}},
+           'grid': {'plant_simulator.parameters.d': [1.0, -1.0e13],
+                    'adaptive_controller.start_frozen': [False, True],
+                    'adaptive_controller.effort_limit': [[1000.0], [5.0]]}}
+
+
+@pytest.fixture(scope='module')
+def failing(tmp_path_factory):
+    d = tmp_path_factory.mktemp('failing')
+    spec = d / 'campaign.yaml'
+    spec.write_text(yaml.safe_dump(FAILING))
+    assert cli.main([str(spec), '--output', str(d / 'out'), '--workers', '1']) == 0
+    return d, table(d / 'out'), json.loads((d / 'out' / 'summary.json').read_text())
+
+
+def test_failing_trials_are_their_single_runs_failures(failing, tmp_path):
+    # each row against the single run of an experiment file written here with its values
+    # (not through the campaign's own overrides): diverged, faulted and saturated alike
+    _, rows, summary = failing
+    kinds = set()
+    for i in range(len(rows['trial'])):
+        path = edited(tmp_path, 'one_link', **{
+            'plant_simulator.parameters.m': float(rows['plant_simulator.parameters.m'][i]),
+            'plant_simulator.parameters.d': float(rows['plant_simulator.parameters.d'][i]),
+            'adaptive_controller.Y': [6000.0 * float(rows['adaptive_controller.Y'][i])],
+            'adaptive_controller.start_frozen': bool(rows['adaptive_controller.start_frozen'][i]),
+            'adaptive_controller.effort_limit': list(rows['adaptive_controller.effort_limit'][i])})
+        tr = single_run(path, FAILING['duration'])
+        fault = bool(tr.fault.any())
+        # a trial is followed to its first failure: a plant that overflows after its
+        # controller faulted (zero effort on a plant that diverges by itself) is the fault's
+        diverged = tr.diverged_at_ns is not None and not (
+            fault and tr.t[np.argmax(tr.fault)] * 1e9 < tr.diverged_at_ns)
+        assert rows['failed'][i] == (diverged or fault), i
+        if diverged:
+            assert rows['diverged_at_s'][i] == pytest.approx(tr.diverged_at_ns * 1e-9), i
+            kinds.add('diverged')
+        else:
+            assert np.isnan(rows['diverged_at_s'][i]), i
+        if fault:
+            assert rows['fault_at_s'][i] == pytest.approx(tr.t[np.argmax(tr.fault)]), i
+            kinds.add('fault')
+        else:
+            assert np.isnan(rows['fault_at_s'][i]), i
+        assert rows['saturated_samples'][i] == int(tr.saturated.sum()), i
+        if tr.saturated.any():
+            kinds.add('saturated')
+        if not (diverged or fault):
+            assert rows['max_error'][i] == pytest.approx(np.abs(tr.x[:, 0]).max(), rel=1e-9)
+            kinds.add('ok')
+    assert kinds == {'diverged', 'fault', 'saturated', 'ok'}         # every kind is here
+    assert summary['failed'] == sum(rows['failed']) > 0
+    assert 0 < summary['failed'] < len(rows['trial'])
+
+
+def test_the_worst_are_the_failed_trials_first_earliest_first(failing):
+    _, rows, summary = failing
+    failed = [i for i, f in enumerate(rows['failed']) if f]
+    when = {i: np.nanmin([rows['diverged_at_s'][i], rows['fault_at_s'][i]]) for i in failed}
+    # the earliest failure first; of failures at one sample, the largest error so far
+    expected = sorted(failed, key=lambda i: (when[i], -rows['max_error'][i]))[:FAILING['worst']]
+    assert [w['trial'] for w in summary['worst']] == [rows['trial'][i] for i in expected]
+    assert all(w['failed'] for w in summary['worst'])
+
+
+def test_the_correlations_are_spearmans_over_the_trials_that_did_not_fail(failing):
+    # ranks computed here (ties averaged) and correlated as Pearson's: Spearman's rho
+    _, rows, summary = failing
+    ok = ~np.array(rows['failed'])
+    err = np.array(rows['max_error'])[ok]
+
+    def ranks(a):
+        order = np.argsort(a, kind='stable')
+        r = np.empty(len(a))
+        r[order] = np.arange(len(a))
+        for v in np.unique(a):                       # ties share their mean rank
+            r[a == v] = r[a == v].mean()
+        return r
+    for name in ('plant_simulator.parameters.m', 'adaptive_controller.Y'):
+        x = np.array(rows[name], dtype=float)[ok]
+        expected = np.corrcoef(ranks(x), ranks(err))[0, 1]
+        assert summary['spearman_max_error'][name] == pytest.approx(expected, rel=1e-9), name
+    # a quantity that takes one value over the good trials has no correlation to give
+    assert 'plant_simulator.parameters.d' not in summary['spearman_max_error'] or \
+        summary['spearman_max_error']['plant_simulator.parameters.d'] is None
+
+
+#: the two-link arm across its payload (at 1 s): every position error of both joints
+ARM = {'experiment': f'{CONFIG}/two_link.yaml', 'trials': 3, 'seed': 3, 'chunk': 3,
+       'duration': 1.1, 'worst': 1,
+       'draw': {'plant_simulator.parameters.m2': {'scale': {'uniform': [0.8, 1.2]}},
+                'plant_simulator.initial_state': {'scale': {'uniform': [0.9999, 1.0001]}}}}
+
+
+def test_an_arms_error_is_the_largest_of_its_joints_and_each_joints_by_name(tmp_path):
+    spec = tmp_path / 'arm.yaml'
+    spec.write_text(yaml.safe_dump(ARM))
+    assert cli.main([str(spec), '--output', str(tmp_path / 'out'), '--workers', '1']) == 0
+    rows = table(tmp_path / 'out')
+    base = load_experiment(f'{CONFIG}/two_link.yaml').nodes['plant_simulator']
+    for i in range(ARM['trials']):
+        # the scale on the list parameter written in by hand: it must reach the plant
+        x0 = [v * float(rows['plant_simulator.initial_state'][i])
+              for v in base['initial_state']]
+        path = edited(tmp_path, 'two_link', **{
+            'plant_simulator.parameters.m2':
+                base['parameters.m2'] * float(rows['plant_simulator.parameters.m2'][i]),
+            'plant_simulator.initial_state': x0})
+        tr = single_run(path, ARM['duration'])
+        names = list(tr.reference_names)
+        e = np.abs(tr.positions - tr.reference[:, [names.index('q1_r'), names.index('q2_r')]])
+        per_joint = e.max(axis=0)
+        assert rows['max_error.shoulder'][i] == pytest.approx(per_joint[0], rel=1e-9)
+        assert rows['max_error.elbow'][i] == pytest.approx(per_joint[1], rel=1e-9)
+        assert rows['max_error'][i] == pytest.approx(per_joint.max(), rel=1e-9)
+        assert rows['final_error'][i] == pytest.approx(e[-1].max(), rel=1e-9)
+        assert per_joint[1] > per_joint[0]          # the elbow's is the larger: not x_0 alone

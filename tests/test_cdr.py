@@ -29,7 +29,6 @@ from adaptive_ros.nodes.cdr import read_joint_state
 from adaptive_ros.nodes.common import QOS
 from adaptive_ros.nodes.common import to_stamp
 from ros_helpers import InProcess
-from ros_helpers import new_domain_id
 
 # (names, (len position, len velocity, len effort), frame_id): string lengths of every
 # residue mod 4, empty arrays before and after full ones, non-ASCII names
@@ -185,7 +184,7 @@ def test_unreadable_clock_raises_malformed():
 
 def test_on_the_wire_the_writers_equal_a_typed_publisher():
     # A raw subscription gets the same bytes from a typed rclpy publisher and a writer.
-    ros = InProcess(new_domain_id())
+    ros = InProcess(None)
     try:
         node = ros.add(rclpy.create_node('cdr_wire', context=ros.context))
         got = {}

@@ -24,8 +24,7 @@ from adaptive_ros.nodes.adaptive_controller import AdaptiveControllerNode
 from adaptive_ros.nodes.common import to_ns
 from adaptive_ros.nodes.common import to_stamp
 from conftest import CONFIG
-from ros_helpers import ANSWER_AT_ONCE
-from ros_helpers import new_domain_id
+from ros_helpers import init_in_process
 from ros_helpers import one_link_sample
 
 LIMIT = 5.0
@@ -65,10 +64,10 @@ def wire(msg) -> bytes:
 @pytest.fixture(scope='module', params=['lock_step', 'real_time'])
 def controller(request):
     context = rclpy.Context()
-    rclpy.init(context=context, domain_id=new_domain_id(), args=[
+    init_in_process(context, [
         '--ros-args', '--params-file', f'{CONFIG}/one_link.yaml', '-p',
         f'mode:={request.param}', '-p', f'effort_limit:=[{LIMIT}]', '-p',
-        'watchdog_timeout:=0.0', '-p', 'fault_error_bound:=100.0', *ANSWER_AT_ONCE])
+        'watchdog_timeout:=0.0', '-p', 'fault_error_bound:=100.0'])
     node = AdaptiveControllerNode(context=context)
     node.captured_command = Captured(JointState)
     node.captured_forward = Captured(Float64MultiArray)
@@ -264,10 +263,10 @@ def test_a_standby_stands_by_takes_over_and_gives_control_back(monkeypatch):
     now = [100.0]
     monkeypatch.setattr(module.time, 'monotonic', lambda: now[0])
     context = rclpy.Context()
-    rclpy.init(context=context, domain_id=new_domain_id(), args=[
+    init_in_process(context, [
         '--ros-args', '--params-file', f'{CONFIG}/one_link_1khz.yaml', '-p',
         'mode:=real_time', '-p', 'takeover_from:=/adaptive_controller', '-p',
-        'watchdog_timeout:=0.1', *ANSWER_AT_ONCE])
+        'watchdog_timeout:=0.1'])
     node = AdaptiveControllerNode(context=context)
     try:
         commands, own = [], []

@@ -17,6 +17,17 @@ DURATION = 100.0
 
 
 def noisy_run(duration=DURATION, **controller):
+    """Return (trajectory, parameter norm at 20, 40, 80, 100 s, max true |v| of the last half)."""
+    key = (duration, tuple(sorted(controller.items())))
+    if key not in _RUNS:            # a run's figures are used by several tests: made once
+        _RUNS[key] = _noisy_run(duration, **controller)
+    return _RUNS[key]
+
+
+_RUNS: dict = {}
+
+
+def _noisy_run(duration, **controller):
     overrides = {'plant_simulator': {'noise.position_std': 0.2, 'noise.velocity_std': 0.2,
                                      'noise.seed': 1},
                  'adaptive_controller': controller}
@@ -59,13 +70,14 @@ def test_projection_keeps_parameters_bounded(plain):
 
 
 def test_noise_is_seeded_and_reproducible():
-    a, _, _ = noisy_run(duration=5.0)
-    b, _, _ = noisy_run(duration=5.0)
+    a, _, _ = _noisy_run(duration=5.0)
+    b, _, _ = _noisy_run(duration=5.0)
     assert np.array_equal(a.positions, b.positions)
     assert not np.array_equal(a.positions, a.true_positions)
 
 
-# The README's drift figures (seeded, deterministic): parameter norm at 20, 40, 80 and 100 s.
+# The drift figures of doc/safety.md (seeded, deterministic): parameter norm at 20, 40, 80
+# and 100 s.
 DRIFT = {'plain': (20.225, 25.833, 37.502, 43.554), 'sigma': (13.842, 12.336, 11.681, 11.753),
          'e_modification': (14.883, 14.800, 14.716, 14.782),
          'dead_zone': (19.092, 20.835, 23.006, 24.099)}

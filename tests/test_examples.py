@@ -1,7 +1,7 @@
 """
-The paper's three examples reproduced by the offline runner (paper-notes sections 2-4).
+The paper's three examples reproduced by the offline runner (doc/paper.md).
 
-The runs are deterministic, so each is held to the figure the README states, measured to
+The runs are deterministic, so each is held to the figure doc/examples.md states, measured to
 more digits than it prints (FIGURES), not to a bound a few times looser: a change to a
 structure, a law or a plant that moves a figure fails here.
 """
@@ -13,7 +13,7 @@ from adaptive_ros.config import load_experiment
 from adaptive_ros.loop import run_closed_loop
 from adaptive_ros.tools.sim import steps_of
 
-#: What the README's Results table states, to the digits measured (2026-12-15, this machine).
+#: What doc/examples.md states, to the digits measured.
 #: The relative tolerance covers libm differences between machines, nothing more: dropping
 #: sin q from the one-link regressor moves its max |e| by 9e-7 relative.
 FIGURES = {
@@ -150,7 +150,7 @@ def test_flexible_joint_tuned_tracks_the_trajectory(flexible):
 def test_flexible_joint_paper_gains_run_to_the_end(config_path):
     tr = run(config_path('flexible_joint_paper'))
     assert np.all(np.isfinite(tr.x)) and np.all(np.isfinite(tr.u))
-    # Measured outcome (README): with the paper's gains the link barely moves.
+    # Measured outcome (doc/examples.md): with the paper's gains the link barely moves.
     held('paper gains max |e1|', np.abs(tr.positions[:, 0] - tr.reference[:, 0]).max())
     held('paper gains max |u|', np.abs(tr.u).max())
 
@@ -177,7 +177,8 @@ def test_one_link_gains_need_the_fast_loop(config_path, dt_ns, fault_at):
 
 
 def test_one_link_smaller_adaptation_gains_alone_do_not_cure_1_khz(config_path):
-    # README: Y and Z a hundred times smaller still blow up at 1 kHz (a fault at 0.068 s, later
+    # doc/examples.md: Y and Z a hundred times smaller still blow up at 1 kHz (a fault at
+    # 0.068 s, later
     # than the paper's gains at 0.027 s).
     exp = load_experiment(config_path('one_link'), overrides={
         '/**': {'sample_period_ns': 1_000_000},

@@ -23,10 +23,9 @@ from ros_helpers import new_domain_id
 from ros_helpers import node_parameters
 from ros_helpers import node_process
 from ros_helpers import Output
-from ros_helpers import WITHOUT_RECORDER
 
 # three processes and no recorder; the controller on sim time is a second /clock subscriber
-PARAMS = ['--params-file', f'{CONFIG}/one_link.yaml', *WITHOUT_RECORDER]
+PARAMS = ['--params-file', f'{CONFIG}/one_link.yaml']
 RING = node_parameters({'plant_simulator': {'min_clock_subscribers': 2}})
 
 
@@ -100,21 +99,21 @@ def test_controller_killed_then_restarted_the_loop_resumes():
     ros = InProcess(domain)
     watcher = ros.add(Watcher(ros.context))
     ros.start()
-    controller, reference, simulator = start_ring(domain, duration='1.0', command_timeout='20.0')
+    # killed after 500 of its 2 000 samples, restarted: the loop goes on to the end
+    controller, reference, simulator = start_ring(domain, duration='0.2', command_timeout='20.0')
     try:
         wait_for(lambda: len(watcher.states) > 500, 60, 'the loop to run')
         controller.send_signal(signal.SIGKILL)
         controller.wait(10)
-        # the watcher lags behind the loop: wait until it has caught up with the last state
-        # the simulator sent before the command stopped coming (its count stops growing)
-        seen = [-1]
+        # the watcher lags behind the loop: wait until it holds the simulator's retries of the
+        # state no one answered (its last five the same stamp, the newest: 0.25 s of retries);
+        # a quiet spell of the watcher alone proved nothing under load (a state answered
+        # before the kill came after one)
 
-        def settled():
-            now = len(set(watcher.states))
-            was, seen[0] = seen[0], now
-            time.sleep(0.3)
-            return now == was
-        wait_for(settled, 30, 'the watcher to catch up with the stalled loop')
+        def stalled():
+            seen = watcher.states
+            return len(seen) >= 5 and len(set(seen[-5:])) == 1 and seen[-1] == max(seen)
+        wait_for(stalled, 30, "the simulator's retries of the stalled state")
         stalled_at = len(set(watcher.states))
         time.sleep(1.0)                      # the simulator waits (retrying), it does not crash
         assert simulator.poll() is None
@@ -127,8 +126,8 @@ def test_controller_killed_then_restarted_the_loop_resumes():
             sim_out += '\n--- restarted controller ---\n' + \
                 controller.communicate(timeout=20)[0].decode()
         assert simulator.returncode == 0, sim_out
-        assert 'finished at t = 1.0000 s, 10000 steps' in sim_out
-        assert max(watcher.states) == 1_000_000_000     # the last sample, t = 1 s
+        assert 'finished at t = 0.2000 s, 2000 steps' in sim_out
+        assert max(watcher.states) == 200_000_000       # the last sample, t = 0.2 s
     finally:
         outs = stop(controller, reference, simulator)
         ros.close()
@@ -160,7 +159,7 @@ def test_a_standby_takes_over_from_a_killed_controller_and_the_run_is_the_offlin
     ros = InProcess(domain)
     states = ros.add(States(ros.context))
     ros.start()
-    sim_time = ['-p', 'use_sim_time:=true', '-p', 'duration:=1.0']
+    sim_time = ['-p', 'use_sim_time:=true', '-p', 'duration:=0.4']     # 4 000 samples
     standby = node_process('adaptive_controller', *PARAMS, *sim_time, '-p',
                            'takeover_from:=/adaptive_controller', domain_id=domain)
     watch = Output(standby)
@@ -169,7 +168,7 @@ def test_a_standby_takes_over_from_a_killed_controller_and_the_run_is_the_offlin
     # joint_states: both controllers and this test; /clock: both and the reference
     ring = node_parameters({'plant_simulator': {'min_subscribers': 3,
                                                 'min_clock_subscribers': 3}})
-    simulator = node_process('plant_simulator', *PARAMS, *ring, '-p', 'duration:=1.0', '-p',
+    simulator = node_process('plant_simulator', *PARAMS, *ring, '-p', 'duration:=0.4', '-p',
                              'command_timeout:=20.0', domain_id=domain)
     try:
         wait_for(lambda: watch.has('standing by: /adaptive_controller answers'), 60,
@@ -185,7 +184,7 @@ def test_a_standby_takes_over_from_a_killed_controller_and_the_run_is_the_offlin
         ros.close()
     out = watch.text()
     assert standby.returncode == 0 and reference.returncode == 0, (out, outs)
-    assert killed_after < 9000, killed_after           # killed mid-run, not at its end
+    assert killed_after < 3600, killed_after           # killed mid-run, not at its end
     taking = [line for line in out.splitlines() if 'taking over from /adaptive_controller'
               in line]
     assert len(taking) == 1 and 'of its steps repeated' in taking[0], out
@@ -193,7 +192,7 @@ def test_a_standby_takes_over_from_a_killed_controller_and_the_run_is_the_offlin
     exp = load_experiment(f'{CONFIG}/one_link.yaml')
     plant, ref, ctrl = exp.build()
     offline = run_closed_loop(plant, ref, ctrl, exp.sample_period_ns,
-                              steps_of(1.0, exp.sample_period_ns))
+                              steps_of(0.4, exp.sample_period_ns))
     js = states.by_stamp()
     assert sorted(js) == offline.t_ns.tolist()
     assert [js[t].position[0] for t in sorted(js)] == offline.positions[:, 0].tolist()
@@ -303,6 +302,42 @@ def test_every_node_stops_cleanly_on_sigint_and_sigterm(tmp_path):
         from mcap.reader import make_reader
         with open(tmp_path / f'{sig.name}.mcap', 'rb') as fh:
             assert make_reader(fh).get_summary() is not None
+
+
+STUCK_TEARDOWN = """
+import sys, time
+from adaptive_ros.nodes import common
+from adaptive_ros.nodes.reference_generator import ReferenceGenerator
+common.TEARDOWN_DEADLINE = 0.5
+class Stuck(ReferenceGenerator):
+    def destroy_node(self):          # rclpy's destroy_node, as it hung under load
+        print('tearing down', flush=True)
+        time.sleep(60)
+sys.exit(common.run(Stuck, ['stuck', '--ros-args', '--params-file', sys.argv[1]]))
+"""
+
+
+def test_a_teardown_that_hangs_ends_the_process_with_every_stack():
+    # A node whose destroy_node never returns: past TEARDOWN_DEADLINE the process writes
+    # every thread's stack and exits with code 1, instead of spinning for good.
+    import subprocess
+    import sys
+    from ros_helpers import isolated_env
+    proc = subprocess.Popen([sys.executable, '-c', STUCK_TEARDOWN, PARAMS[1]],
+                            env=isolated_env(), stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT)
+    out = Output(proc)
+    wait_for(lambda: out.has('reference_generator') or proc.poll() is not None, 30,
+             'the node to start')
+    time.sleep(0.2)
+    started = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    proc.wait(20)
+    text = out.text()
+    assert proc.returncode == 1, text
+    assert 'tearing down' in text and 'Timeout (0:00:00.500000)!' in text, text
+    assert 'in destroy_node' in text and 'in teardown' in text, text
+    assert time.monotonic() - started < 10.0
 
 
 def test_real_time_simulator_closes_the_loop_before_its_clock_starts():

@@ -19,7 +19,6 @@ from sensor_msgs.msg import JointState
 from adaptive_ros.nodes.common import QOS
 from adaptive_ros.tools.lifecycle import LifecycleClient
 from conftest import CONFIG
-from ros_helpers import ANSWER_AT_ONCE
 from ros_helpers import InProcess
 from ros_helpers import new_domain_id
 from ros_helpers import node_parameters
@@ -69,7 +68,7 @@ def settle(probe, samples: int = 5, wait: float = 0.5) -> list:
 def managed_controller():
     domain = new_domain_id()
     proc = node_process('adaptive_controller', '--params-file', f'{CONFIG}/one_link.yaml',
-                        *MANAGED, *ANSWER_AT_ONCE, domain_id=domain)
+                        *MANAGED, domain_id=domain)
     ros = InProcess(domain)
     probe = ros.add(Probe(ros.context))
     ros.start()

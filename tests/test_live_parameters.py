@@ -21,7 +21,6 @@ from sensor_msgs.msg import JointState
 from adaptive_ros.nodes.common import QOS
 from adaptive_ros.nodes.common import to_ns
 from conftest import CONFIG
-from ros_helpers import ANSWER_AT_ONCE
 from ros_helpers import call_service
 from ros_helpers import InProcess
 from ros_helpers import new_domain_id
@@ -69,7 +68,7 @@ class Operator(Node):
 def running():
     domain = new_domain_id()
     controller = node_process('adaptive_controller', '--params-file', f'{CONFIG}/one_link.yaml',
-                              *ANSWER_AT_ONCE, domain_id=domain)
+                              domain_id=domain)
     ros = InProcess(domain)
     operator = ros.add(Operator(ros.context))
     ros.start()
@@ -148,8 +147,19 @@ def test_the_watchdog_timeout_set_live_is_the_one_that_acts(running):
     assert took is not None and took >= 0.2
 
 
+def test_a_watchdog_switched_on_live_from_off_acts(running):
+    # 0 switches it off (no timer at all); set again, it arms one and trips
+    assert running.set_parameter('watchdog_timeout', 0.0) == (True, '')
+    assert watchdog_zero_after(running, 35, 1.0) is None
+    assert running.set_parameter('watchdog_timeout', 0.2) == (True, '')
+    took = watchdog_zero_after(running, 36, 30.0)
+    assert took is not None and took >= 0.2
+    assert running.set_parameter('watchdog_timeout', 0.5) == (True, '')
+
+
 @pytest.mark.parametrize('name, value, expected', [
     ('effort_limit', [-1.0], 'expected 1 positive numbers, received [-1.0]'),
+    ('effort_limit', [0.0], 'expected 1 positive numbers, received [0.0]'),
     ('effort_limit', [1.0, 2.0], 'expected 1 positive numbers, received [1.0, 2.0]'),
     ('Y', [1.0, 2.0, 2.0, 1.0], 'expected a positive definite matrix'),
     ('Y', [1.0, 2.0, 3.0], 'expected 1, 2 or 4 numbers for a 2x2 matrix'),

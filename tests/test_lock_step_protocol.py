@@ -25,19 +25,22 @@ from adaptive_ros.nodes.common import to_stamp
 from adaptive_ros.nodes.plant_simulator import PlantSimulator
 from adaptive_ros.nodes.reference_generator import ReferenceGenerator
 from conftest import CONFIG
-from ros_helpers import ANSWER_AT_ONCE
-from ros_helpers import new_domain_id
+from ros_helpers import init_in_process
 from ros_helpers import one_link_sample
 
 CFG = f'{CONFIG}/flexible_joint.yaml'
+RECORD = f'{CONFIG}/record.yaml'
 DT = load_experiment(CFG).sample_period_ns
 
 
 @pytest.fixture
-def context():
+def context(request):
+    """Return a context of its own with the example's file, and config/record.yaml if marked."""
+    files = ['--params-file', CFG]
+    if request.node.get_closest_marker('recorded'):
+        files += ['--params-file', RECORD]
     ctx = rclpy.Context()
-    rclpy.init(context=ctx, domain_id=new_domain_id(),
-               args=['--ros-args', '--params-file', CFG, *ANSWER_AT_ONCE])
+    init_in_process(ctx, ['--ros-args', *files])
     yield ctx
     rclpy.try_shutdown(context=ctx)
 
@@ -111,8 +114,7 @@ def test_controller_clock_follows_the_state_stamps(context):
 
 def test_without_preview_each_tick_sends_its_own_sample():
     ctx = rclpy.Context()
-    rclpy.init(context=ctx, domain_id=new_domain_id(),
-               args=['--ros-args', '--params-file', CFG, '-p', 'preview:=false'])
+    init_in_process(ctx, ['--ros-args', '--params-file', CFG, '-p', 'preview:=false'])
     node = ReferenceGenerator(context=ctx)
     try:
         node.sent = []
@@ -152,10 +154,12 @@ def test_unreadable_bytes_are_logged_and_change_nothing(context, generator):
         controller.destroy_node()
 
 
+@pytest.mark.recorded
 def test_clock_is_followed_only_once_the_reference_subscribers_are_matched(context):
     # The simulator's first tick waits for its /clock subscribers, so a generator that
-    # subscribes to /clock only once min_subscribers (2 in the file: the controller and the
-    # recorder) reference readers are matched on its own side sends its first samples to all.
+    # subscribes to /clock only once min_subscribers (2 with config/record.yaml: the controller
+    # and the recorder) reference readers are matched on its own side sends its first samples
+    # to all.
     node = ReferenceGenerator(context=context)
     probe = rclpy.create_node('probe', context=context)
     executor = SingleThreadedExecutor(context=context)
@@ -187,12 +191,13 @@ def test_clock_is_followed_only_once_the_reference_subscribers_are_matched(conte
 
 
 def test_a_state_is_answered_only_once_each_output_has_its_subscribers():
-    # The experiment file's lock-step controller waits for the simulator's and the recorder's
-    # readers of effort_command (2) and the recorder's of its other outputs (1 each); the
-    # simulator repeats its first sample meanwhile, and the answer then reaches them all.
+    # With config/record.yaml the lock-step controller waits for the simulator's and the
+    # recorder's readers of effort_command (2) and the recorder's of its other outputs (1
+    # each); the simulator repeats its first sample meanwhile, and the answer then reaches
+    # them all.
     ctx = rclpy.Context()
-    rclpy.init(context=ctx, domain_id=new_domain_id(),
-               args=['--ros-args', '--params-file', f'{CONFIG}/one_link.yaml'])
+    init_in_process(ctx, ['--ros-args', '--params-file', f'{CONFIG}/one_link.yaml',
+                          '--params-file', RECORD])
     node = AdaptiveControllerNode(context=ctx)
     probe = rclpy.create_node('probe', context=ctx)
     dt = node.get_parameter('sample_period_ns').value

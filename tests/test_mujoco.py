@@ -104,7 +104,7 @@ def test_the_same_controller_file_on_either_plant_agrees():
 
 
 @pytest.mark.parametrize('parameters, name, expected', [
-    ({'model': ''}, 'plant.model', 'an existing MJCF file'),
+    ({'model': ''}, 'plant.model', 'an existing MJCF or URDF file'),
     ({'model': __file__}, 'plant.model', 'an MJCF file MuJoCo loads'),
     ({'model': MODEL, 'actuators': 'shoulder:nothing'}, 'plant.actuators', 'actuators of'),
     ({'model': MODEL, 'actuators': 'wrist:elbow_motor'}, 'plant.actuators', 'joints of'),
@@ -131,3 +131,54 @@ def test_models_it_cannot_drive_are_refused(tmp_path, edit, expected):
     with pytest.raises(ConfigurationError) as err:
         MujocoPlant({'model': str(bad)})
     assert expected in str(err.value)
+
+
+#: how far apart the two arms end after 0.5 s under the same efforts and disturbance
+#: (measured: 1.7e-16 rad with a constant one; 4.6e-8 rad, 3.7e-7 rad/s with a 2 Hz one, which
+#: MuJoCo holds over each of its steps at the step's midpoint, the package's RK4 evaluates at
+#: its stages; at the step's start instead it was 7.5e-5 rad)
+DISTURBED = {'constant': (1e-14, 1e-13), 'sine': (1e-7, 1e-6)}
+
+
+@pytest.mark.parametrize('kind', list(DISTURBED))
+def test_a_disturbance_acts_on_the_mujoco_arm_as_on_the_packages_arm(kind):
+    # the same input torque on both plants under the same efforts: the same trajectory (the
+    # disturbance compared with the other model, not with MuJoCo itself)
+    from adaptive_ros.models import InputDisturbance
+    from adaptive_ros.models import TwoLinkArm
+    disturbance = InputDisturbance(0.7, 1.3 if kind == 'sine' else 0.0, 2.0)
+    theirs = MujocoPlant({'model': MODEL}, [-1.0, 1.0, 0.0, 0.0], substeps=4,
+                         disturbance=disturbance)
+    ours = TwoLinkArm(None, [-1.0, 0.0, 1.0, 0.0], substeps=4, disturbance=disturbance)
+    bare = TwoLinkArm(None, [-1.0, 0.0, 1.0, 0.0], substeps=4)
+    rng = np.random.default_rng(4)
+    worst = np.zeros(2)
+    for _ in range(500):
+        u = rng.uniform(-15, 15, 2)
+        for plant in (theirs, ours, bare):
+            plant.step(u, 1_000_000)
+        (q_mj, w_mj), (q, w) = theirs.joints(theirs.x), ours.joints(ours.x)
+        worst = np.maximum(worst, [np.abs(q_mj - q).max(), np.abs(w_mj - w).max()])
+    assert (worst <= DISTURBED[kind]).all(), worst
+    assert np.abs(bare.joints(bare.x)[0] - q).max() > 0.1          # it did act
+
+
+def test_a_mass_event_scales_the_bodys_inertia_with_its_mass():
+    # link2's rotational inertia about its centre (1/12 kg m^2 about the joint axes) scales
+    # with its mass: the arm's M(q) then is the package's with m2 and I2 both doubled
+    from adaptive_ros.models import ParameterEvent
+    plant = arm(events=[ParameterEvent(1_000_000, 'mass.link2', 2.0)])
+    plant.reset()
+    inertia0 = plant.model.body_inertia[plant.model.body('link2').id].copy()
+    plant.step([0.0, 0.0], 1_000_000)
+    link2 = plant.model.body('link2').id
+    assert plant.model.body_mass[link2] == 2.0
+    np.testing.assert_allclose(plant.model.body_inertia[link2], 2.0 * inertia0, rtol=1e-15)
+    a = base_parameters(dict(DEFAULTS, m2=2.0, I2=2.0 / 12.0))
+    rng = np.random.default_rng(5)
+    for _ in range(10):
+        q, w = rng.uniform(-3, 3, 2), rng.uniform(-3, 3, 2)
+        M, b = mujoco_dynamics(plant, q, w)
+        m11, m12, m22 = inertia(a, q[1])
+        np.testing.assert_allclose(M, [[m11, m12], [m12, m22]], rtol=1e-12)
+        np.testing.assert_allclose(b, bias(a, q[0], q[1], w[0], w[1]), rtol=1e-12, atol=1e-12)

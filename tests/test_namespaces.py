@@ -5,6 +5,9 @@ Two complete experiments in two namespaces, neither seeing the other's topics, e
 completely and equal to its offline run.
 """
 
+import json
+from pathlib import Path
+import re
 import threading
 
 from mcap.reader import make_reader
@@ -48,10 +51,24 @@ def test_two_experiments_in_two_namespaces_share_a_domain(tmp_path):
                   for c in stats.channels.values()}
         exp = load_experiment(f'{CONFIG}/{name}.yaml')
         samples = steps_of(duration, exp.sample_period_ns) + 1
-        # only its own topics (a sample published again after retry_period, or the reference's
-        # preview of the tick after the last, adds a message now and then)
+        # only its own topics, and on each exactly what its own publisher sent (a sample
+        # published again after retry_period, or the reference's preview of the tick after
+        # the last, adds a message now and then: the nodes count them): a clock or a topic
+        # shared between the robots shows as more
         assert set(counts) == {ns + t for t in T.RUN_TOPICS}, ns
         assert min(counts.values()) >= samples, counts
+        published = {}
+        for node in ('plant_simulator', 'reference_generator', 'adaptive_controller'):
+            log = (Path(summary['mcap']).parent / 'logs' / f'{node}.log').read_text()
+            published.update(json.loads(re.search(r'^published counts: (\{.*\})$', log,
+                                                  re.M).group(1)))
+        assert {t: published[t] for t in counts} == counts, (published, counts)
+        # and the reference generator followed its own clock alone: each of its simulator's
+        # ticks brings the next tick's sample, a tick not announced before (the first, a
+        # retry) its own too, so 2 ticks - samples + 1 in all (3 002 for 3 001 samples and
+        # no retry); one that also heard the other robot's clock sent some 10 400
+        ticks = published[f'{ns}/clock']
+        assert published[ns + T.REFERENCE] == 2 * ticks - samples + 1, (ticks, published)
         recorded = read_trajectory(summary['mcap'], ns)
         plant, reference, controller = exp.build()
         offline = run_closed_loop(plant, reference, controller, exp.sample_period_ns,

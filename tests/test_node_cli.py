@@ -1,5 +1,6 @@
 """Nodes as programs: bad configurations, --help, colcon build, ~/reset and ~/freeze."""
 
+import json
 import os
 import re
 import shutil
@@ -22,12 +23,11 @@ from adaptive_ros.tools.discovery import PROFILE
 from adaptive_ros.tools.discovery import PROFILE_VARIABLE
 from conftest import CONFIG
 from conftest import ROOT
-from ros_helpers import ANSWER_AT_ONCE
 from ros_helpers import call_service
 from ros_helpers import InProcess
+from ros_helpers import isolated_env
 from ros_helpers import new_domain_id
 from ros_helpers import node_process
-from ros_helpers import ros_env
 from ros_helpers import send_one_link_sample
 from test_config import base
 from test_config import MALFORMED
@@ -80,21 +80,22 @@ BAD = {
 }
 
 
-def assert_refused(proc, name):
+def assert_refused(code, text, name):
     """Exit code 2 and one 'bad configuration' line quoting the whole parameter name."""
-    text = proc.communicate(timeout=60)[0].decode()
-    assert proc.returncode == 2, text
+    assert code == 2, text
     lines = [line for line in text.splitlines() if 'bad configuration' in line]
     assert len(lines) == 1, text
     assert f"parameter '{name}': expected " in lines[0] and ', received ' in lines[0], text
     assert 'Traceback' not in text, text
 
 
-@pytest.mark.parametrize('node, case', [(n, i) for n in NODES for i in range(len(BAD[n]))])
-def test_bad_configuration_exits_nonzero_naming_the_parameter(tmp_path, node, case):
+BAD_CASES = [(n, i) for n in NODES for i in range(len(BAD[n]))]
+
+
+@pytest.mark.parametrize('node, case', BAD_CASES)
+def test_bad_configuration_exits_nonzero_naming_the_parameter(refused, node, case):
     mutate, name = BAD[node][case]
-    path = write_config(tmp_path, mutate)
-    assert_refused(node_process(node, '--params-file', path, domain_id=new_domain_id()), name)
+    assert_refused(*refused[('bad', node, case)], name)
 
 
 # The offline loader's table, run against the node that owns each parameter. Left out: the
@@ -119,29 +120,70 @@ NODE_TABLE = [(label, mutate, name) for label, mutate, name in MALFORMED
 
 
 @pytest.mark.parametrize('label, mutate, name', NODE_TABLE, ids=[c[0] for c in NODE_TABLE])
-def test_malformed_table_on_the_owning_node(tmp_path, label, mutate, name):
-    node = _owner(mutate)
-    path = write_config(tmp_path, mutate)
-    assert_refused(node_process(node, '--params-file', path, domain_id=new_domain_id()), name)
+def test_malformed_table_on_the_owning_node(refused, label, mutate, name):
+    assert_refused(*refused[('table', label)], name)
+
+
+def root_sections_only(tmp_path) -> str:
+    """Return one_link.yaml with its sections for the root namespace only ('name:')."""
+    with open(f'{CONFIG}/one_link.yaml', encoding='utf-8') as fh:
+        tree = yaml.safe_load(fh)
+    path = tmp_path / 'root_only.yaml'
+    path.write_text(yaml.safe_dump({k.replace('/**/', ''): v for k, v in tree.items()}))
+    return str(path)
+
+
+@pytest.fixture(scope='module')
+def refused(tmp_path_factory):
+    """
+    Every refusal of this module run in one process (tests/refusals.py, discovery off).
+
+    Returns {case: (exit code, output)}: ('bad', node, i), ('table', label),
+    ('namespace', node).
+    """
+    cases = {}
+    for node, i in BAD_CASES:
+        path = write_config(tmp_path_factory.mktemp('bad'), BAD[node][i][0])
+        cases[('bad', node, i)] = (node, ['--ros-args', '--params-file', path])
+    for label, mutate, _ in NODE_TABLE:
+        path = write_config(tmp_path_factory.mktemp('table'), mutate)
+        cases[('table', label)] = (_owner(mutate), ['--ros-args', '--params-file', path])
+    root_only = root_sections_only(tmp_path_factory.mktemp('namespace'))
+    for node in NODES:
+        cases[('namespace', node)] = (node, ['--ros-args', '--params-file', root_only, '-r',
+                                             '__ns:=/robot1'])
+    keys = list(cases)
+    rows = [{'entry': f'adaptive_ros.nodes.{cases[k][0]}:main', 'argv': cases[k][1],
+             'cwd': str(tmp_path_factory.mktemp('cwd'))} for k in keys]
+    batch = tmp_path_factory.mktemp('batch')
+    (batch / 'rows.json').write_text(json.dumps(rows))
+    done = subprocess.run([sys.executable, os.path.join(ROOT, 'tests', 'refusals.py'),
+                           str(batch / 'rows.json'), str(batch / 'results.json')],
+                          capture_output=True, text=True, timeout=600, env=isolated_env(),
+                          stdin=subprocess.DEVNULL)
+    assert done.returncode == 0, done.stdout + done.stderr
+    results = json.loads((batch / 'results.json').read_text())
+    return {k: (r['code'], r['output']) for k, r in zip(keys, results)}
+
+
+def test_a_refusal_is_the_same_in_a_process_of_its_own(tmp_path, refused):
+    # what the batch found, through a node process started as the others are
+    mutate, name = BAD['adaptive_controller'][0]
+    proc = node_process('adaptive_controller', '--params-file', write_config(tmp_path, mutate),
+                        domain_id=None)
+    text = proc.communicate(timeout=60)[0].decode()
+    assert_refused(proc.returncode, text, name)
+    assert refused[('bad', 'adaptive_controller', 0)][0] == proc.returncode
 
 
 @pytest.mark.parametrize('node', NODES)
-def test_a_namespaced_node_without_its_section_says_so(node):
+def test_a_namespaced_node_without_its_section_says_so(refused, node):
     # A root-namespace section does not match /robot1/<node>: the node names itself and the file's
     # sections, and exits 2 (it used to run another experiment without a word).
-    import tempfile
-    with open(f'{CONFIG}/one_link.yaml', encoding='utf-8') as fh:
-        tree = yaml.safe_load(fh)
-    tree = {k.replace('/**/', ''): v for k, v in tree.items()}
-    with tempfile.NamedTemporaryFile('w', suffix='.yaml', delete=False) as fh:
-        yaml.safe_dump(tree, fh)
+    code, text = refused[('namespace', node)]
     selector = {'plant_simulator': 'plant', 'reference_generator': 'reference',
                 'adaptive_controller': 'structure'}[node]
-    proc = node_process(node, '--params-file', fh.name, '-r', '__ns:=/robot1',
-                        domain_id=new_domain_id())
-    text = proc.communicate(timeout=60)[0].decode()
-    os.unlink(fh.name)
-    assert proc.returncode == 2, text
+    assert code == 2, text
     assert f"parameter '/robot1/{node}.{selector}': expected a value" in text, text
     assert f"'{node}'" in text and '/**/' in text      # its sections, and the form that works
 
@@ -149,7 +191,7 @@ def test_a_namespaced_node_without_its_section_says_so(node):
 @pytest.mark.parametrize('node', NODES + ['mcap_recorder', 'mcap_replayer'])
 def test_help(node):
     out = subprocess.run([sys.executable, '-m', f'adaptive_ros.nodes.{node}', '--help'],
-                         capture_output=True, text=True, timeout=60, env=ros_env(1))
+                         capture_output=True, text=True, timeout=60, env=isolated_env())
     assert out.returncode == 0
     assert out.stdout.startswith(f'usage: {node}')
     assert '--params-file' in out.stdout
@@ -165,7 +207,7 @@ def test_colcon_build_installs_executables_index_and_config(tmp_path):
     ws = tmp_path / 'ws'
     colcon = os.path.join(os.path.dirname(sys.executable), 'colcon')
     build = subprocess.run([colcon, 'build'], cwd=ws, capture_output=True, text=True,
-                           timeout=300, env=ros_env(1))
+                           timeout=300, env=isolated_env())
     assert build.returncode == 0, build.stdout + build.stderr
     prefix = ws / 'install' / 'adaptive_ros'
     for exe in ['plant_simulator', 'reference_generator', 'adaptive_controller',
@@ -191,7 +233,7 @@ def test_colcon_build_installs_executables_index_and_config(tmp_path):
               f'"{sys.executable}" -c "import os; from adaptive_ros.tools.discovery import '
               f'PROFILE; print(\'profile\', PROFILE, os.path.isfile(PROFILE))"')
     run = subprocess.run(['bash', '-c', script], capture_output=True, text=True, timeout=120,
-                         env=ros_env(1), cwd=tmp_path)
+                         env=isolated_env(), cwd=tmp_path)
     assert run.returncode == 0, run.stdout + run.stderr
     assert 'usage: adaptive_controller' in run.stdout and '101 samples' in run.stdout
     assert 'two_link_mujoco.yaml: 11 samples' in run.stdout
@@ -201,7 +243,7 @@ def test_colcon_build_installs_executables_index_and_config(tmp_path):
     selection = 'tests/test_references.py'
     tested = subprocess.run([colcon, 'test', '--return-code-on-test-failure',
                              '--pytest-args', selection], cwd=ws, capture_output=True,
-                            text=True, timeout=300, env=ros_env(new_domain_id()))
+                            text=True, timeout=300, env=isolated_env())
     assert tested.returncode == 0, tested.stdout + tested.stderr
     collected = subprocess.run([sys.executable, '-m', 'pytest', '--collect-only', '-q',
                                 selection], cwd=ROOT, capture_output=True, text=True)
@@ -236,7 +278,7 @@ class Probe(Node):
 def test_reset_and_freeze_on_a_running_controller():
     domain = new_domain_id()
     controller = node_process('adaptive_controller', '--params-file',
-                              f'{CONFIG}/one_link.yaml', *ANSWER_AT_ONCE, domain_id=domain)
+                              f'{CONFIG}/one_link.yaml', domain_id=domain)
     ros = InProcess(domain)
     probe = ros.add(Probe(ros.context))
     ros.start()

@@ -1,82 +1,41 @@
 """
 The three nodes in separate processes, lock-step, launch-free (adaptive-ros-experiment).
 
-Each run has its own ROS_DOMAIN_ID and discovery stays on loopback. A collector
-node in the test process subscribes to what the nodes publish; the bounds are
-those of the offline tests, and the trajectory equals the offline runner's.
+Each run has its own ROS_DOMAIN_ID and discovery stays on loopback. The recorder is the
+subscriber in another process whose messages are checked: it holds every sample of every
+topic, the bounds are those of the offline tests, and the trajectory equals the offline
+runner's.
 """
 
+from collections import defaultdict
 from pathlib import Path
 
 import numpy as np
 import pytest
-from rclpy.node import Node
-from rclpy.qos import HistoryPolicy
-from rclpy.qos import QoSProfile
-from rclpy.qos import ReliabilityPolicy
-from rclpy.serialization import deserialize_message
-from sensor_msgs.msg import JointState
 from test_examples import FIGURES
 from test_robot_rates import CASES as RATE_CASES
 from test_two_link import FIGURES as ARM_FIGURES
 
 from adaptive_ros.config import load_experiment
 from adaptive_ros.loop import run_closed_loop
-from adaptive_ros.nodes.common import to_ns
 from adaptive_ros.recording import topics as T
+from adaptive_ros.recording.mcap_io import read_messages
+from adaptive_ros.recording.mcap_io import stamp_ns
 from adaptive_ros.recording.run_file import read_trajectory
 from adaptive_ros.tools.experiment import run_experiment
 from adaptive_ros.tools.sim import steps_of
 from conftest import CONFIG
 from foxglove_check import assert_foxglove_decodes_everything
-from ros_helpers import InProcess
 from ros_helpers import new_domain_id
 
 
-class Collector(Node):
-    """
-    Records joint_states, reference and effort_command; :meth:`by_stamp` reads them.
-
-    Raw and keep-all, so that a loop faster than this thread's executor does not push
-    samples out of the subscriptions' history; rclpy deserialises them afterwards.
-    """
-
-    def __init__(self, context):
-        super().__init__('test_collector', context=context)
-        self.raw = {'joint_states': [], 'reference': [], 'effort_command': []}
-        keep_all = QoSProfile(history=HistoryPolicy.KEEP_ALL,
-                              reliability=ReliabilityPolicy.RELIABLE)
-        for topic, store in self.raw.items():
-            self.create_subscription(JointState, topic, store.append, keep_all, raw=True)
-
-    def by_stamp(self) -> dict:
-        out = {}
-        for topic, store in self.raw.items():
-            msgs = (deserialize_message(data, JointState) for data in store)
-            out[topic] = {to_ns(m.header.stamp): m for m in msgs}
-        return out
-
-
-# the collector is a third subscriber of joint_states, reference and effort_command, each
-# waited for on the publisher's side as the recorder is
-COUNTING_THE_COLLECTOR = {
-    'plant_simulator': {'min_subscribers': 3}, 'reference_generator': {'min_subscribers': 3},
-    'adaptive_controller': {'min_subscribers': {
-        'effort_command': 3, 'effort_controller_commands': 1, 'state': 1}}}
-
-
-def run_with_collector(name, duration, tmp_path):
-    domain = new_domain_id()
-    ros = InProcess(domain)
-    collector = ros.add(Collector(ros.context))
-    ros.start()
-    try:
-        summary = run_experiment(f'{CONFIG}/{name}.yaml', str(tmp_path), duration=duration,
-                                 domain_id=domain, plot=False,
-                                 extra_args=COUNTING_THE_COLLECTOR)
-    finally:
-        ros.close()
-    return summary, collector.by_stamp()
+def received(mcap_path) -> dict:
+    """Return {topic: {stamp: message}} of what the recorder took (the first of a stamp)."""
+    out = defaultdict(dict)
+    for topic, _, msg in read_messages(mcap_path, topics=[T.JOINT_STATES, T.REFERENCE,
+                                                          T.EFFORT_COMMAND]):
+        out[topic.lstrip('/')].setdefault(stamp_ns(msg.header.stamp), msg)
+    return out
 
 
 def offline(name, duration):
@@ -86,18 +45,27 @@ def offline(name, duration):
                            steps_of(duration, exp.sample_period_ns))
 
 
-# each example's whole run but van der Pol's (20 s of its 60 s, to keep the suite short;
-# README, Nodes, says so)
-CASES = {'one_link': 2.0, 'flexible_joint': 1.5, 'van_der_pol': 20.0,
-         'flexible_joint_paper': 1.5, 'two_link': 4.0, 'two_link_mujoco': 4.0,
+# Each example as long as its figures need, so that the run reaches every figure held below
+# (a 4-process lock-step loop runs some 800 samples/s here): one-link past its largest error
+# (0.146 s), effort (0.084 s) and the mass change (0.5 s); the flexible joint past its largest
+# error (0.859 s) and effort (1.001 s); the paper's gains past their largest effort (0.999 s);
+# the arms past their largest errors (1.04, 2.06 s) and efforts (3.03 s); van der Pol past
+# its largest effort (9.01 s), to 15 s of its 60; the flexible joint at 1 kHz its whole move.
+# The offline tests (test_examples, test_two_link, test_robot_rates) run the whole of each.
+CASES = {'one_link': 0.6, 'flexible_joint': 1.002, 'van_der_pol': 15.0,
+         'flexible_joint_paper': 1.0, 'two_link': 3.1, 'two_link_mujoco': 3.1,
          'flexible_joint_1khz': 1.5}
+#: van der Pol's |x(15 s)| / |x(0)| (the offline runner's, to the digits measured)
+VDP_DECAY_15S = 0.1280016461861764
 
 
 @pytest.fixture(scope='module', params=list(CASES))
 def experiment(request, tmp_path_factory):
     name = request.param
-    summary, data = run_with_collector(name, CASES[name], tmp_path_factory.mktemp(name))
-    return name, summary, data
+    summary = run_experiment(f'{CONFIG}/{name}.yaml', str(tmp_path_factory.mktemp(name)),
+                             duration=CASES[name], domain_id=new_domain_id(), plot=False)
+    summary['trajectory'] = read_trajectory(summary['mcap'])        # read once, for all
+    return name, summary, received(summary['mcap'])
 
 
 def test_every_process_exits_cleanly(experiment):
@@ -107,15 +75,15 @@ def test_every_process_exits_cleanly(experiment):
 
 
 def test_bounds_on_what_a_subscriber_received(experiment):
-    # The simulator, the reference generator and the controller wait for this subscriber, each
-    # on its own side (COUNTING_THE_COLLECTOR), so it holds every sample of the three topics;
-    # the bounds hold on them and on the recording too.
+    # The simulator, the reference generator and the controller wait for the recorder, each
+    # on its own side (config/record.yaml), so it holds every sample of the three topics;
+    # the bounds hold on what it received.
     name, summary, data = experiment
     js, ref, cmd = data['joint_states'], data['reference'], data['effort_command']
     samples = steps_of(CASES[name], load_experiment(f'{CONFIG}/{name}.yaml').sample_period_ns) + 1
     assert len(js) == samples and set(cmd) == set(js)
     assert name == 'van_der_pol' or set(ref) >= set(js)
-    recorded = read_trajectory(summary['mcap'])
+    recorded = summary['trajectory']
     if name == 'flexible_joint_1khz':      # integral action: x = [sigma, e1, ...]
         assert recorded.integral_states == 1 and len(recorded.t_ns) == samples
         e1 = recorded.positions[:, 0] - recorded.reference[:, 0]
@@ -153,15 +121,16 @@ def test_bounds_on_what_a_subscriber_received(experiment):
         assert np.abs(recorded.positions[:, 0]).max() < 1e-3      # the link barely moves
     else:
         x = np.array([[js[t].position[0], js[t].velocity[0]] for t in sorted(js)])
-        assert np.linalg.norm(x[-1]) < 0.15 * np.linalg.norm(x[0])
+        decay = np.linalg.norm(x[-1]) / np.linalg.norm(x[0])
+        assert decay == pytest.approx(VDP_DECAY_15S, rel=1e-9)
         assert np.abs(u).max() <= FIGURES['vdp max |u|'] * within
 
 
 def test_lock_step_equals_the_offline_runner(experiment):
     name, summary, _ = experiment
-    recorded = read_trajectory(summary['mcap'])
+    recorded = summary['trajectory']
     reference = offline(name, CASES[name])
-    # the same numbers, not close ones: difference 0, as the README says
+    # the same numbers, not close ones: difference 0, as doc/nodes.md says
     assert np.array_equal(recorded.t_ns, reference.t_ns)
     for field in ('positions', 'velocities', 'reference', 'u', 'x', 'V_s', 'adaptive'):
         assert np.array_equal(getattr(recorded, field), getattr(reference, field)), field

@@ -1,5 +1,5 @@
 """
-What the README says of the controller that no other test holds.
+What the documentation says of the controller that no other test holds.
 
 Every parameter declared with a description and the read-only flag config.py gives it; the
 laws advanced by the stamp difference in real time and by the nominal period after a clock
@@ -29,8 +29,7 @@ from adaptive_ros.recording.run_file import write_trajectory
 from adaptive_ros.tools import rerun
 from adaptive_ros.tools import sim
 from conftest import CONFIG
-from ros_helpers import ANSWER_AT_ONCE
-from ros_helpers import new_domain_id
+from ros_helpers import init_in_process
 from ros_helpers import one_link_sample
 
 NODES = {'plant_simulator': PlantSimulator, 'reference_generator': ReferenceGenerator,
@@ -39,8 +38,7 @@ NODES = {'plant_simulator': PlantSimulator, 'reference_generator': ReferenceGene
 
 def make_node(cls, *args):
     context = rclpy.Context()
-    rclpy.init(context=context, domain_id=new_domain_id(),
-               args=['--ros-args', '--params-file', f'{CONFIG}/one_link.yaml', *args])
+    init_in_process(context, ['--ros-args', '--params-file', f'{CONFIG}/one_link.yaml', *args])
     return cls(context=context), context
 
 
@@ -103,9 +101,8 @@ def test_anti_windup_holds_the_laws_while_the_effort_saturates():
 
 def test_a_non_finite_effort_latches_the_fault_until_reset():
     context = rclpy.Context()
-    rclpy.init(context=context, domain_id=new_domain_id(), args=[
-        '--ros-args', '--params-file', f'{CONFIG}/one_link.yaml', '-p', 'watchdog_timeout:=0.0',
-        *ANSWER_AT_ONCE])
+    init_in_process(context, [
+        '--ros-args', '--params-file', f'{CONFIG}/one_link.yaml', '-p', 'watchdog_timeout:=0.0'])
     node = AdaptiveControllerNode(context=context)
     sent = []
     node.pub_command.publish = lambda data: sent.append(data)

@@ -27,8 +27,7 @@ from adaptive_ros.nodes.common import QOS
 from adaptive_ros.nodes.common import to_stamp
 from adaptive_ros.nodes.plant_simulator import PlantSimulator
 from conftest import CONFIG
-from ros_helpers import ANSWER_AT_ONCE
-from ros_helpers import new_domain_id
+from ros_helpers import init_in_process
 
 BURST = 20
 MS = 1_000_000
@@ -39,9 +38,9 @@ class Loop:
 
     def __init__(self, node_class, mode, *args):
         self.context = rclpy.Context()
-        rclpy.init(context=self.context, domain_id=new_domain_id(), args=[
+        init_in_process(self.context, [
             '--ros-args', '--params-file', f'{CONFIG}/one_link.yaml', '-p', f'mode:={mode}',
-            *args, *ANSWER_AT_ONCE])
+            *args])
         self.node = node_class(context=self.context)
         self.source = Node('burst_source', context=self.context)
         self.executor = SingleThreadedExecutor(context=self.context)

@@ -27,7 +27,7 @@ from adaptive_ros.tools import sim
 from conftest import CONFIG
 
 
-@pytest.fixture(scope='module', params=['van_der_pol', 'one_link', 'flexible_joint'])
+@pytest.fixture(scope='module', params=['van_der_pol', 'one_link', 'flexible_joint', 'two_link'])
 def run_dir(request, tmp_path_factory):
     out = tmp_path_factory.mktemp(request.param)
     summary = sim.simulate(f'{CONFIG}/{request.param}.yaml', duration=0.05, output=str(out))
@@ -123,11 +123,16 @@ def test_summary_json(run_dir):
     tr = read_trajectory(str(out / 'run.mcap'))
     assert saved['samples'] == len(tr.t_ns)
     assert saved['duration_s'] == tr.t[-1]
-    e1 = np.abs(tr.x[:, 0]) if not tr.reference_names else None
+    # each joint's error from its position and its reference (q1_r, q2_r for an arm)
+    e = np.abs(tr.x[:, :1])
     if tr.reference_names:
-        ref0 = tr.reference[:, 0]
-        e1 = np.abs(tr.positions[:, 0] - ref0)
-    assert saved['max_position_error'] == pytest.approx(float(e1.max()), rel=1e-12)
+        names = list(tr.reference_names)
+        cols = [names.index(f'q{j + 1}_r') for j in range(len(tr.error_joints))] \
+            if 'q1_r' in names else [0]
+        e = np.abs(tr.positions[:, :len(cols)] - tr.reference[:, cols])
+    assert saved['max_position_error'] == pytest.approx(float(e.max()), rel=1e-12)
+    assert list(saved['max_position_error_by_joint'].values()) == pytest.approx(
+        e.max(axis=0).tolist(), rel=1e-12)
     assert saved['max_abs_effort'] == float(np.abs(tr.u).max())
     assert saved['final_effort'] == [float(v) for v in tr.u[-1]]
     assert saved['all_finite'] is True
@@ -174,15 +179,17 @@ def test_a_zero_held_later_at_an_answered_stamp_leaves_the_answer(tmp_path):
 
 
 def test_figures_from_a_run(run_dir, tmp_path, monkeypatch):
-    # Each figure plots the recording's own numbers, on labelled axes with units.
+    # Each figure plots the recording's own numbers, on labelled axes with units; each
+    # joint's error is named by the joint, and V_s is drawn on the decades the run holds.
     out, _ = run_dir
     figures = {}
     save = plot._save
 
     def keep(fig, path):
         figures[Path(path).name] = [(ax.get_xlabel(), ax.get_ylabel(),
-                                     [(line.get_xdata(), line.get_ydata())
-                                      for line in ax.get_lines()]) for ax in fig.axes]
+                                     [(line.get_xdata(), line.get_ydata(), line.get_label())
+                                      for line in ax.get_lines()], ax.get_ylim())
+                                    for ax in fig.axes]
         return save(fig, path)
     monkeypatch.setattr(plot, '_save', keep)
     paths = plot.plot_run(str(out / 'run.mcap'), str(tmp_path))
@@ -191,26 +198,53 @@ def test_figures_from_a_run(run_dir, tmp_path, monkeypatch):
     for p in paths:
         assert Path(p).read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
     tr = read_trajectory(str(out / 'run.mcap'))
-    (xl, yl, lines), = figures['phase.png']
-    assert '[rad]' in xl and '[rad/s]' in yl
-    assert np.array_equal(lines[0][0], tr.x[:, 0]) and np.array_equal(lines[0][1], tr.x[:, 1])
-    for j, (xl, yl, lines) in enumerate(figures['states.png']):
+    joints = tr.error_joints
+    assert joints == {'van_der_pol': ('oscillator',), 'two_link': ('shoulder', 'elbow')}.get(
+        out.name.rstrip('0123456789'), ('link',))
+    n = len(joints)
+    assert len(figures['phase.png']) == n                   # one portrait per joint
+    for j, (xl, yl, lines, _) in enumerate(figures['phase.png']):
+        assert joints[j] in xl and '[rad]' in xl and '[rad/s]' in yl
+        assert np.array_equal(lines[0][0], tr.x[:, j])
+        assert np.array_equal(lines[0][1], tr.x[:, n + j])  # its velocity error
+    for j, (xl, yl, lines, _) in enumerate(figures['states.png']):
         assert xl == 'time [s]' and yl == 'position [rad]'
         assert np.array_equal(lines[0][0], tr.t)
         assert np.array_equal(lines[0][1], tr.positions[:, j])
-    (_, _, state_lines), (xl, _, v_lines) = figures['error.png']
-    assert xl == 'time [s]'
-    for i, (_, y) in enumerate(state_lines):
-        assert np.array_equal(y, tr.x[:, i])
-    assert np.array_equal(v_lines[0][1], np.maximum(tr.V_s, 1e-300))
-    (xl, yl, lines), = figures['effort.png']
+    (_, yl, errors, _), (_, _, rest, _), (xl, _, v_lines, ylim) = figures['error.png']
+    assert yl == 'position error [rad]' and xl == 'time [s]'
+    assert [label for _, _, label in errors] == list(joints)
+    for j, (_, y, _) in enumerate(errors):
+        assert np.array_equal(y, tr.x[:, j])
+    assert len(errors) + len(rest) == tr.x.shape[1]
+    for j in range(n):                                      # the velocity errors, by name
+        assert rest[j][2] == f'{joints[j]} velocity error'
+        assert np.array_equal(rest[j][1], tr.x[:, n + j])
+    top = np.nanmax(tr.V_s)
+    assert ylim == pytest.approx((top * 1e-12, top * 3))    # not from 1e-300
+    assert np.array_equal(v_lines[0][1], np.clip(tr.V_s, top * 1e-12, None))
+    (xl, yl, lines, _), = figures['effort.png']
     assert xl == 'time [s]' and yl == 'effort [N m]'
     assert np.array_equal(lines[0][1], tr.u[:, 0])
-    plotted = [y for _, _, lines in figures['adaptive.png'] for _, y in lines]
+    plotted = [y for _, _, lines, _ in figures['adaptive.png'] for _, y, _ in lines]
     assert len(plotted) == tr.adaptive.shape[1]
     for i, y in enumerate(plotted):
         assert np.array_equal(y, tr.adaptive[:, i])
     assert figures['adaptive.png'][-1][0] == 'time [s]'
+
+
+def test_a_summary_gives_the_largest_error_over_the_joints_and_each_joints(run_dir):
+    # what the runner prints first: for an arm the largest of every joint's, and each by name
+    out, summary = run_dir
+    tr = read_trajectory(str(out / 'run.mcap'))
+    per_joint = np.abs(tr.x[:, :len(tr.error_joints)]).max(axis=0)
+    assert summary['max_position_error_by_joint'] == dict(zip(tr.error_joints,
+                                                              per_joint.tolist()))
+    assert summary['max_position_error'] == per_joint.max()
+    final = np.abs(tr.x[-1, :len(tr.error_joints)])
+    assert summary['final_position_error_by_joint'] == dict(zip(tr.error_joints,
+                                                                final.tolist()))
+    assert summary['final_position_error'] == final.max()
 
 
 def test_sim_cli_reports_bad_config(tmp_path, capsys):

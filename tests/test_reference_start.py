@@ -19,6 +19,7 @@ from adaptive_ros.config import load_experiment
 from adaptive_ros.nodes.common import to_ns
 from adaptive_ros.nodes.reference_generator import ReferenceGenerator
 from conftest import CONFIG
+from ros_helpers import init_in_process
 from ros_helpers import InProcess
 from ros_helpers import new_domain_id
 from ros_helpers import node_parameters
@@ -30,7 +31,10 @@ def generator(ros, **settings):
     args = ['--ros-args', '--params-file', FILE,
             *node_parameters({'reference_generator': {'mode': 'real_time', **settings}})]
     context = rclpy.Context()
-    rclpy.init(context=context, domain_id=ros, args=args)
+    if ros is None:
+        init_in_process(context, args)
+    else:
+        rclpy.init(context=context, domain_id=ros, args=args)
     node = ReferenceGenerator(context=context)
     published = []
     node.pub.publisher.publish = lambda data: published.append(
@@ -89,7 +93,7 @@ def test_it_waits_at_t_zero_until_started_then_runs_from_the_call():
 
 
 def test_without_waiting_it_runs_from_its_start():
-    node, context, published = generator(new_domain_id())
+    node, context, published = generator(None)
     reference = load_experiment(FILE).build()[1]
     try:
         spin_for(node, context, 0.3)

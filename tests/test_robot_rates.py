@@ -5,7 +5,7 @@ Each starts from the nominal model (K0, Phi0, theta1_0) with gains from adaptive
 the arms' plants apply each command a period late (input_delay 1), as a robot loop with its
 controller in another process does; at 500 Hz the laws are normalised. The runs are
 deterministic: each is held to its measured figure, and to the issue's bound. The campaigns
-of the README measure the same configurations over +-20 % plants, frozen against adapting.
+of doc/robot_rates.md measure the same configurations over +-20 % plants, frozen against adapting.
 """
 
 import numpy as np
@@ -22,8 +22,8 @@ from conftest import CONFIG
 # configuration: (measured max |e| per joint (rad), the bound, measured max |u| per joint,
 # the effort bound)
 CASES = {'one_link_1khz': ((1.218e-04,), 1e-3, (10.40,), None),
-         'one_link_500hz': ((8.802e-05,), 1e-3, (13.28,), None),
-         'flexible_joint_1khz': ((1.898e-06,), 1e-2, (0.5134,), 3.0),
+         'one_link_500hz': ((8.620e-05,), 1e-3, (13.48,), None),
+         'flexible_joint_1khz': ((2.967e-06,), 1e-2, (0.6176,), 3.0),
          'two_link_1khz': ((6.800e-05, 3.266e-04), 1e-3, (37.99, 16.25), None),
          'two_link_1khz_margin': ((6.864e-05, 4.785e-04), 1e-3, (37.99, 16.25), None),
          'two_link_500hz': ((2.109e-04, 6.150e-04), 1e-3, (38.00, 16.25), None)}
@@ -61,7 +61,7 @@ def test_the_one_link_arm_adapts_past_its_nominal_start():
 
 
 def nominal_start(name):
-    """Return (K_g, Phi, theta1) the file's nominal plant and A_c imply (paper-notes 3, 4)."""
+    """Return (K_g, Phi, theta1) the file's nominal plant and A_c imply (doc/paper.md)."""
     p = load_experiment(f'{CONFIG}/{name}.yaml').nodes
     c = p['adaptive_controller']
     n = int(round(len(c['A_c']) ** 0.5))
@@ -123,7 +123,7 @@ def test_integral_action_removes_the_offset_the_state_map_leaves():
         e1 = rec.positions[:, 0] - rec.reference[:, 0]
         ends.append(np.abs(e1[rec.t_ns >= 2_000_000_000]).max())
     print(f'max |e1| in the last 0.5 s: integral {ends[0]:.4e}, none {ends[1]:.4e}')
-    assert ends == pytest.approx([6.981e-08, 3.838e-02], rel=1e-3)
+    assert ends == pytest.approx([1.488e-06, 4.791e-02], rel=1e-3)
 
 
 @pytest.mark.parametrize('name', sorted(CASES))

@@ -175,3 +175,46 @@ def test_a_fault_is_taken_over_latched():
     sup.reference(EPOCH_NS + 1_000_000, [0.1, 0.0, 0.1])
     (cmd,) = sup.state(EPOCH_NS + 1_000_000, lambda: ([0.0], [0.0]), 1.0)
     assert cmd.kind == 'fault' and cmd.u.tolist() == [0.0]
+
+
+def test_the_first_step_after_a_gap_in_the_stamps_is_one_nominal_period():
+    # Real time: the old controller answered up to stamp 299, then the robot's next five
+    # states never reached anyone; the standby takes over at stamp 305. Its first law step
+    # is one nominal period (as after an activation: the twin below, resumed), not the six
+    # periods between the stamps (the twin that was not resumed).
+    exp = load_experiment(f'{CONFIG}/one_link_1khz.yaml')
+    plant, reference, first = exp.build()
+    second, resumed, gapped = (exp.build()[2] for _ in range(3))
+    dt_ns = exp.sample_period_ns
+    sups = [Supervisor(c, dt_ns, False, log=lambda *a: None)
+            for c in (first, second, resumed, gapped)]
+    watch, u = standby(second), None
+    for k in range(300):
+        t_ns, now = EPOCH_NS + k * dt_ns, k * dt_ns * 1e-9
+        pos, vel = plant.measure()
+        read = (lambda p=pos, v=vel: (p.tolist(), v.tolist()))
+        for sup in sups:
+            sup.reference(t_ns, reference.sample(k * dt_ns * 1e-9))
+        (cmd,) = sups[0].state(t_ns, read, now)
+        for twin in sups[2:]:
+            assert twin.state(t_ns, read, now)[0].u.tolist() == cmd.u.tolist()
+        watch.heard(now, (t_ns, labels(first), cmd.state()))
+        sups[1].shadow(t_ns, read)
+        u = cmd.u
+        plant.step(u, dt_ns)
+    for _ in range(5):                        # the robot holds the last effort meanwhile
+        plant.step(u, dt_ns)
+    t_ns, now = EPOCH_NS + 305 * dt_ns, 0.305
+    pos, vel = plant.measure()
+    read = (lambda: (pos.tolist(), vel.tolist()))
+    for sup in sups[1:]:
+        sup.reference(t_ns, reference.sample(0.305))
+    for _ in range(UNANSWERED_STATES):
+        watch.state_seen()
+    assert '1 of its steps repeated' in sups[1].take_over(watch.handover(), t_ns)
+    sups[2].resume()
+    answers = [sup.state(t_ns, read, now)[0] for sup in sups[1:]]
+    params = [c.law.state.vector.copy() for c in (second, resumed, gapped)]
+    assert answers[0].u.tolist() == answers[1].u.tolist()
+    assert params[0].tolist() == params[1].tolist()          # stepped by one period
+    assert params[0].tolist() != params[2].tolist()          # not by the six of the gap

@@ -1,5 +1,5 @@
 """
-Start-up and shutdown five times in a row (the release check runs fifty: README, Tests).
+Start-up and shutdown five times in a row (the release check runs fifty: doc/testing.md).
 
 Each cycle is a complete four-process experiment; the stress tool fails a cycle that needed
 more than SIGINT to stop, left a child alive (by PID) or a Fast DDS shared-memory file behind.

@@ -12,7 +12,7 @@ rows that B does not reach (where a printed A_c cannot be reached, as example B'
 at the difference's own error, B Ĝ a positive multiple of B0, and the fitted disturbance
 D0 (w̄ θ1 + θ2) entering only where B does (the matching condition of Theorem 2.1). A
 structure whose regressors cannot represent its plant fails this: the flexible joint's
-'diagonal' form and the paper's (38) do (paper-notes section 4).
+'diagonal' form and the paper's (38) do (doc/paper.md).
 """
 
 import math

@@ -111,3 +111,60 @@ def test_a_factor_on_A_c_scales_its_poles_in_its_form(name):
         A[:2, 2:] = np.eye(2)
         np.testing.assert_allclose(A + B0 @ K0_new, new, rtol=1e-15)
         assert list(order) == [0, 0, 1, 1]
+
+
+# ------------------------------------------------------------------ the objective itself
+def test_the_cost_is_the_percentile_of_the_max_errors_asked_for(tmp_path):
+    # a skewed set: its median, its 95th percentile and its largest all differ
+    err = np.array([1e-4] * 15 + [2e-4, 5e-4, 1e-3, 4e-3, 9e-3])
+    columns = {'max_error': err, 'max_effort': np.full(20, 10.0),
+               'failed': np.zeros(20, bool)}
+    for pct in (95, 50, 80):
+        spec = load_tune(write(tmp_path, cost={'percentile': pct, 'effort_limit': 50.0}))
+        # the percentile by its definition: linear between the sorted values around rank
+        rank = pct / 100 * (len(err) - 1)
+        lo, frac = int(np.floor(rank)), rank - np.floor(rank)
+        s = np.sort(err)
+        expected = s[lo] + frac * (s[min(lo + 1, len(s) - 1)] - s[lo])
+        value, figures = cost(spec, columns)
+        assert value == pytest.approx(expected, rel=1e-12), pct
+        assert figures[f'p{pct}_max_error'] == value
+    assert cost(load_tune(write(tmp_path)), columns)[0] == pytest.approx(0.00425, rel=1e-12)
+
+
+def test_a_trial_over_the_effort_limit_or_failed_makes_the_candidate_infeasible(tmp_path):
+    spec = load_tune(write(tmp_path, cost={'percentile': 95, 'effort_limit': 50.0}))
+    base = {'max_error': np.full(10, 1e-4), 'max_effort': np.full(10, 50.0),
+            'failed': np.zeros(10, bool)}
+    assert cost(spec, base)[0] == pytest.approx(1e-4)            # at the limit: feasible
+    over = dict(base, max_effort=np.array([50.0] * 8 + [50.5, 60.0]))
+    value, figures = cost(spec, over)
+    assert value == 1.2 and figures['over_effort_limit'] == 2    # 1 + the share that broke it
+    failed = dict(over, failed=np.array([True] + [False] * 9))
+    assert cost(spec, failed)[0] == 1.3 and cost(spec, failed)[1]['failed'] == 1
+    nan = dict(base, max_effort=np.array([np.nan] + [10.0] * 9))  # a trial with no figure
+    assert cost(spec, nan)[0] == 1.1
+
+
+def test_every_gain_is_searched_log_uniformly_in_its_bounds(study):
+    # the study's own record of each candidate: Optuna's distribution of each factor is the
+    # log-uniform one between the file's bounds, and each gain tried is the start's times it
+    import optuna
+    d, report = study
+    storage = f"sqlite:///{d / 'a' / 'study.db'}"
+    trials = optuna.load_study(study_name='adaptive_ros', storage=storage).trials
+    base = load_experiment(f'{CONFIG}/one_link.yaml').nodes['adaptive_controller']
+    spec = load_tune(str(d / 'tune.yaml'))
+    for trial in trials:
+        for name, (low, high) in SPEC['search'].items():
+            dist = trial.distributions[name]
+            assert isinstance(dist, optuna.distributions.FloatDistribution)
+            assert (dist.low, dist.high, dist.log) == (low, high, True)
+            assert low <= trial.params[name] <= high
+        gains = candidate(spec, trial.params)['adaptive_controller']
+        for name in SPEC['search']:
+            param = name.split('.', 1)[1]
+            assert gains[param] == [v * trial.params[name] for v in base[param]]
+    # the start itself came first (every factor 1), then the search's own
+    assert trials[0].params == dict.fromkeys(SPEC['search'], 1.0)
+    assert any(t.params != trials[0].params for t in trials[1:])

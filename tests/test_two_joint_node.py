@@ -20,8 +20,7 @@ from adaptive_ros.config import load_experiment
 from adaptive_ros.nodes.adaptive_controller import AdaptiveControllerNode
 from adaptive_ros.nodes.common import to_stamp
 from conftest import CONFIG
-from ros_helpers import ANSWER_AT_ONCE
-from ros_helpers import new_domain_id
+from ros_helpers import init_in_process
 from ros_helpers import node_parameters
 
 FILE = f'{CONFIG}/two_link.yaml'
@@ -40,10 +39,9 @@ class Captured:
 def node():
     context = rclpy.Context()
     # a second file: the experiment file's own section would win over a -p
-    rclpy.init(context=context, domain_id=new_domain_id(), args=[
+    init_in_process(context, [
         '--ros-args', '--params-file', FILE, *node_parameters(
-            {'adaptive_controller': {'effort_limit': LIMITS, 'watchdog_timeout': 0.0}}),
-        *ANSWER_AT_ONCE])
+            {'adaptive_controller': {'effort_limit': LIMITS, 'watchdog_timeout': 0.0}})])
     node = AdaptiveControllerNode(context=context)
     node.captured = {'command': Captured(JointState), 'forward': Captured(Float64MultiArray)}
     node.pub_command.publish = node.captured['command'].publish

@@ -4,7 +4,7 @@ Example D, the two-link arm (models.two_link), offline: its model, structure and
 The arm's equations are checked against what they must be physically (the kinetic energy
 of the links, energy kept without friction and effort), the structure against the matching
 it claims (with M_hat = M the nominal start gives e'' = A_c's rows exactly), the reference
-against its own derivatives, and the 1 kHz run against the figures the README states.
+against its own derivatives, and the 1 kHz run against the figures doc/examples.md states.
 """
 
 import math
@@ -23,7 +23,7 @@ from adaptive_ros.structures import TwoLinkStructure
 from adaptive_ros.tools.sim import steps_of
 from conftest import CONFIG
 
-#: README, Results (measured 2026-12-15): max |q - q_r| per joint over the whole 4 s run
+#: doc/robot_rates.md (measured 2026-12-15): max |q - q_r| per joint over the whole 4 s run
 #: (the largest come after the payload is added at 1 s), with the laws adapting and frozen
 #: at their initial values; and at 10 kHz. Deterministic: held to rounding across machines.
 FIGURES = {
@@ -182,10 +182,52 @@ def test_at_10_khz_and_at_500_hz(tmp_path):
     assert np.abs(arm_run(tmp_path, 2_000_000, frozen=True).x[:, :2]).max() < 4e-3
 
 
+class ElbowFirst(TwoLinkArm):
+    """The same arm, its joints and inputs listed elbow first (a driver's own order)."""
+
+    joint_names = input_joints = ('elbow', 'shoulder')
+
+    def joints(self, x):
+        pos, vel = super().joints(x)
+        return pos[::-1], vel[::-1]
+
+    def step(self, u, dt_ns):
+        super().step(np.asarray(u)[::-1], dt_ns)
+
+
+class Shuffled(PointToPoint):
+    """The same reference, its signals listed in another order."""
+
+    ORDER = (5, 0, 3, 1, 4, 2)
+    signals = tuple(PointToPoint.signals[i] for i in ORDER)
+
+    def sample(self, t):
+        values = super().sample(t)
+        return np.asarray(values)[list(self.ORDER)]
+
+
 def test_the_structure_reads_its_joints_and_signals_by_name():
+    # the arm and the reference listed in orders of their own: the same run, joint by joint
     st = TwoLinkStructure()
     assert st.joint_names == st.command_joints == ('shoulder', 'elbow')
     assert (st.n, st.s, st.d, st.p, st.m) == (4, 4, 2, 7, 2)
     gain = st.input_gain(np.array([0.0, 0.4]))
     np.testing.assert_array_equal(gain, gain.T)
     assert np.all(np.linalg.eigvalsh(gain) > 0)              # sign definite, as (5) needs
+    exp = load_experiment(f'{CONFIG}/two_link.yaml')
+    plant, reference, controller = exp.build()
+    steps = 1200                                              # across the payload at 1 s
+    ours = run_closed_loop(plant, reference, controller, exp.sample_period_ns, steps)
+    p = exp.nodes['plant_simulator']
+    swapped = ElbowFirst({k[len('parameters.'):]: v for k, v in p.items()
+                          if k.startswith('parameters.')}, p['initial_state'], p['substeps'],
+                         plant.events)
+    shuffled = Shuffled({k[len('parameters.'):]: v for k, v in
+                         exp.nodes['reference_generator'].items()
+                         if k.startswith('parameters.')})
+    theirs = run_closed_loop(swapped, shuffled, exp.build()[2], exp.sample_period_ns, steps)
+    assert theirs.joint_names == ('elbow', 'shoulder')
+    np.testing.assert_array_equal(theirs.positions[:, ::-1], ours.positions)
+    np.testing.assert_array_equal(theirs.u, ours.u)          # in command_joints order
+    np.testing.assert_array_equal(theirs.x, ours.x)
+    assert np.abs(ours.u[:, 0] - ours.u[:, 1]).max() > 1.0   # the two joints do differ

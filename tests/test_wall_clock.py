@@ -5,7 +5,7 @@ The robot is ``stand_in_robot.py``, a process written apart from the package (it
 physics, joint_state_broadcaster and forward_command_controller behaviour, epoch stamps).
 The controller and the reference generator run in real-time mode in processes of their
 own, with the 1 kHz configurations as shipped and SCHED_FIFO (``thread_priority``, as the
-README advises for real time); the trajectory begins at ~/start, once the controller is
+doc/robot.md advises for real time); the trajectory begins at ~/start, once the controller is
 answering, and the example's parameter change comes at a set time after it. Tracking is
 judged as the robot sees it: its q at each period against the reference at the same epoch
 time (interpolated between the generator's samples). Missed periods and the command latency
@@ -127,11 +127,12 @@ def interrupt(proc, limit: float = 20.0) -> None:
 class Robot:
     """The stand-in robot's process: started first, its stdout watched for its first command."""
 
-    def __init__(self, model, log, domain):
+    def __init__(self, model, log, domain, joints=None):
         self.log = log
         self.proc = subprocess.Popen(
             [sys.executable, os.path.join(HERE, 'stand_in_robot.py'), model, '--duration',
-             '120', '--output', log, '--priority', str(ROBOT_PRIORITY)],
+             '120', '--output', log, '--priority', str(ROBOT_PRIORITY),
+             *(['--joints', ','.join(joints)] if joints else [])],
             env=ros_env(domain), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
             stdin=subprocess.PIPE, text=True)
         self.commanded = threading.Event()
@@ -442,13 +443,13 @@ def quiet_from(new, stamps, ms) -> int:
 @pytest.mark.parametrize('restart', ['lifecycle', 'process', 'standby'])
 def test_a_controller_stopped_and_restarted_while_the_robot_runs(tmp_path, restart):
     # The robot holds the last effort while no controller answers (forward_command_controller;
-    # deactivate commands zero once, as the README says), so the arm sags under gravity for
+    # deactivate commands zero once, as doc/nodes.md says), so the arm sags under gravity for
     # as long as the restart takes: rebuilt in its process through ~/change_state, some
     # 20-30 periods; a new process, seconds (Python, discovery), and the link falls. The
     # restarted controller commands nothing until it holds a reference, then takes the arm
     # back from its nominal start within the effort limit, the laws held while clipped. From
     # the sag the laws converge slowly: Phi drifts from -1 to about +3 and a few 1e-3 rad
-    # stay for seconds (the offline runner does the same: README, Results). A new process
+    # stay for seconds (the offline runner does the same: doc/robot_rates.md). A new process
     # started beside the running one (takeover_from) takes over once the old one was
     # silent for takeover_timeout, with its parameters: the link does not sag.
     model, seconds = 'one_link', 8.0

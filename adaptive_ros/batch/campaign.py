@@ -237,19 +237,26 @@ def overrides(campaign: Campaign, exp, values: dict, i: int) -> dict:
     return out
 
 
-def figures(result, m: int, integral_states: int = 0) -> dict:
+def figures(result, error_joints, integral_states: int = 0) -> dict:
     """
     Return the per-trial outcome columns of one batch result.
 
-    ``m``: its inputs, whose position errors are x's first m states after the
-    ``integral_states`` (the controller's sigma, in front).
+    ``error_joints``: the joints whose position errors are x's first states after the
+    ``integral_states`` (the controller's sigma, in front), in that order (the structure's
+    error_joints). ``max_error`` and ``final_error`` are the largest over them;
+    ``max_error.<joint>`` and ``final_error.<joint>`` each one's.
     """
     n = result.max_abs_x.shape[1]
-    errors = slice(integral_states, integral_states + m)
+    k, joints = integral_states, tuple(error_joints)
+    errors = slice(k, k + len(joints))
     cols = {}
     with np.errstate(all='ignore'):
         cols['max_error'] = result.max_abs_x[:, errors].max(axis=1)
         cols['final_error'] = np.nanmax(result.final_abs_x[:, errors], axis=1)
+    if len(joints) > 1:
+        for i, joint in enumerate(joints):
+            cols[f'max_error.{joint}'] = result.max_abs_x[:, k + i]
+            cols[f'final_error.{joint}'] = result.final_abs_x[:, k + i]
     cols['max_effort'] = result.max_abs_u.max(axis=1)
     for i in range(n):
         cols[f'max_abs_x{i}'] = result.max_abs_x[:, i]
@@ -289,7 +296,8 @@ def run_chunk(campaign: Campaign, start: int, stop: int, extra: dict | None = No
         result = run_batch([trials[k] for k in idx], period, steps)
         controller = trials[idx[0]][2]
         cols = {'trial': np.array([start + k for k in idx]),
-                **figures(result, controller.law.m, controller.integral_states)}
+                **figures(result, controller.structure.error_joints,
+                          controller.integral_states)}
         for key, value in cols.items():
             columns.setdefault(key, []).append(value)
     merged = {k: np.concatenate(v) for k, v in columns.items()}
@@ -309,6 +317,13 @@ def write_experiment(text: str, over: dict, path: str, header: str) -> None:
     rcl and the loader apply later sections over earlier ones, so the file runs as is with
     ``adaptive-ros-sim`` or ``ros2 run``.
     """
+    with open(path, 'w', encoding='utf-8') as fh:
+        fh.write(''.join(f'# {line}\n' for line in header.splitlines()))
+        fh.write(with_sections(text, over))
+
+
+def with_sections(text: str, over: dict) -> str:
+    """Return the experiment ``text`` with ``over`` in sections of their own after the file's."""
     tree = yaml.safe_load(text)
     for node, params in over.items():
         section: dict = {}
@@ -322,6 +337,4 @@ def write_experiment(text: str, over: dict, path: str, header: str) -> None:
             raise ConfigurationError(f'/{node}', 'a section name the experiment does not use',
                                      f'/{node}')
         tree[f'/{node}'] = {'ros__parameters': section}
-    with open(path, 'w', encoding='utf-8') as fh:
-        fh.write(''.join(f'# {line}\n' for line in header.splitlines()))
-        yaml.safe_dump(tree, fh, sort_keys=False)
+    return yaml.safe_dump(tree, sort_keys=False)

@@ -9,7 +9,9 @@ A tune file (YAML)::
       seed: 2
       duration: 1.0
       draw: {plant_simulator.parameters.m: {uniform: [0.7, 1.3]}}
-    search:                            # a log-uniform factor on the file's value, [low, high]
+    start:                             # optional: the gains the search starts from, set
+      adaptive_controller.Y: [60.0]    # over the experiment's (its own where not given)
+    search:                            # a log-uniform factor on the start's value, [low, high]
       adaptive_controller.Y: [0.1, 10.0]
       adaptive_controller.Z: [0.1, 10.0]
       adaptive_controller.A_c: [0.5, 2.0]   # on A_c: its poles (and K0, if set, with them)
@@ -22,6 +24,10 @@ The cost of a candidate is the ``percentile`` of the max tracking error over the
 candidate with a trial that diverged, latched a fault or needed more than ``effort_limit``
 is infeasible and costs 1 + the fraction of trials that broke the specification (above any
 error a tracking controller is asked for, in rad).
+
+With ``start``, the search and its result do not depend on the gains the experiment file
+holds: a configuration whose gains came from a tune file names it, and that tune file,
+run again, gives those gains (the same seed gives the same study).
 """
 
 from __future__ import annotations
@@ -41,7 +47,7 @@ from adaptive_ros.config import NODES
 from adaptive_ros.core.matrices import ConfigurationError
 
 SAMPLERS = ('tpe', 'cmaes')
-KEYS = {'experiment', 'campaign', 'search', 'cost', 'sampler', 'candidates', 'seed'}
+KEYS = {'experiment', 'campaign', 'start', 'search', 'cost', 'sampler', 'candidates', 'seed'}
 
 
 @dataclass(frozen=True)
@@ -61,6 +67,7 @@ class TuneSpec:
 
     path: str
     campaign: Campaign
+    start: dict                 # {node: {parameter: value}} set over the experiment's
     gains: list
     percentile: float
     effort_limit: float
@@ -75,7 +82,8 @@ def load_tune(path: str) -> TuneSpec:
     check_keys(tree, path, 'tune', KEYS, ('experiment', 'search'))
     campaign = load_campaign(path, {'experiment': tree['experiment'],
                                     **(tree.get('campaign') or {})})
-    exp = load_experiment(campaign.experiment_path)
+    start = _start(tree.get('start'), load_experiment(campaign.experiment_path))
+    exp = load_experiment(campaign.experiment_path, overrides=start)
     gains = []
     for name, bounds in (tree['search'] or {}).items():
         if name == 'adaptive_controller.A_c':
@@ -118,8 +126,34 @@ def load_tune(path: str) -> TuneSpec:
     for key, value, minimum in (('candidates', candidates, 1), ('seed', seed, 0)):
         if not isinstance(value, int) or isinstance(value, bool) or value < minimum:
             raise ConfigurationError(f'tune.{key}', f'an integer >= {minimum}', value)
-    return TuneSpec(os.path.abspath(path), campaign, gains, float(pct), float(limit), sampler,
-                    candidates, seed)
+    return TuneSpec(os.path.abspath(path), campaign, start, gains, float(pct), float(limit),
+                    sampler, candidates, seed)
+
+
+def _start(tree, exp) -> dict:
+    """Return a tune file's ``start`` as {node: {parameter: value}}, each one the file sets."""
+    out: dict = {}
+    for name, value in (tree or {}).items():
+        node, _, param = str(name).partition('.')
+        if node not in NODES or param not in exp.nodes[node]:
+            raise ConfigurationError(f'tune.start.{name}', "'node.parameter' the experiment "
+                                     'has', name)
+        base = exp.nodes[node][param]
+        if isinstance(base, list) and isinstance(value, list):
+            value = [float(v) if isinstance(v, (int, float)) and not isinstance(v, bool)
+                     else v for v in value]
+        elif isinstance(base, float) and isinstance(value, (int, float)):
+            value = float(value)
+        out.setdefault(node, {})[param] = value
+    return out
+
+
+def trial_settings(spec: TuneSpec, values: dict) -> dict:
+    """Return what every trial of a candidate sets: the start, then the candidate's ``values``."""
+    out = {node: dict(params) for node, params in spec.start.items()}
+    for node, params in values.items():
+        out.setdefault(node, {}).update(params)
+    return out
 
 
 def settings(spec: TuneSpec) -> dict:
@@ -198,11 +232,12 @@ def scaled_poles(A_c: np.ndarray, c: float, B0: np.ndarray, K0: np.ndarray | Non
 
 def candidate(spec: TuneSpec, factors: dict) -> dict:
     """
-    Return {node: {parameter: value}}: the file's gains times ``factors`` ({name: f}).
+    Return {node: {parameter: value}}: the start's gains times ``factors`` ({name: f}).
 
     A factor on A_c scales its poles (:func:`scaled_poles`), with K0 if the file sets it.
+    The values scaled are the start's (the experiment's where the start does not set them).
     """
-    exp = load_experiment(spec.campaign.experiment_path)
+    exp = load_experiment(spec.campaign.experiment_path, overrides=spec.start)
     out: dict = {}
     for g in spec.gains:
         base, f = exp.nodes[g.node][g.param], float(factors[g.name])
@@ -234,3 +269,93 @@ def cost(spec: TuneSpec, columns: dict) -> tuple[float, dict]:
     value = float(np.percentile(err, spec.percentile))
     figures[f'p{spec.percentile:g}_max_error'] = value
     return value, figures
+
+
+def _flow(value) -> str:
+    """Return ``value`` (a number or a list of numbers) as YAML flow, every float a float."""
+    if isinstance(value, list):
+        return '[' + ', '.join(repr(float(v)) for v in value) + ']'
+    return repr(float(value)) if isinstance(value, float) else repr(value)
+
+
+def apply_gains(text: str, values: dict, width: int = 99) -> str:
+    """
+    Return the experiment ``text`` with ``values`` ({node: {parameter: value}}) set in place.
+
+    Each parameter's line in the node's own section (``/**/<node>`` or ``<node>``, under
+    ``ros__parameters``) gets the new value, its comment and every other line kept: a list
+    laid out over several lines (a matrix row by row) keeps as many numbers on each, a comment
+    keeps its column where the line leaves room. A parameter the section does not set is
+    added at its end. Nested names (``parameters.mu``) are not handled: a tuner searches the
+    node's own gains.
+    """
+    lines = text.split('\n')
+    for node, params in values.items():
+        start = next((i for i, line in enumerate(lines)
+                      if line.rstrip().rstrip(':').strip('/').split('/')[-1] == node
+                      and not line.startswith((' ', '#'))), None)
+        if start is None:
+            raise ConfigurationError(node, 'a section of the experiment file', 'none')
+        end = next((i for i in range(start + 1, len(lines))
+                    if lines[i] and not lines[i].startswith((' ', '#'))), len(lines))
+        for name, value in params.items():
+            if '.' in name:
+                raise ConfigurationError(f'{node}.{name}', 'a parameter of the node itself',
+                                         name)
+            key = f'    {name}:'
+            at = next((i for i in range(start, end) if lines[i].startswith(key)), None)
+            if at is None:
+                lines.insert(end, f'{key} {_flow(value)}')
+                end += 1
+                continue
+            stop = at
+            if '[' in lines[at] and ']' not in lines[at].split('#')[0]:
+                while ']' not in lines[stop].split('#')[0]:
+                    stop += 1
+            new = _laid_out(lines[at:stop + 1], key, value, width)
+            lines[at:stop + 1] = new
+            end += len(new) - (stop + 1 - at)
+    return '\n'.join(lines)
+
+
+def _laid_out(old: list, key: str, value, width: int) -> list:
+    """Return ``key value`` as ``old`` (its lines) laid it out: numbers per line, comments."""
+    values = value if isinstance(value, list) else None
+    comments = [(line.index('#'), line[line.index('#'):]) if '#' in line else None
+                for line in old]
+    if values is None:
+        body = [f'{key} {_flow(value)}']
+    else:
+        counts = [len([v for v in line.split('#')[0].replace('[', ' ').replace(']', ' ')
+                       .split(',') if v.strip() and not v.strip().endswith(':')])
+                  for line in old]
+        if sum(counts) != len(values):
+            counts = [len(values)]
+        body, i, indent = [], 0, ' ' * (len(key) + 2)
+        for n, count in enumerate(counts):
+            part = ', '.join(repr(float(v)) for v in values[i:i + count])
+            i += count
+            head = f'{key} [' if n == 0 else indent
+            tail = ']' if i == len(values) else ','
+            body.append(head + part + tail)
+        body = [piece for line in body for piece in _wrap(line, indent, width)]
+    out = []
+    for n, line in enumerate(body):
+        comment = comments[n] if n < len(comments) else None
+        if comment is not None:
+            column, text = comment
+            pad = max(column, len(line) + 2)
+            line = line + ' ' * (pad - len(line)) + text if pad + len(text) <= width else \
+                line + '  ' + text
+        out.append(line)
+    return out
+
+
+def _wrap(line: str, indent: str, width: int) -> list:
+    """Return ``line`` broken after commas so that each piece fits ``width``."""
+    out = []
+    while len(line) > width and ', ' in line[:width]:
+        cut = line[:width].rindex(', ') + 1
+        out.append(line[:cut])
+        line = indent + line[cut:].lstrip()
+    return out + [line]

@@ -336,7 +336,7 @@ class AdaptiveLaw:
         """
         Advance the parameters from t_k to t_k + dt: forward Euler on (6)-(9).
 
-        Forward Euler is the scheme the paper-notes' figures were measured with.
+        Forward Euler is the scheme the figures of doc/examples.md were measured with.
         The drift protections of :class:`Robustness` apply when switched on. The
         same numbers as ``state + dt * derivatives(...)`` to rounding, computed in
         place with the constant products formed once. (The controller's usual path

@@ -14,12 +14,27 @@ import importlib
 from adaptive_ros.core.matrices import ConfigurationError
 
 
+#: ROS parameter types of the Python ones a model parameter may have
+ROS_TYPES = {float: 'double', int: 'integer', bool: 'bool', str: 'string'}
+
+
 @dataclass(frozen=True)
 class Parameter:
-    """A named model parameter: default value and description (declared as a ROS parameter)."""
+    """
+    A named model parameter: default value and description (declared as a ROS parameter).
+
+    A list parameter names its type, ``'double_array'`` or ``'string_array'``; its default is
+    a list of that kind, or None (not set).
+    """
 
     default: object
     description: str
+    ros_type: str | None = None
+
+    @property
+    def kind(self) -> str:
+        """Return the ROS parameter type: ``ros_type``, or the default's (double, integer, ...)."""
+        return self.ros_type or ROS_TYPES[type(self.default)]
 
 
 def resolve(kind: str, name: str, builtins: dict, base: type | None = None) -> type:
@@ -52,6 +67,13 @@ def merge_parameters(kind: str, declared: dict, given: dict) -> dict:
     out = {}
     for key, spec in declared.items():
         value = given.get(key, spec.default)
+        if spec.kind.endswith('_array'):
+            item = float if spec.kind == 'double_array' else str
+            if value is not None and not (isinstance(value, (list, tuple)) and
+                                          all(type(v) is item for v in value)):
+                raise ConfigurationError(f'{kind}.{key}', f'a list of {item.__name__}s', value)
+            out[key] = None if value is None else list(value)
+            continue
         if type(value) is not type(spec.default):
             # The same rule as ROS parameters: 2 is not a double, write 2.0.
             raise ConfigurationError(f'{kind}.{key}', f'a {type(spec.default).__name__}',

@@ -53,17 +53,21 @@ def adaptive_state_names(law) -> tuple:
     return tuple(names)
 
 
-def state_labels(adaptive_names, n: int, integral_states: int = 0) -> list[str]:
+def state_labels(adaptive_names, n: int, integral_states: int = 0,
+                 error_joints=()) -> list[str]:
     """
     Names of the ~/state vector: adaptive parameters, V_s, x, the flags, then t.
 
     x (n,) is sigma_0..sigma_{k-1} (the integral states, k = ``integral_states``), then the
-    structure's x_0..x_{n-k-1}; t is the structure's time (s since its origin, NaN where the
-    law did not step), from which a controller taking over (core.standby) has the origin.
+    structure's x: its first entries the position errors of ``error_joints``, named
+    e_<joint> (the structure's ``error_joints``), the others x_<i> (i their index in the
+    structure's x); t is the structure's time (s since its origin, NaN where the law did not
+    step), from which a controller taking over (core.standby) has the origin.
     """
-    k = integral_states
+    k, errors = integral_states, len(error_joints)
     return [*adaptive_names, 'V_s', *(f'sigma_{i}' for i in range(k)),
-            *(f'x_{i}' for i in range(n - k)), *STATE_FLAGS, 't']
+            *(f'e_{joint}' for joint in error_joints),
+            *(f'x_{i}' for i in range(errors, n - k)), *STATE_FLAGS, 't']
 
 
 def state_vector(adaptive, V_s: float, x, saturated: bool, fault: bool,

@@ -1,4 +1,4 @@
-"""The three plants of the paper's examples, as paper-notes sections 2-4 give them."""
+"""The three plants of the paper's examples, as doc/paper.md gives them."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ from adaptive_ros.models.base import Plant
 
 class VanDerPol(Plant):
     """
-    Forced van der Pol (22) with the sign corrected (paper-notes section 2).
+    Forced van der Pol (22) with the sign corrected (doc/paper.md).
 
     v'' - mu (1 - v^2) v' + v = u + q cos(omega t);  x = [v, v'], one joint.
     """

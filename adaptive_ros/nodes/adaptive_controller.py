@@ -142,7 +142,8 @@ class AdaptiveControllerNode(ManagedNode):
         self.srv_reset = self.create_service(Trigger, '~/reset', self.on_reset)
         self.srv_freeze = self.create_service(SetBool, '~/freeze', self.on_freeze)
         self.state_names = state_labels(adaptive_state_names(law), law.n,
-                                        self.controller.integral_states)
+                                        self.controller.integral_states,
+                                        self.controller.structure.error_joints)
         # serialised once, stamp and values rewritten per sample
         m = len(self.command_joints)
         self.msg_command = JointStateWriter(self.command_joints, (0, 0, m))

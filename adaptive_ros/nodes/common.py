@@ -109,10 +109,13 @@ def ros_parameters(node: Node, kind: str) -> dict:
     if values[selector] is None:
         raise ConfigurationError(f'{node.get_fully_qualified_name()}.{selector}',
                                  'a value (it has no default)', sections_seen(node))
-    specs = parameter_specs(kind, values)
-    for name, spec in specs.items():
-        if name not in values:
-            values[name] = declare_spec(node, name, spec)
+    # twice: a class whose parameters its model decides (a MuJoCo plant's bodies) is told
+    # its own first (the model's file)
+    for _ in range(2):
+        specs = parameter_specs(kind, {k: v for k, v in values.items() if v is not None})
+        for name, spec in specs.items():
+            if name not in values:
+                values[name] = declare_spec(node, name, spec)
     # rclpy keeps the overrides of the parameter file here; it has no public accessor.
     overrides = getattr(node, '_parameter_overrides', {})
     unknown = sorted(set(overrides) - set(specs) - {'qos_overrides'})
@@ -451,7 +454,11 @@ def wants_help(argv, name: str, doc: str) -> bool:
     return False
 
 
-#: seconds of teardown after which every thread's stack is written to stderr
+#: Seconds of teardown after which every thread's stack is written to stderr and the process
+#: exits with code 1. A node's work is done by then (its counts printed, a recording
+#: finished); what is left is rclpy's and the DDS layer's. Seen on a loaded machine: a node
+#: that spun in rclpy's destroy_node for good (80 % of a core, GIL held, so that only
+#: faulthandler's own thread could still act).
 TEARDOWN_DEADLINE = 5.0
 
 
@@ -555,7 +562,7 @@ def run(node_class, argv=None) -> int:
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
-        faulthandler.dump_traceback_later(TEARDOWN_DEADLINE)
+        faulthandler.dump_traceback_later(TEARDOWN_DEADLINE, exit=True)
         teardown(node, executor)
         faulthandler.cancel_dump_traceback_later()
     return code

@@ -82,7 +82,10 @@ class ReferenceGenerator(Node):
             self.get_logger().info(f'waiting for reference subscribers: {matched}/'
                                    f'{self.min_subscribers}', throttle_duration_sec=2.0)
             return
-        self.destroy_timer(self.wait_timer)
+        # cancelled, not destroyed: this is the timer's own callback, and a timer destroyed
+        # from inside it is one the EventsExecutor may still hold (a generator that stopped
+        # answering and then spun in destroy_node was seen once under load)
+        self.wait_timer.cancel()
         self.sub_clock = self.create_subscription(ClockMsg, '/clock', self.on_clock, QOS,
                                                   raw=True)
         self.get_logger().info(f'reference subscribers matched ({matched}): following /clock')

@@ -40,7 +40,7 @@ class Ros2McapWriter:
 
     ``chunk_size`` bounds what an unfinished file can lose: messages reach the
     disk a chunk at a time, so after a crash at most the last (unfinished)
-    chunk is missing (see README, Recording).
+    chunk is missing (doc/recording.md).
     """
 
     def __init__(self, path: str, chunk_size: int = 1 << 20, compression: str = 'zstd',

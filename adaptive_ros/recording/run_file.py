@@ -55,7 +55,7 @@ def write_trajectory(path: str, tr: Trajectory, config_path: str | None = None) 
 
 def write_samples(w: Ros2McapWriter, tr: Trajectory) -> None:
     """Write each sample of ``tr`` on the run topics of ``w`` (added already), in stamp order."""
-    labels = state_labels(tr.state_names, tr.x.shape[1], tr.integral_states)
+    labels = state_labels(tr.state_names, tr.x.shape[1], tr.integral_states, tr.error_joints)
     # the structure's time: the offline runner's origin is its first sample
     t = np.where(np.isnan(tr.V_s), np.nan, (tr.t_ns - (tr.t_ns[0] if len(tr.t_ns) else 0))
                  * 1e-9)
@@ -93,7 +93,7 @@ def read_trajectory(path: str, namespace: str = '') -> Trajectory:
     first_js, first_cs = js[stamps[0]], cs[stamps[0]]
     labels = list(first_cs.name)
     iv = labels.index('V_s')
-    x_cols = [i for i, name in enumerate(labels) if name.startswith(('sigma_', 'x_'))]
+    x_cols = [i for i, name in enumerate(labels) if name.startswith(('sigma_', 'e_', 'x_'))]
     sat = labels.index('saturated') if 'saturated' in labels else None
     flt = labels.index('fault') if 'fault' in labels else None
     ref = by_topic.get(T.REFERENCE, {})
@@ -120,6 +120,7 @@ def read_trajectory(path: str, namespace: str = '') -> Trajectory:
                len(cmd_names)),
         x=cvals[:, x_cols], V_s=cvals[:, iv], state_names=tuple(labels[:iv]),
         integral_states=sum(name.startswith('sigma_') for name in labels),
+        error_joints=tuple(name[2:] for name in labels if name.startswith('e_')),
         adaptive=cvals[:, :iv],
         saturated=cvals[:, sat] > 0.5 if sat is not None else np.zeros(len(stamps), bool),
         fault=cvals[:, flt] > 0.5 if flt is not None else np.zeros(len(stamps), bool))

@@ -3,6 +3,7 @@
 from adaptive_ros.references.signals import ARM_SIGNALS
 from adaptive_ros.references.signals import Constant
 from adaptive_ros.references.signals import FlexibleJointTrajectory
+from adaptive_ros.references.signals import JointMove
 from adaptive_ros.references.signals import NoReference
 from adaptive_ros.references.signals import PointToPoint
 from adaptive_ros.references.signals import Reference
@@ -13,5 +14,5 @@ from adaptive_ros.references.signals import Step
 from adaptive_ros.references.signals import TRAJECTORY_SIGNALS
 
 __all__ = ['ARM_SIGNALS', 'REFERENCES', 'TRAJECTORY_SIGNALS', 'Constant',
-           'FlexibleJointTrajectory', 'NoReference', 'PointToPoint', 'Reference',
+           'FlexibleJointTrajectory', 'JointMove', 'NoReference', 'PointToPoint', 'Reference',
            'ReferenceModel', 'Sine', 'Step']

@@ -160,7 +160,7 @@ def expm_companion(a0: float, a1: float, t: float) -> tuple:
 
 class FlexibleJointTrajectory(Reference):
     """
-    The piecewise smooth-velocity move (41)-(42), read as paper-notes section 4 does.
+    The piecewise smooth-velocity move (41)-(42), read as doc/paper.md does.
 
     r_d = (V_m/2)(t - (T_a/pi) sin(pi t/T_a))                          0 <= t < T_a
           V_m (t - T_a/2)                                              T_a <= t < T_b
@@ -240,6 +240,27 @@ def minimum_jerk(tau: float) -> tuple:
             60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau))
 
 
+def cycle_blend(t: float, T: float, hold: float, cycles: int) -> tuple:
+    """
+    Return the blend b(t) from 0 (the start) to 1 (the goal) and its first two derivatives.
+
+    Out over ``T`` (a minimum-jerk leg), a hold of ``hold``, back over ``T``, a hold;
+    ``cycles`` of them, then 0. Position, velocity and acceleration are continuous.
+    """
+    period = 2.0 * (T + hold)
+    b = db = ddb = 0.0
+    if 0.0 < t < cycles * period:
+        c = math.fmod(t, period)
+        if c < T:
+            b, db, ddb = minimum_jerk(c / T)
+        elif c < T + hold:
+            b = 1.0
+        elif c < 2.0 * T + hold:
+            s, ds, dds = minimum_jerk((c - T - hold) / T)
+            b, db, ddb = 1.0 - s, -ds, -dds
+    return b, db / T, ddb / (T * T)
+
+
 class PointToPoint(Reference):
     """
     Two joints moved together from start to goal and back, each leg a minimum-jerk blend.
@@ -271,25 +292,55 @@ class PointToPoint(Reference):
 
     def sample(self, t):
         p = self.params
-        T, hold = p['move_time'], p['hold_time']
-        period = 2.0 * (T + hold)
-        # blend b from 0 (at the start) to 1 (at the goal), and its time derivatives
-        b = db = ddb = 0.0
-        if 0.0 < t < p['cycles'] * period:
-            c = math.fmod(t, period)
-            if c < T:
-                b, db, ddb = minimum_jerk(c / T)
-            elif c < T + hold:
-                b = 1.0
-            elif c < 2.0 * T + hold:
-                s, ds, dds = minimum_jerk((c - T - hold) / T)
-                b, db, ddb = 1.0 - s, -ds, -dds
-        db, ddb = db / T, ddb / (T * T)
+        b, db, ddb = cycle_blend(t, p['move_time'], p['hold_time'], p['cycles'])
         out = []
         for start, goal in ((p['start_1'], p['goal_1']), (p['start_2'], p['goal_2'])):
             span = goal - start
             out += [start + span * b, span * db, span * ddb]
         return np.array(out)
+
+
+class JointMove(Reference):
+    """
+    Any number of joints moved together from start to goal and back, minimum-jerk legs.
+
+    ``start`` and ``goal`` list one position per joint; one cycle is out over ``move_time``,
+    a hold of ``hold_time``, back over ``move_time``, a hold; ``cycles`` of them, then at rest
+    at the start. Publishes q<j>_r, q<j>_r_dot, q<j>_r_ddot for j = 1..N (point_to_point's
+    signals for N joints): every joint moving at once, as a robot's test move does.
+    """
+
+    PARAMETERS = {
+        'start': Parameter(None, "each joint's start (and end) position, rad", 'double_array'),
+        'goal': Parameter(None, "each joint's goal position, rad", 'double_array'),
+        'move_time': Parameter(1.0, 'duration of each leg, s'),
+        'hold_time': Parameter(0.5, 'rest at the goal and at the start, s'),
+        'cycles': Parameter(1, 'out-and-back cycles (then at rest at the start)'),
+    }
+
+    def __init__(self, parameters=None):
+        super().__init__(parameters)
+        p = self.params
+        if not p['start'] or p['goal'] is None or len(p['goal']) != len(p['start']):
+            raise ConfigurationError('reference.start/goal', 'a position per joint in each, '
+                                     'as many goals as starts', (p['start'], p['goal']))
+        if p['move_time'] <= 0.0 or p['hold_time'] < 0.0 or p['cycles'] < 0:
+            raise ConfigurationError('reference.move_time/hold_time/cycles',
+                                     'move_time > 0, hold_time >= 0, cycles >= 0',
+                                     (p['move_time'], p['hold_time'], p['cycles']))
+        self.start = np.array(p['start'], dtype=float)
+        self.span = np.array(p['goal'], dtype=float) - self.start
+        self.signals = tuple(f'q{j}_r{suffix}' for j in range(1, len(self.start) + 1)
+                             for suffix in ('', '_dot', '_ddot'))
+
+    def sample(self, t):
+        b, db, ddb = cycle_blend(t, self.params['move_time'], self.params['hold_time'],
+                                 self.params['cycles'])
+        out = np.empty((len(self.start), 3))
+        out[:, 0] = self.start + self.span * b
+        out[:, 1] = self.span * db
+        out[:, 2] = self.span * ddb
+        return out.ravel()
 
 
 REFERENCES = {
@@ -300,4 +351,5 @@ REFERENCES = {
     'reference_model': ReferenceModel,
     'flexible_joint_trajectory': FlexibleJointTrajectory,
     'point_to_point': PointToPoint,
+    'joint_move': JointMove,
 }

@@ -53,6 +53,9 @@ class Structure:
       :meth:`evaluate` receives them; ``command_joints``: the joints its m efforts go to;
     - ``reference_signals`` (tuple of str): the reference signals it reads, in that order;
     - ``n, s, d, p, m``: the sizes of x, F, w (rows of w_bar), theta1 (columns of w_bar), u;
+    - ``position_errors``: how many of x's first entries are position errors, those of the
+      first joints of ``joint_names`` in turn (1 by default: x_0 of the first joint), so that
+      a run's error is read per joint (:attr:`error_joints`);
     - ``PARAMETERS``: {name: registry.Parameter} it accepts under ``parameters.`` (nominal
       values the paper lets the controller know), read as ``self.params``;
 
@@ -66,10 +69,16 @@ class Structure:
     reference_signals: tuple = ()
     n = s = d = p = 0
     m = 1
+    position_errors = 1
     PARAMETERS: dict = {}
 
     def __init__(self, parameters: dict | None = None):
         self.params = merge_parameters('structure', self.PARAMETERS, parameters or {})
+
+    @property
+    def error_joints(self) -> tuple:
+        """Return the joints whose position errors x[:position_errors] are, in that order."""
+        return tuple(self.joint_names[:self.position_errors])
 
     def G_hat(self) -> np.ndarray | None:
         """Known input-gain normaliser of Theorem 2.1, (m, m); None means identity."""
@@ -123,7 +132,7 @@ class VanDerPolStructure(Structure):
     Example A (23): x = [v, v'], F = [x2, x1^2 x2], w_bar = cos(omega t) I_d.
 
     ``disturbance_dim`` 2 is the paper's choice (theta1 = [0, q], D0 = I_2);
-    1 is the scalar matched form of paper-notes section 1 (D0 = B0).
+    1 is the scalar matched form of doc/paper.md (D0 = B0).
     """
 
     joint_names = command_joints = ('oscillator',)
@@ -154,7 +163,7 @@ class VanDerPolStructure(Structure):
 
 class OneLinkStructure(Structure):
     """
-    Example B (28)-(30), corrected (paper-notes section 3).
+    Example B (28)-(30), corrected (doc/paper.md).
 
     x = e = [q - q_r, q' - q_r'],  F = e,  w_bar = [[q_r, q_r', cos q, sin q, r]] (d = 1).
     """
@@ -181,7 +190,7 @@ class OneLinkStructure(Structure):
 
 class FlexibleJointStructure(Structure):
     """
-    Example C (37)-(40), corrected (paper-notes section 4).
+    Example C (37)-(40), corrected (doc/paper.md).
 
     From link (th1) and motor (th2) measurements and nominal K, I, mgl:
         x = [th1, th1', th1'', th1'''],
@@ -293,12 +302,13 @@ class TwoLinkStructure(Structure):
     With tau = M_hat(q) v and M = M_hat, e'' = v + w with w = -M_hat^-1 Y a = w_bar theta1,
     theta1 = -a: K_g = [-Kp I, -Kd I], Phi* = -I, theta1* = -a match exactly. A payload (or
     any M != M_hat) leaves e'' = M^-1 M_hat v - M^-1 Y a: B G(q) is M^-1 M_hat, near I but
-    not constant, and the disturbance only near w_bar theta1 (README, how this differs).
+    not constant, and the disturbance only near w_bar theta1 (doc/paper.md, example D).
     """
 
     joint_names = command_joints = ('shoulder', 'elbow')
     reference_signals = ARM_SIGNALS
     n, s, d, p, m = 4, 4, 2, 7, 2
+    position_errors = 2
     PARAMETERS = {name: Parameter(spec.default, 'nominal ' + spec.description)
                   for name, spec in ARM_PARAMETERS.items()}
 

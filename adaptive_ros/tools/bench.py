@@ -195,7 +195,9 @@ def bench_batch(name, trials=1000, steps=300, rounds=3):
 
 def plain_flexible_joint_batch(trials=1000, steps=300, name='flexible_joint'):
     """
-    Run a straightforward NumPy batch of the flexible joint's closed loop (#14's baseline).
+    Run a straightforward NumPy batch of the flexible joint's closed loop.
+
+    The baseline the package's batch was made to beat.
 
     As one would write it outside the package, from the paper: the trials' states as
     (N, 4) arrays and their plant parameters as (N,) arrays (a Monte-Carlo set), the

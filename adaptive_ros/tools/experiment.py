@@ -32,6 +32,7 @@ from adaptive_ros.inputs import BadInput
 from adaptive_ros.inputs import input_file
 from adaptive_ros.inputs import mcap_file
 from adaptive_ros.inputs import output_dir
+from adaptive_ros.inputs import package_file
 from adaptive_ros.recording import topics as T
 from adaptive_ros.recording.run_file import read_trajectory
 from adaptive_ros.tools.cli import as_type
@@ -42,11 +43,8 @@ from adaptive_ros.tools.cli import positive
 from adaptive_ros.tools.discovery import discovery_env
 from adaptive_ros.tools.sim import print_summary
 
-# relative, so that they resolve in the run's namespace
-RECORDED = tuple(t.lstrip('/') for t in (T.JOINT_STATES, T.REFERENCE, T.EFFORT_COMMAND,
-                                         T.FORWARD_COMMANDS, T.CONTROLLER_STATE))
-#: what the recorder must have matched before the simulator may start
-READY = RECORDED[1:]
+#: The recording's settings: the recorder's section and the nodes' start-up waits for it.
+RECORD_FILE = package_file(os.path.join('config', 'record.yaml'))
 
 
 def ros_env(domain_id: int | None = None) -> dict:
@@ -146,21 +144,15 @@ def run_experiment(config: str, output: str, duration: float | None = None,
     if os.path.exists(mcap_path):
         os.remove(mcap_path)
     group = ProcessGroup(ros_env(domain_id), os.path.join(output, 'logs'))
-    # What the runner sets goes in a parameter file of its own after the experiment's: a
-    # '-p name:=value' loses to a node's own section of the file when the file also has a
-    # '/**' section (rcl applies them in that order), a second file's section does not.
+    # What the runner sets goes in a parameter file of its own after the experiment's (and
+    # the recording's): a '-p name:=value' loses to a node's own section of the file when the
+    # file also has a '/**' section (rcl applies them in that order), a second file's section
+    # does not. The recording's start-up waits are config/record.yaml's, as by hand.
     values = {'/**': {'duration': float(duration)},
-              'plant_simulator': {'min_subscribers': 2 if record else 1,
-                                  'min_clock_subscribers': 2 if record else 1,
-                                  'autostart': False},
-              'mcap_recorder': {'output': mcap_path, 'topics': list(RECORDED),
-                                'ready_topics': list(READY), 'gate_topics': [RECORDED[0]],
-                                'config_file': os.path.abspath(config),
-                                'use_sim_time': True},
-              'adaptive_controller': {'autostart': False, 'min_subscribers': {
-                  'effort_command': 2 if record else 1,
-                  'effort_controller_commands': int(record), 'state': int(record)}},
-              'reference_generator': {'min_subscribers': 2 if record else 1}}
+              'plant_simulator': {'autostart': False},
+              'mcap_recorder': {'output': mcap_path, 'config_file': os.path.abspath(config)},
+              'adaptive_controller': {'autostart': False},
+              'reference_generator': {}}
     for node, extra in (extra_args or {}).items():
         values[node].update(extra)
     if thread_priority:
@@ -171,8 +163,10 @@ def run_experiment(config: str, output: str, duration: float | None = None,
     with open(runner_params, 'w', encoding='utf-8') as fh:
         yaml.safe_dump({(node if node == '/**' else f'/**/{node}'): {'ros__parameters': v}
                         for node, v in values.items() if v}, fh, sort_keys=False)
+    recording = ['--params-file', RECORD_FILE] if record else []
     place = ['-r', f'__ns:={ns}', '-r', f'/clock:={ns}/clock'] if ns else []
-    args = ['--params-file', os.path.abspath(config), '--params-file', runner_params, *place]
+    args = ['--params-file', os.path.abspath(config), *recording, '--params-file',
+            runner_params, *place]
 
     started = time.monotonic()
     started_wall = time.time()

@@ -44,14 +44,19 @@ def plot_run(mcap_path: str, output: str, namespace: str = '') -> list[str]:
     t = tr.t
     out = []
 
-    fig, ax = plt.subplots(figsize=(5.5, 5))
-    ax.plot(tr.x[:, 0], tr.x[:, 1], lw=0.8)
-    ax.plot(tr.x[0, 0], tr.x[0, 1], 'go', label='start')
-    ax.plot(tr.x[-1, 0], tr.x[-1, 1], 'rx', label='end')
-    ax.set(xlabel='x1 (error in position) [rad]', ylabel='x2 (error in velocity) [rad/s]',
-           title='Phase portrait of the controller state')
-    ax.grid(True)
-    ax.legend()
+    joints, errors = tr.position_errors()
+    k, nerr = tr.integral_states, len(joints)
+    # x = [sigma; position errors; velocity errors; ...] (the structures' layout)
+    fig, axes = plt.subplots(1, nerr, figsize=(5.5 * nerr, 5), squeeze=False)
+    for j, (joint, ax) in enumerate(zip(joints, axes[0])):
+        e, de = tr.x[:, k + j], tr.x[:, k + nerr + j]
+        ax.plot(e, de, lw=0.8)
+        ax.plot(e[0], de[0], 'go', label='start')
+        ax.plot(e[-1], de[-1], 'rx', label='end')
+        ax.set(xlabel=f'position error of {joint} [rad]',
+               ylabel=f'velocity error of {joint} [rad/s]', title=f'Phase portrait: {joint}')
+        ax.grid(True)
+        ax.legend()
     out.append(_save(fig, os.path.join(output, 'phase.png')))
 
     nj = len(tr.joint_names)
@@ -70,16 +75,33 @@ def plot_run(mcap_path: str, output: str, namespace: str = '') -> list[str]:
         ax.legend(loc='best')
     out.append(_save(fig, os.path.join(output, 'states.png')))
 
-    fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
-    for i in range(tr.x.shape[1]):
-        axes[0].plot(t, tr.x[:, i], label=f'x{i + 1}')
-    axes[0].set(ylabel='controller state x (error)', title='Error and Lyapunov function')
-    axes[0].set_yscale('symlog', linthresh=1e-4)
+    fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
+    for j, joint in enumerate(joints):
+        axes[0].plot(t, tr.x[:, k + j], label=joint)
+    axes[0].set(ylabel='position error [rad]', title='Errors and Lyapunov function')
     axes[0].grid(True)
     axes[0].legend(loc='best', fontsize=8)
-    axes[1].semilogy(t, np.maximum(tr.V_s, 1e-300))
-    axes[1].set(xlabel='time [s]', ylabel='V_s(x) = x^T P x')
+
+    def label(i):
+        if i < k:
+            return f'sigma_{i} (integral of the error)'
+        if k + nerr <= i < k + 2 * nerr:
+            return f'{joints[i - k - nerr]} velocity error'
+        return f'x_{i - k}'
+    others = [i for i in range(tr.x.shape[1]) if not k <= i < k + nerr]
+    for i in others:
+        axes[1].plot(t, tr.x[:, i], lw=0.9, label=label(i))
+    axes[1].set(ylabel='the rest of x')
+    if others:
+        axes[1].legend(loc='best', fontsize=8, ncol=2)
     axes[1].grid(True)
+    # V_s on the decades that hold the run: from 1e-12 of its largest value up
+    V = np.where(np.isfinite(tr.V_s), tr.V_s, np.nan)
+    top = float(np.nanmax(V)) if np.any(V > 0) else 1.0
+    axes[2].semilogy(t, np.clip(V, top * 1e-12, None))
+    axes[2].set_ylim(top * 1e-12, top * 3)
+    axes[2].set(xlabel='time [s]', ylabel='V_s(x) = x^T P x')
+    axes[2].grid(True)
     out.append(_save(fig, os.path.join(output, 'error.png')))
 
     fig, ax = plt.subplots(figsize=(8, 3.5))

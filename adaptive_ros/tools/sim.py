@@ -47,7 +47,13 @@ def print_summary(s: dict, out=sys.stdout) -> None:
     print(f"{os.path.basename(s['config'])}: {s['samples']} samples, {s['duration_s']:.3f} s "
           'simulated', file=out)
     print(f"  position error  final {s['final_position_error']:.3e}  "
-          f"max {s['max_position_error']:.3e}", file=out)
+          f"max {s['max_position_error']:.3e}"
+          + (' (the largest over the joints)' if len(s['max_position_error_by_joint']) > 1
+             else ''), file=out)
+    if len(s['max_position_error_by_joint']) > 1:
+        for joint, value in s['max_position_error_by_joint'].items():
+            print(f"    {joint}: final {s['final_position_error_by_joint'][joint]:.3e}  "
+                  f'max {value:.3e}', file=out)
     print(f"  |x| final {s['final_error_norm']:.3e}   max |u| {s['max_abs_effort']:.4g}   "
           f"final u {[round(v, 4) for v in s['final_effort']]}", file=out)
     if len(s['max_abs_x']) > 2 or len(s['max_abs_u']) > 1:

@@ -4,7 +4,7 @@ Start-up and shutdown, again and again: short four-process experiments back to b
     python -m adaptive_ros.tools.stress [--cycles 50] [--config config/one_link.yaml]
         [--duration 0.2] [--output DIR]
 
-Run before a release (README, Tests). Each cycle is a complete ``adaptive-ros-experiment``
+Run before a release (doc/testing.md). Each cycle is a complete ``adaptive-ros-experiment``
 (simulator, reference generator, controller, recorder) of ``--duration`` simulated seconds;
 after each it checks that every process exited with code 0 by itself on SIGINT (no SIGTERM or
 SIGKILL needed, no warning in the summary), that none of the children is still alive (by

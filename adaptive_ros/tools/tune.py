@@ -4,7 +4,8 @@ adaptive-ros-tune: search gains against a specification on a Monte-Carlo set (Op
 Writes DIR/best.yaml (the experiment with the best gains found, ready for adaptive-ros-sim
 or ros2 run), DIR/report.json (the best candidates, the cost of each), DIR/cost.png (the
 cost over the search) and DIR/study.db (Optuna's storage: the same command again resumes
-the study up to ``candidates``). The set's chunks run on this machine's cores or, with
+the study up to ``candidates``); with --apply CONFIG, the best gains also go into CONFIG's
+own lines, in place. The set's chunks run on this machine's cores or, with
 --scheduler (or DASK_SCHEDULER_ADDRESS), on a Dask cluster. The same seed gives the same
 study.
 """
@@ -18,10 +19,12 @@ import sys
 import numpy as np
 
 from adaptive_ros.batch.campaign import write_experiment
+from adaptive_ros.batch.tune import apply_gains
 from adaptive_ros.batch.tune import candidate
 from adaptive_ros.batch.tune import cost
 from adaptive_ros.batch.tune import load_tune
 from adaptive_ros.batch.tune import settings
+from adaptive_ros.batch.tune import trial_settings
 from adaptive_ros.core.matrices import ConfigurationError
 from adaptive_ros.inputs import BadInput
 from adaptive_ros.inputs import input_file
@@ -85,6 +88,9 @@ def main(argv=None) -> int:
     ap.add_argument('tune', type=as_type('tune', input_file), help='tune file (YAML)')
     ap.add_argument('--output', required=True, type=as_type('--output', output_dir),
                     help='directory for best.yaml, report.json, cost.png, study.db')
+    ap.add_argument('--apply', type=as_type('--apply', input_file), metavar='CONFIG',
+                    help="write the best gains into CONFIG's own lines, in place (the "
+                         'configuration the tune file is for; its comments kept)')
     ap.add_cluster()
     args = ap.parse_args(argv)
     try:
@@ -106,12 +112,17 @@ def main(argv=None) -> int:
     def objective(trial):
         factors = {g.name: trial.suggest_float(g.name, g.low, g.high, log=True)
                    for g in spec.gains}
-        value, figures = cost(spec, columns(runner, candidate(spec, factors)))
+        settings_of_trials = trial_settings(spec, candidate(spec, factors))
+        value, figures = cost(spec, columns(runner, settings_of_trials))
         for key, v in figures.items():
             trial.set_user_attr(key, v)
         print(f'candidate {trial.number}: cost {value:.4g} {figures}', file=sys.stderr)
         return value
 
+    if not study.trials:                     # a new study: the start itself comes first
+        start = {g.name: 1.0 for g in spec.gains if g.low <= 1.0 <= g.high}
+        if len(start) == len(spec.gains):
+            study.enqueue_trial(start)
     done = len([t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE])
     try:
         if spec.candidates > done:
@@ -122,7 +133,7 @@ def main(argv=None) -> int:
         runner.close()
     summary = report(spec, study, args.output)
     if summary['best'] is not None:
-        best = candidate(spec, summary['best']['factors'])
+        best = trial_settings(spec, candidate(spec, summary['best']['factors']))
         for node, params in settings(spec).items():        # the rate it was tuned for
             best.setdefault(node, {}).update(params)
         write_experiment(spec.campaign.experiment_text, best,
@@ -131,6 +142,13 @@ def main(argv=None) -> int:
                          f"cost {summary['best']['cost']:.6g}, factors "
                          f"{summary['best']['factors']}")
         summary['figure'] = plot(summary, args.output)
+        if args.apply:
+            gains = trial_settings(spec, candidate(spec, summary['best']['factors']))
+            with open(args.apply, encoding='utf-8') as fh:
+                text = fh.read()
+            with open(args.apply, 'w', encoding='utf-8') as fh:
+                fh.write(apply_gains(text, gains))
+            summary['applied_to'] = os.path.abspath(args.apply)
     with open(os.path.join(args.output, 'report.json'), 'w', encoding='utf-8') as fh:
         json.dump(summary, fh, indent=2)
     best = summary['best']

@@ -1,7 +1,7 @@
 # What adaptation buys at 1 kHz: flexible_joint_1khz.yaml on 1000 plants with every physical
 # parameter within +-20 %, the adaptive laws running and frozen at their (nominal) start, on
 # the same plants. adaptive-ros-campaign config/campaigns/flexible_joint_1khz_adaptation.yaml
-# --output runs/flexible_joint_adaptation (README, Results)
+# --output runs/flexible_joint_adaptation (doc/robot_rates.md)
 experiment: ../flexible_joint_1khz.yaml
 trials: 1000
 seed: 7

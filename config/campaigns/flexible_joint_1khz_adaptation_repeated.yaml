@@ -2,7 +2,7 @@
 # with every physical parameter within +-20 %, the adaptive laws running and frozen at their
 # (nominal) start, on the same plants. adaptive-ros-campaign
 # config/campaigns/flexible_joint_1khz_adaptation_repeated.yaml --output
-# runs/flexible_joint_repeated (README, Results)
+# runs/flexible_joint_repeated (doc/robot_rates.md)
 experiment: ../flexible_joint_1khz.yaml
 trials: 1000
 seed: 7

@@ -2,7 +2,7 @@
 # every physical parameter within +-20 %, the adaptive laws running and frozen at their
 # (nominal) start, on the same plants. adaptive-ros-campaign
 # config/campaigns/one_link_1khz_adaptation_repeated.yaml --output runs/one_link_repeated
-# (README, Results)
+# (doc/robot_rates.md)
 experiment: ../one_link_1khz.yaml
 trials: 1000
 seed: 7

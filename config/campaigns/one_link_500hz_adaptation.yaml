@@ -1,7 +1,7 @@
 # What adaptation buys at 500 Hz: one_link_500hz.yaml on 1000 plants with every physical
 # parameter within +-20 %, the adaptive laws running and frozen at their (nominal) start, on
 # the same plants. adaptive-ros-campaign config/campaigns/one_link_500hz_adaptation.yaml
-# --output runs/one_link_500hz_adaptation (README, Results)
+# --output runs/one_link_500hz_adaptation (doc/robot_rates.md)
 experiment: ../one_link_500hz.yaml
 trials: 1000
 seed: 7

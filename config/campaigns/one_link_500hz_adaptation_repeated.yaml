@@ -2,7 +2,7 @@
 # every physical parameter within +-20 %, the adaptive laws running and frozen at their
 # (nominal) start, on the same plants. adaptive-ros-campaign
 # config/campaigns/one_link_500hz_adaptation_repeated.yaml --output runs/one_link_500hz_repeated
-# (README, Results)
+# (doc/robot_rates.md)
 experiment: ../one_link_500hz.yaml
 trials: 1000
 seed: 7

@@ -1,7 +1,7 @@
 # What adaptation buys at 500 Hz: two_link_500hz.yaml on 1000 arms with every physical
 # parameter within +-20 %, the adaptive laws running and frozen at their (nominal) start,
 # on the same arms. adaptive-ros-campaign config/campaigns/two_link_500hz_adaptation.yaml
-# --output runs/two_link_500hz_adaptation (README, Results)
+# --output runs/two_link_500hz_adaptation (doc/robot_rates.md)
 experiment: ../two_link_500hz.yaml
 trials: 1000
 seed: 7

@@ -4,7 +4,10 @@
 # poles of A_c (K0 follows), R, the adaptation gains and the normalisation mu, each
 # candidate on 40 arms with every physical parameter within +-20 % over the whole 4 s run
 # (the payload included), within the effort limits.
-# adaptive-ros-tune config/tuning/two_link_1khz_margin.yaml --output runs/tune_two_link_margin
+# The gains of config/two_link_1khz_margin.yaml are what this file gives, and only this file (the
+# search starts from its own start: below; the same seed gives the same study):
+#   adaptive-ros-tune config/tuning/two_link_1khz_margin.yaml --output runs/tune_two_link_1khz_margin \
+#       --apply config/two_link_1khz_margin.yaml
 experiment: ../two_link_1khz_margin.yaml
 campaign:
   trials: 40
@@ -25,6 +28,18 @@ campaign:
     plant_simulator.parameters.fv1: {scale: {uniform: [0.8, 1.2]}}
     plant_simulator.parameters.fv2: {scale: {uniform: [0.8, 1.2]}}
     plant_simulator.parameters.g: {scale: {uniform: [0.8, 1.2]}}
+start:    # the gains the search starts from: its result does not depend on the file's own
+  adaptive_controller.A_c: [0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, -16259.512180571766, 0.0,
+                            -255.02556141641227, 0.0, 0.0, -16259.512180571766, 0.0,
+                            -255.02556141641227]
+  adaptive_controller.R: [593946.6212095266, 593946.6212095266, 59.39466212095265,
+                          59.39466212095265]
+  adaptive_controller.Y: [3.0653858042447273]
+  adaptive_controller.Z: [91.95849715069578]
+  adaptive_controller.P1: [0.008186062615221411]
+  adaptive_controller.normalisation: 0.0020869003744292585
+  adaptive_controller.K0: [-16259.512180571766, 0.0, -255.02556141641227, 0.0, 0.0,
+                           -16259.512180571766, 0.0, -255.02556141641227]
 search:
   adaptive_controller.A_c: [0.5, 1.5]
   adaptive_controller.R: [0.01, 100.0]

@@ -1,0 +1,219 @@
+"""
+Any fixed-base serial arm from its robot description: example D's structure for N joints.
+
+From the URDF or MJCF file named in ``parameters.description`` Pinocchio (the ``pin`` wheel)
+builds the nominal model the controller knows, and each sample gives
+
+    x = [e; e'] (n = 2N),  e = q - q_r,  F = x (s = 2N),
+    w_bar = M_hat(q)^-1 Y(q, q', q_r'')          (d = N),
+    input_gain(q) = M_hat(q),  B0 = D0 = [0; I_N],
+
+with Y the joint-torque regressor of the links' inertial parameters (ten a link: m, m c,
+the inertia about the joint frame) and, beside it, the joints' viscous friction diag(q')
+(``friction``), so that M(q) a + C(q, q') q' + g(q) + F_v q' = Y(q, q', a) pi. With
+``regressor: base`` Y is reduced to the identifiable combinations of pi (the base
+parameters: a basis of the regressor's row space, found at random states), which removes the
+directions no motion can excite.
+
+With tau = M_hat v and the true model equal to the nominal one, e'' = v + w with
+w = -M_hat^-1 Y pi = w_bar theta1, theta1 = -pi: the nominal start K_g = [-Kp I, -Kd I],
+Phi = -I, theta1 = -pi_hat matches exactly (:meth:`ArmStructure.defaults`; the two-link
+structure's formulation, doc/paper.md, example D). Joints not controlled (a gripper's
+fingers) are locked at a set position and leave the model. The joints are the description's,
+in its order, matched by name to joint_states; the reference gives each one's q_r, q_r' and
+q_r'' as ``q<j>_r``, ``q<j>_r_dot``, ``q<j>_r_ddot`` (j = 1..N, the joint_move reference).
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+from adaptive_ros.core.matrices import ConfigurationError
+from adaptive_ros.core.registry import Parameter
+from adaptive_ros.inputs import package_file
+from adaptive_ros.structures.regressors import Structure
+
+REGRESSORS = ('full', 'base')
+
+
+def arm_signals(count: int) -> tuple:
+    """Return the reference signals of ``count`` joints: q<j>_r, q<j>_r_dot, q<j>_r_ddot."""
+    return tuple(f'q{j}_r{suffix}' for j in range(1, count + 1)
+                 for suffix in ('', '_dot', '_ddot'))
+
+
+def load_description(path: str, name: str = 'structure.description'):
+    """
+    Return Pinocchio's model of the URDF or MJCF file at ``path`` (by its extension).
+
+    One-line errors: a file not there, one Pinocchio cannot parse, a free-floating base.
+    """
+    import pinocchio as pin
+    found = package_file(path)
+    if not found or not os.path.isfile(found):
+        raise ConfigurationError(name, 'an existing URDF or MJCF file', path)
+    try:
+        if found.endswith(('.xml', '.mjcf')):
+            model = pin.buildModelFromMJCF(found)
+        else:
+            model = pin.buildModelFromUrdf(found)
+    except Exception as exc:      # noqa: BLE001 - Pinocchio's own message names the element
+        text = ' '.join(str(exc).split())[:300]
+        raise ConfigurationError(name, f'a robot description Pinocchio parses ({text})',
+                                 found) from None
+    for j in range(1, model.njoints):
+        kind = model.joints[j].shortname()
+        if kind in ('JointModelFreeFlyer', 'JointModelSpherical', 'JointModelPlanar'):
+            raise ConfigurationError(name, 'a fixed-base serial arm of revolute and prismatic '
+                                     f'joints ({model.names[j]} is a {kind[10:]} joint)',
+                                     found)
+        if model.nqs[j] != 1 or model.nvs[j] != 1:
+            raise ConfigurationError(name, 'joints of one position each (revolute, '
+                                     f'prismatic): {model.names[j]} is a {kind}', found)
+    return model, found
+
+
+class ArmStructure(Structure):
+    """Any serial arm from its URDF or MJCF (see the module docstring)."""
+
+    PARAMETERS = {
+        'description': Parameter('', "the arm's URDF or MJCF file (relative: from the working "
+                                 "directory, this package's share directory or a robot "
+                                 "description wheel's, e.g. example-robot-data/robots/...)"),
+        'locked_joints': Parameter(None, "joints not controlled (a gripper's fingers), held at "
+                                   'locked_positions', 'string_array'),
+        'locked_positions': Parameter(None, "the locked joints' positions (zeros if not set)",
+                                      'double_array'),
+        'friction': Parameter(True, "viscous friction diag(q') beside the inertial parameters "
+                              "in Y (its nominal values the description's <dynamics> damping)"),
+        'regressor': Parameter('full', "'full': every link's ten inertial parameters; 'base': "
+                               'their identifiable combinations only'),
+        'poles': Parameter(100.0, 'rad/s: the nominal closed loop a double pole at -poles per '
+                           'joint (A_c and K0 when the file does not set them)'),
+    }
+
+    def __init__(self, parameters=None):
+        super().__init__(parameters)
+        import pinocchio as pin
+        p = self.params
+        if p['regressor'] not in REGRESSORS:
+            raise ConfigurationError('structure.regressor', f'one of {list(REGRESSORS)}',
+                                     p['regressor'])
+        if not p['poles'] > 0.0:
+            raise ConfigurationError('structure.poles', 'a number > 0', p['poles'])
+        full, self.path = load_description(p['description'])
+        model = self._locked(full, p['locked_joints'] or [], p['locked_positions'])
+        for j in range(1, model.njoints):
+            inertia = model.inertias[j]
+            eig = np.linalg.eigvalsh(inertia.inertia)
+            if not inertia.mass > 0.0 or eig.min() < -1e-12 * max(1.0, eig.max()):
+                raise ConfigurationError('structure.description', 'links of positive mass and '
+                                         'positive semi-definite inertia', f'{model.names[j]}: '
+                                         f'mass {inertia.mass}, inertia eigenvalues '
+                                         f'{eig.round(12).tolist()} ({self.path})')
+        self.model, self.data = model, model.createData()
+        self._pin = pin
+        N = model.nv
+        self.joint_names = self.command_joints = tuple(model.names[1:])
+        self.reference_signals = arm_signals(N)
+        self.pi_hat = np.concatenate([model.inertias[j].toDynamicParameters()
+                                      for j in range(1, model.njoints)])
+        if p['friction']:
+            self.pi_hat = np.concatenate([self.pi_hat, np.asarray(model.damping, float)])
+        self.basis = self._base_basis() if p['regressor'] == 'base' else None
+        self.theta_hat = self.pi_hat if self.basis is None else self.basis.T @ self.pi_hat
+        self.n, self.s, self.d, self.m = 2 * N, 2 * N, N, N
+        self.p = len(self.theta_hat)
+        self.position_errors = N
+        self.effort_limits = np.asarray(model.effortLimit, dtype=float)
+        self._last = None                    # (positions, M_hat) of the last evaluate
+
+    @staticmethod
+    def _locked(model, names, positions):
+        """Return ``model`` with the joints ``names`` locked at ``positions``."""
+        if not names:
+            return model
+        import pinocchio as pin
+        known = list(model.names)
+        missing = [n for n in names if n not in known]
+        if missing:
+            raise ConfigurationError('structure.locked_joints',
+                                     f'joints of the description {known[1:]}', missing)
+        positions = [0.0] * len(names) if positions is None else list(positions)
+        if len(positions) != len(names):
+            raise ConfigurationError('structure.locked_positions', f'{len(names)} numbers',
+                                     positions)
+        q = pin.neutral(model)
+        ids = [model.getJointId(n) for n in names]
+        for j, value in zip(ids, positions):
+            q[model.idx_qs[j]] = value
+        return pin.buildReducedModel(model, ids, q)
+
+    def _base_basis(self, samples: int = 40) -> np.ndarray:
+        """
+        Return an orthonormal basis (P, p) of the regressor's row space: the base parameters.
+
+        Y pi depends on pi only through its projection on this space; found from the stacked
+        regressors at random states (seeded: the same basis every time).
+        """
+        rng = np.random.default_rng(0)
+        rows = []
+        N = self.model.nv
+        for _ in range(samples):
+            q = self._pin.randomConfiguration(self.model, -np.pi * np.ones(N),
+                                              np.pi * np.ones(N))
+            rows.append(self._regressor(q, rng.standard_normal(N), rng.standard_normal(N)))
+        _, sv, vt = np.linalg.svd(np.vstack(rows), full_matrices=False)
+        rank = int(np.sum(sv > sv[0] * 1e-10))
+        return vt[:rank].T
+
+    def _regressor(self, q, v, a) -> np.ndarray:
+        """Return Y (N, 10 N [+ N]): M(q) a + C q' + g + F_v q' = Y pi."""
+        Y = self._pin.computeJointTorqueRegressor(self.model, self.data, q, v, a)
+        if self.params['friction']:
+            Y = np.hstack([Y, np.diag(v)])
+        return Y
+
+    def inertia(self, q) -> np.ndarray:
+        """Return the nominal M_hat(q) (N, N), symmetric."""
+        M = self._pin.crba(self.model, self.data, q)
+        return np.triu(M) + np.triu(M, 1).T
+
+    def defaults(self) -> dict:
+        """
+        Return the nominal start and what a file may leave out for this arm.
+
+        A_c = [[0, I], [-p^2 I, -2 p I]] (a double pole at -p, p = ``poles``), B0 = D0 = [0; I],
+        K0 = K_g = [-p^2 I, -2 p I], Phi0 = -I, theta1_0 = -pi_hat (in the regressor's
+        parameters), and the effort limits the description gives its joints: each
+        row-major, as the file would give it.
+        """
+        N, p = self.model.nv, self.params['poles']
+        eye, zero = np.eye(N), np.zeros((N, N))
+        K_g = np.hstack([-p * p * eye, -2.0 * p * eye])
+        return {'A_c': np.block([[zero, eye], [K_g]]).ravel().tolist(),
+                'B0': np.vstack([zero, eye]).ravel().tolist(),
+                'D0': np.vstack([zero, eye]).ravel().tolist(),
+                'K0': K_g.ravel().tolist(), 'Phi0': (-eye).ravel().tolist(),
+                'theta1_0': (-self.theta_hat).tolist(),
+                'effort_limit': self.effort_limits.tolist()}
+
+    def evaluate(self, t, positions, velocities, reference):
+        q = np.asarray(positions, dtype=float)
+        v = np.asarray(velocities, dtype=float)
+        r = np.asarray(reference, dtype=float).reshape(-1, 3)
+        x = np.concatenate([q - r[:, 0], v - r[:, 1]])
+        M = self.inertia(q)
+        self._last = (positions, M)
+        Y = self._regressor(q, v, r[:, 2])
+        if self.basis is not None:
+            Y = Y @ self.basis
+        w_bar = np.linalg.solve(M, Y)
+        return x, x.copy(), w_bar
+
+    def input_gain(self, positions):
+        if self._last is not None and self._last[0] is positions:
+            return self._last[1]
+        return self.inertia(np.asarray(positions, dtype=float))

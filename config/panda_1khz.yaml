@@ -1,0 +1,51 @@
+# A Franka Panda (7 joints, its fingers locked) from its robot description, on a robot's
+# 1 kHz loop: the arm structure builds the controller's nominal model from the URDF with
+# Pinocchio, the plant is MuJoCo's model of the same file (its geometry dropped), with a 1 kg
+# payload at the hand added mid-move and each command applied one period after its state.
+# The URDF is the example-robot-data wheel's. Every joint moves 0.5 rad out and back at once,
+# from the arm's usual ready pose. doc/arms.md.
+/**:
+  ros__parameters:
+    sample_period_ns: 1000000     # 1 kHz
+    duration: 3.0
+
+/**/plant_simulator:
+  ros__parameters:
+    plant: mujoco
+    initial_state: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785,
+                    0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    substeps: 4
+    input_delay: 1                # as on a robot: the command of t_k is applied from t_k+1
+    parameters:
+      model: example-robot-data/robots/panda_description/urdf/panda.urdf
+      locked_joints: [panda_finger_joint1, panda_finger_joint2]    # closed
+      payload_body: panda_hand_tcp
+    events:
+      time: [0.5]                 # mid-move
+      parameter: [mass.payload]
+      value: [1.0]
+
+/**/reference_generator:
+  ros__parameters:
+    reference: joint_move
+    parameters:
+      start: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]
+      goal: [0.5, -0.285, 0.5, -1.856, 0.5, 2.071, 1.285]
+      move_time: 1.0
+      hold_time: 0.5
+
+/**/adaptive_controller:
+  ros__parameters:
+    structure: arm
+    parameters:
+      description: example-robot-data/robots/panda_description/urdf/panda.urdf
+      locked_joints: [panda_finger_joint1, panda_finger_joint2]
+      poles: 100.0                # A_c: a double pole at -100 rad/s a joint; K0 to match
+    # A_c, B0, D0, the nominal start (K0 = K_g, Phi0 = -I, theta1_0 = -the description's
+    # inertial parameters and damping) and the effort limits come from the description
+    R: [1.0]
+    Y: [1.0]
+    Z: [1.0]
+    P1: [1000.0]
+    reference_timing: extrapolate
+    anti_windup: true
