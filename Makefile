@@ -10,7 +10,7 @@ STAMP := $(VENV)/.installed
 # Discovery stays on loopback: this machine must not send DDS traffic anywhere else.
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 RUNS ?= runs
-EXAMPLES ?= van_der_pol one_link flexible_joint flexible_joint_paper two_link two_link_mujoco
+EXAMPLES ?= van_der_pol one_link flexible_joint flexible_joint_paper two_link two_link_mujoco ur5_1khz
 # A domain of this run's own (1..100), so that two runs on one machine do not meet.
 DOMAIN_ID ?= $(shell echo $$(( $$$$ % 100 + 1 )))
 

@@ -28,8 +28,10 @@
   <exec_depend>mcap-ros2-support</exec_depend>
   <exec_depend>python3-rosbags-pip</exec_depend>
   <exec_depend>python3-mujoco-pip</exec_depend>
-  <!-- any arm from its description: Pinocchio, released for Jazzy -->
+  <!-- any arm from its description: Pinocchio, released for Jazzy; the UR5 and Panda
+       descriptions of the shipped configurations (example-robot-data/robots/...) -->
   <exec_depend>pinocchio</exec_depend>
+  <exec_depend>example-robot-data</exec_depend>
   <!-- pyarrow, dask, distributed, optuna and cmaes (campaigns, the gain search) have no
        rosdep key: requirements-ros.txt, with pip (doc/getting_started.md) -->
 

@@ -19,6 +19,8 @@ setup(
          glob('config/models/*.xml') + glob('config/models/*.urdf')),
         (os.path.join('share', package_name, 'config', 'campaigns'),
          glob('config/campaigns/*.yaml')),
+        (os.path.join('share', package_name, 'config', 'campaigns', 'compare_ur5_1khz'),
+         glob('config/campaigns/compare_ur5_1khz/*.yaml')),
         (os.path.join('share', package_name, 'config', 'tuning'), glob('config/tuning/*.yaml')),
     ],
     # What the package imports at run time beside ROS 2 itself (rclpy and the message
@@ -49,6 +51,7 @@ setup(
             'adaptive-ros-recover = adaptive_ros.tools.recover:main',
             'adaptive-ros-experiment = adaptive_ros.tools.experiment:main',
             'adaptive-ros-campaign = adaptive_ros.tools.campaign:main',
+            'adaptive-ros-compare = adaptive_ros.tools.compare:main',
             'adaptive-ros-tune = adaptive_ros.tools.tune:main',
         ],
     },

@@ -21,6 +21,8 @@ import re
 import numpy as np
 import yaml
 
+from adaptive_ros.baselines import Baseline
+from adaptive_ros.baselines import BASELINES
 from adaptive_ros.core.adaptive_law import AdaptiveLaw
 from adaptive_ros.core.adaptive_law import Robustness
 from adaptive_ros.core.controller import AdaptiveController
@@ -129,12 +131,18 @@ NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
         **_COMMON,
         'autostart': Spec('bool', True, 'configure and activate on start; false: a managed '
                           'bring-up, wait for ~/change_state (lifecycle)'),
+        'controller': Spec('string', 'adaptive', "the control law: 'adaptive' (the paper's, "
+                           'Theorem 2.1) or a baseline beside it, one of '
+                           f"{sorted(BASELINES)} or 'module:Class', its gains under gains. "
+                           '(doc/baselines.md)'),
         'structure': Spec('string', None, f'regressor structure: one of '
                           f"{sorted(STRUCTURES)} or 'module:Class' (required)"),
         'joints': Spec('string_array', None, 'joint names read from joint_states, in the '
-                       "structure's order (the structure's own if not set)"),
+                       "structure's order (the structure's own if not set; its own names in "
+                       'another order change nothing: states are read by name)'),
         'command_joints': Spec('string_array', None, 'joints that receive effort, in the order '
-                               'of effort_controller/commands'),
+                               "of effort_controller/commands (the structure's own names in "
+                               'another order reorder that array; other names rename them)'),
         'A_c': Spec('double_array', None, 'Hurwitz n x n closed-loop matrix (14), row-major'),
         'R': Spec('double_array', None, 'SPD n x n of the Lyapunov equation (25)'),
         'B0': Spec('double_array', None, 'n x m input structure B0, row-major'),
@@ -290,7 +298,18 @@ def parameter_specs(node: str, params: dict) -> dict[str, Spec]:
             declared = cls.parameters_for(_class_parameters(params))
     for key, p in declared.items():
         specs[f'parameters.{key}'] = Spec(p.kind, p.default, p.description)
+    if node == 'adaptive_controller':
+        for key, p in getattr(baseline_class(params), 'PARAMETERS', {}).items():
+            specs[f'gains.{key}'] = Spec(p.kind, p.default, p.description)
     return specs
+
+
+def baseline_class(params: dict):
+    """Return the baseline class ``params['controller']`` names, None for the paper's law."""
+    name = params.get('controller') or 'adaptive'
+    if name == 'adaptive':
+        return None
+    return resolve('adaptive_controller.controller', name, BASELINES, Baseline)
 
 
 def validate_node(node: str, params: dict) -> dict:
@@ -386,17 +405,31 @@ def build_controller(params: dict) -> AdaptiveController:
         for key, value in structure.defaults().items():
             if p.get(key) is None:
                 p[key] = value
-    for key in ('A_c', 'R', 'B0', 'D0', 'Y', 'Z', 'P1'):
+    baseline = baseline_class(p)
+    for key in ('A_c', 'R', 'B0', 'D0', 'Y', 'Z', 'P1') if baseline is None else ():
         if p[key] is None:
             raise ConfigurationError(name + key, 'a value (it has no default)', None)
+    forward = None
     for key in ('joints', 'command_joints'):
         own = getattr(structure, 'joint_names' if key == 'joints' else 'command_joints')
         if p[key] is not None:
             if len(p[key]) != len(own) or len(set(p[key])) != len(p[key]):
                 raise ConfigurationError(name + key, f'{len(own)} distinct joint names',
                                          p[key])
+            if set(p[key]) == set(own):
+                # the structure's own joints in another order: joint_states is read by name
+                # whatever its order; the forward command goes out in this one
+                if key == 'command_joints' and list(p[key]) != list(own):
+                    forward = np.array([own.index(j) for j in p[key]])
+                continue
+            # other names: the robot's for the structure's joints, in the structure's order
             setattr(structure, 'joint_names' if key == 'joints' else 'command_joints',
                     tuple(p[key]))
+
+    if baseline is not None:
+        controller = _build_baseline(baseline, structure, p, k)
+        controller.forward_order = forward
+        return controller
 
     def opt(key, rows, cols):
         return None if p[key] is None else matrix_from_flat(name + key, p[key], rows, cols)
@@ -421,6 +454,28 @@ def build_controller(params: dict) -> AdaptiveController:
                                  p['effort_limit'])
     check_supervision(p)
     controller = AdaptiveController(structure, law, p['effort_limit'], p['anti_windup'], k)
+    controller.adapting = not p['start_frozen']
+    controller.forward_order = forward
+    return controller
+
+
+def _build_baseline(cls, structure, p: dict, integral_states: int):
+    """Return the baseline ``cls`` on ``structure`` from validated controller parameters."""
+    name = 'adaptive_controller.'
+    if integral_states:
+        raise ConfigurationError(name + 'integral_states', "0 with a baseline (PID's integral "
+                                 'is its own)', integral_states)
+    m = structure.m
+    if p['effort_limit'] is not None and (len(p['effort_limit']) != m
+                                          or min(p['effort_limit']) <= 0.0):
+        raise ConfigurationError(name + 'effort_limit', f'{m} positive numbers',
+                                 p['effort_limit'])
+    check_supervision(p)
+    gains = {k[len('gains.'):]: v for k, v in p.items() if k.startswith('gains.')}
+    try:
+        controller = cls(structure, gains, p['effort_limit'], p['anti_windup'])
+    except ConfigurationError as exc:
+        raise ConfigurationError(name + exc.name, exc.expected, exc.received) from None
     controller.adapting = not p['start_frozen']
     return controller
 
@@ -459,6 +514,10 @@ def check_live_gain(key: str, value, controller: AdaptiveController):
                 isinstance(v, float) and 0.0 < v < float('inf') for v in value):
             raise ConfigurationError(name, f'{law.m} positive numbers', value)
         return np.array(value, dtype=float)
+    if not hasattr(law, 'set_gains'):         # a baseline: the paper's gains are not its
+        raise ConfigurationError(name, "no change: a gain of the paper's law, and this "
+                                 f'controller is a baseline ({type(controller).__name__})',
+                                 value)
     if key == 'P2' and not law.use_theta2:
         raise ConfigurationError(name, 'no change: theta2_hat was switched off at start (P2 '
                                  'not set)', value)

@@ -23,7 +23,8 @@ def package_file(path: str) -> str:
     root (the source tree's, or the install's share/adaptive_ros), so that a shipped file
     ('config/record.yaml', 'config/models/two_link.xml') is found from anywhere, then from
     the share directory robot description wheels install into (``cmeel.prefix/share`` of
-    the environment: 'example-robot-data/robots/ur_description/urdf/ur5_robot.urdf'). A path
+    the environment: 'example-robot-data/robots/ur_description/urdf/ur5_robot.urdf'), or
+    from a ROS package's share directory where the path's first part is its name. A path
     found nowhere is returned as given, for the caller's own error.
     """
     if not path or os.path.isabs(path) or os.path.isfile(path):
@@ -33,9 +34,16 @@ def package_file(path: str) -> str:
              os.path.join(sysconfig.get_paths()['purelib'], 'cmeel.prefix', 'share')]
     try:
         from ament_index_python.packages import get_package_share_directory
-        roots.append(get_package_share_directory('adaptive_ros'))
-    except Exception:        # noqa: BLE001 - not installed as a ROS package (a venv install)
-        pass
+    except ImportError:
+        get_package_share_directory = None
+    # this package's share directory, and that of a ROS package the path starts with
+    # ('example-robot-data/robots/...' where rosdep installed ros-jazzy-example-robot-data)
+    for name in ('adaptive_ros', path.split('/')[0]) if get_package_share_directory else ():
+        try:
+            share = get_package_share_directory(name)
+        except Exception:    # noqa: BLE001 - not installed as a ROS package (a venv install)
+            continue
+        roots.append(share if name == 'adaptive_ros' else os.path.dirname(share))
     for root in roots:
         if os.path.isfile(os.path.join(root, path)):
             return os.path.join(root, path)

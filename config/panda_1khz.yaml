@@ -40,12 +40,12 @@
     parameters:
       description: example-robot-data/robots/panda_description/urdf/panda.urdf
       locked_joints: [panda_finger_joint1, panda_finger_joint2]
-      poles: 100.0                # A_c: a double pole at -100 rad/s a joint; K0 to match
-    # A_c, B0, D0, the nominal start (K0 = K_g, Phi0 = -I, theta1_0 = -the description's
-    # inertial parameters and damping) and the effort limits come from the description
-    R: [1.0]
-    Y: [1.0]
-    Z: [1.0]
-    P1: [1000.0]
+      poles: 292.648446362036     # A_c: a double pole at -poles rad/s a joint; K0 to match
+    # A_c, B0, D0, R (each joint weighed by its inertia), the nominal start (K0 = K_g,
+    # Phi0 = -I, theta1_0 = -the description's inertial parameters and damping) and the
+    # effort limits come from the description (doc/arms.md)
+    Y: [0.02296045284762117]
+    Z: [25.311292872132128]
+    P1: [0.0012318264414931885]
     reference_timing: extrapolate
     anti_windup: true

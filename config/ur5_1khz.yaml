@@ -36,12 +36,12 @@
     structure: arm
     parameters:
       description: example-robot-data/robots/ur_description/urdf/ur5_robot.urdf
-      poles: 100.0                # A_c: a double pole at -100 rad/s a joint; K0 to match
-    # A_c, B0, D0, the nominal start (K0 = K_g, Phi0 = -I, theta1_0 = -the description's
-    # inertial parameters and damping) and the effort limits come from the description
-    R: [1.0]
-    Y: [1.0]
-    Z: [1.0]
-    P1: [1000.0]
+      poles: 316.56060066116703   # A_c: a double pole at -poles rad/s a joint; K0 to match
+    # A_c, B0, D0, R (each joint weighed by its inertia), the nominal start (K0 = K_g,
+    # Phi0 = -I, theta1_0 = -the description's inertial parameters and damping) and the
+    # effort limits come from the description (doc/arms.md)
+    Y: [38.19726536237287]
+    Z: [93.8209293518728]
+    P1: [0.0007654909562971021]
     reference_timing: extrapolate
     anti_windup: true

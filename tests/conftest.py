@@ -49,13 +49,13 @@ TIERS = {
                   'test_live_parameters', 'test_namespaces', 'test_node_cli', 'test_nodes',
                   'test_robot_recipe',
                   'test_recipe', 'test_recording_ros', 'test_robot_driver', 'test_stress',
-                  'test_tune'),
+                  'test_tune', 'test_baselines'),
 }
 TIER_OF = {module: tier for tier, modules in TIERS.items() for module in modules}
 #: Modules beyond the core tier that start no DDS participant (worker processes, Dask, Sphinx,
 #: node.js): tests/run_suite.py runs them beside the ones that do. The rest of the ros and
 #: processes tiers are marked ``dds``.
-WITHOUT_DDS = ('test_campaign', 'test_docs', 'test_foxglove', 'test_tune')
+WITHOUT_DDS = ('test_baselines', 'test_campaign', 'test_docs', 'test_foxglove', 'test_tune')
 
 
 def pytest_collection_modifyitems(config, items):

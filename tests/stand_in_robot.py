@@ -2,7 +2,8 @@
 A stand-in robot in a process of its own: its physics on its own wall clock.
 
 Written apart from the package (no import of it): the textbook equations of the one-link
-arm under gravity and of the two-link arm in a vertical plane, stepped by RK4 once per
+arm under gravity and of the two-link arm in a vertical plane, or a UR5 from its URDF by
+Pinocchio's articulated-body algorithm (the package's plant is MuJoCo's), stepped by RK4 once per
 period of a 1 kHz loop that keeps time whatever its controller does, as a ros2_control
 hardware loop does. Each period it applies the latest std_msgs/Float64MultiArray from
 ``effort_controller/commands`` (as forward_command_controller does: the last one held when
@@ -11,13 +12,18 @@ none came; the joints braked until the first), integrates one period and publish
 joint, as joint_state_broadcaster does. A period woken late is integrated all the same
 (the physics does not wait) and counted as missed.
 
-    python tests/stand_in_robot.py {one_link,two_link} --duration S --output LOG.json
+    python tests/stand_in_robot.py {one_link,two_link,ur5} --duration S --output LOG.json
         [--priority N]     every thread of the process at SCHED_FIFO priority N
         [--joints A,B]     the joints' names (a robot's own: the model's by default)
+        [--description F]  the UR5's URDF
+
+The UR5 lists its joints (in joint_states and in the commands it takes) in an order of its
+own, not the description's, as a joint_state_broadcaster and a controller's joints list may.
 
 A line ``event EPOCH_NS`` on its standard input schedules the example's parameter change
-(one-link: m 1 -> 0.8; two-link: a 0.5 kg payload at the tip) for the first period stamped
-at or after that time, so that it falls at the same point of the trajectory in every run.
+(one-link: m 1 -> 0.8; two-link: a 0.5 kg payload at the tip; UR5: 1 kg at the tool
+flange) for the first period stamped at or after that time, so that it falls at the same
+point of the trajectory in every run.
 
 It prints ``first command`` and ``first reference`` when each first arrived and whether the
 priority was applied, and at the end writes LOG.json: per state published its stamp, q, q',
@@ -100,6 +106,38 @@ class TwoLink:
         b2 = u[1] - h * qd[0] ** 2 - g2 - fv * qd[1]
         det = m11 * m22 - m12 * m12
         return [(m22 * b1 - m12 * b2) / det, (m11 * b2 - m12 * b1) / det]
+
+
+class UR5:
+    """A UR5 from its URDF, q'' by Pinocchio's ABA; a 1 kg point mass at tool0 at the event."""
+
+    #: the robot's own order of the description's joints
+    joints = ('wrist_1_joint', 'shoulder_pan_joint', 'wrist_3_joint', 'elbow_joint',
+              'shoulder_lift_joint', 'wrist_2_joint')
+    start = {'shoulder_pan_joint': 0.0, 'shoulder_lift_joint': -1.2, 'elbow_joint': 1.2,
+             'wrist_1_joint': -1.5, 'wrist_2_joint': -1.5, 'wrist_3_joint': 0.0}
+
+    def __init__(self, description):
+        import numpy as np
+        import pinocchio as pin
+        self.np, self.pin = np, pin
+        self.model = pin.buildModelFromUrdf(description)
+        self.data = self.model.createData()
+        names = list(self.model.names)[1:]
+        self.index = [names.index(j) for j in self.joints]     # robot order -> model order
+        self.q0 = [self.start[j] for j in self.joints]
+
+    def event(self):
+        tool = self.model.frames[self.model.getFrameId('tool0')]
+        self.model.inertias[tool.parentJoint] += tool.placement.act(
+            self.pin.Inertia(1.0, self.np.zeros(3), self.np.zeros((3, 3))))
+
+    def accel(self, q, qd, u):
+        np, idx = self.np, self.index
+        Q, V, U = (np.zeros(len(idx)) for _ in range(3))
+        Q[idx], V[idx], U[idx] = q, qd, u
+        a = self.pin.aba(self.model, self.data, Q, V, U)
+        return a[idx].tolist()
 
 
 def rk4(model, q, qd, u, dt):
@@ -220,13 +258,14 @@ class StandInRobot(Node):
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
-    parser.add_argument('model', choices=('one_link', 'two_link'))
+    parser.add_argument('model', choices=('one_link', 'two_link', 'ur5'))
     parser.add_argument('--duration', type=float, required=True)
     parser.add_argument('--output', required=True)
     parser.add_argument('--priority', type=int, default=0,
                         help='SCHED_FIFO priority of every thread of the process')
     parser.add_argument('--joints', help="the joints' names, comma-separated (the model's "
                         'own if not given)')
+    parser.add_argument('--description', help="the UR5's URDF")
     args, ros_args = parser.parse_known_args(argv)
     # the loop thread gets the interpreter within 0.2 ms of asking (5 ms by default: periods
     # missed while the executor's thread runs callbacks)
@@ -236,7 +275,8 @@ def main(argv=None) -> int:
     # makes no cycles that outlive it
     gc.disable()
     rclpy.init(args=ros_args)
-    model = OneLink() if args.model == 'one_link' else TwoLink()
+    model = {'one_link': OneLink, 'two_link': TwoLink,
+             'ur5': lambda: UR5(args.description)}[args.model]()
     if args.joints:
         names = tuple(args.joints.split(','))
         assert len(names) == len(model.joints), f'{len(model.joints)} joint names'

@@ -6,7 +6,8 @@ M(q) and the bias forces at random states, for the UR5 and the Panda (its finger
 of the example-robot-data wheel. The structure built from config/models/two_link.urdf is
 the package's hand-derived two-link model, and its nominal start matches an arm equal to its
 model exactly. Joints are read by name, in any order. Bad descriptions are refused in one
-line naming the file and the element.
+line naming the file and the element. The shipped UR5 and Panda configurations reach their
+figures on the nominal arm (doc/arms.md), and the base parameters give the full ones' run.
 """
 
 import os
@@ -114,6 +115,9 @@ def test_the_base_parameters_give_the_same_torques_with_fewer_parameters():
         tau = full._regressor(q, v, a) @ full.pi_hat
         np.testing.assert_allclose((full._regressor(q, v, a) @ base.basis) @ base.theta_hat,
                                    tau, rtol=1e-9, atol=1e-9)
+    # the same parameters whenever it is built: a campaign's trials share one structure's
+    # regressor, each trial's theta1_hat in its own structure's basis
+    np.testing.assert_array_equal(structure('panda', regressor='base').basis, base.basis)
 
 
 class Shuffled(MujocoPlant):
@@ -158,7 +162,9 @@ def test_the_joints_are_read_by_name_in_any_order():
 
 @pytest.mark.parametrize('edit, where, expected', [
     (lambda t: t.replace('<robot name="two_link">', '<robot name="two_link"'),
-     'structure.description', 'a robot description Pinocchio parses'),
+     'structure.description', 'a robot description that parses as XML'),
+    (lambda t: '<?xml version="1.0"?>\n<notarobot/>\n',
+     'structure.description', "Could not find the 'robot' element"),
     (lambda t: t.replace('type="revolute">\n    <parent link="base"/>',
                          'type="floating">\n    <parent link="base"/>'),
      'structure.description', 'a fixed-base serial arm'),
@@ -215,3 +221,72 @@ def test_a_locked_joint_is_welded_where_its_position_puts_it():
 def test_the_descriptions_come_from_the_wheel():
     for path, _ in ARMS.values():
         assert os.path.isfile(package_file(path)), path
+
+
+#: The nominal runs (adaptive-ros-sim config/<arm>_1khz.yaml, deterministic): each joint's
+#: max |q - q_r| (rad) and max |u| (N m) over the 3 s, the payload at 0.5 s, the tuned gains
+NOMINAL = {'ur5_1khz': ((5.666e-06, 1.870e-05, 3.887e-05, 5.552e-05, 8.781e-06, 1.240e-05),
+                        (7.174, 57.90, 28.06, 2.008, 0.7554, 0.1174)),
+           'panda_1khz': ((4.485e-06, 2.972e-05, 1.122e-05, 8.374e-05, 9.619e-05, 9.349e-05,
+                           9.389e-05),
+                          (6.579, 21.22, 13.29, 37.74, 1.878, 4.287, 0.02354))}
+
+
+@pytest.fixture(scope='module', params=sorted(NOMINAL))
+def nominal(request):
+    exp = load_experiment(f'{CONFIG}/{request.param}.yaml')
+    plant_, reference, controller = exp.build()
+    steps = int(round(exp.duration * 1e9 / exp.sample_period_ns))
+    run = run_closed_loop(plant_, reference, controller, exp.sample_period_ns, steps,
+                          exp.supervisor(controller))
+    return request.param, run, controller
+
+
+def test_a_nominal_arm_run_reaches_its_figures(nominal):
+    name, run, controller = nominal
+    errors, efforts = NOMINAL[name]
+    N = len(errors)
+    assert run.diverged_at_ns is None and len(run.t_ns) == 3001
+    e = np.abs(run.x[:, :N]).max(axis=0)
+    np.testing.assert_allclose(e, errors, rtol=1e-3)
+    np.testing.assert_allclose(np.abs(run.u).max(axis=0), efforts, rtol=1e-3)
+    # what the arms are for: every joint within 5e-4 rad, inside the description's limits
+    assert e.max() <= 5e-4
+    assert not run.saturated.any()
+    assert np.all(np.abs(run.u).max(axis=0) < controller.structure.effort_limits)
+
+
+def test_the_base_parameters_give_the_same_closed_loop():
+    # a scalar adaptation gain moves theta1_hat only within the regressor's row space: the
+    # base parameters' run is the full one's (measured apart by 2.2e-16 rad, 1.3e-10 N m)
+    runs = []
+    for kind in ('full', 'base'):
+        exp = load_experiment(f'{CONFIG}/ur5_1khz.yaml')
+        exp.nodes['adaptive_controller']['parameters.regressor'] = kind
+        plant_, reference, controller = exp.build()
+        runs.append(run_closed_loop(plant_, reference, controller, exp.sample_period_ns, 600))
+    full, base = runs
+    assert base.adaptive.shape[1] < full.adaptive.shape[1]
+    assert np.abs(full.x).max() > 1e-5
+    np.testing.assert_allclose(base.positions, full.positions, rtol=0, atol=1e-14)
+    np.testing.assert_allclose(base.u, full.u, rtol=0, atol=5e-10)
+
+
+def test_a_description_is_found_in_a_ros_packages_share_directory(tmp_path, monkeypatch):
+    # 'my_robot_description/urdf/arm.urdf' where that package is installed (rosdep, colcon)
+    import ament_index_python.packages as index
+    share = tmp_path / 'install' / 'share'
+    (share / 'my_robot_description' / 'urdf').mkdir(parents=True)
+    urdf = share / 'my_robot_description' / 'urdf' / 'arm.urdf'
+    urdf.write_text(open(TWO_LINK, encoding='utf-8').read())
+
+    def found(name):
+        if name != 'my_robot_description':
+            raise index.PackageNotFoundError(name)
+        return str(share / name)
+
+    monkeypatch.setattr(index, 'get_package_share_directory', found)
+    monkeypatch.chdir(tmp_path)
+    assert package_file('my_robot_description/urdf/arm.urdf') == str(urdf)
+    assert ArmStructure({'description': 'my_robot_description/urdf/arm.urdf'}).path == str(urdf)
+    assert package_file('other_description/urdf/arm.urdf') == 'other_description/urdf/arm.urdf'

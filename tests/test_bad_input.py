@@ -64,6 +64,43 @@ def files(tmp_path_factory):
         tree = yaml.safe_load(open(f'{CONFIG}/two_link_mujoco.yaml', encoding='utf-8'))
         tree['/**/plant_simulator']['ros__parameters']['parameters']['model'] = str(path)
         (d / f'{name}.yaml').write_text(yaml.safe_dump(tree))
+    # arms from their descriptions: the controller's description (the plant's is the UR5's)
+    # not XML, not a URDF, a floating base, a negative mass; a locked joint the Panda
+    # lacks; the plant's description with a floating base or a negative mass; an MJCF
+    # whose mesh is not there
+    urdf = open(f'{CONFIG}/models/two_link.urdf', encoding='utf-8').read()
+    descriptions = {
+        'd_not_xml': urdf.replace('<robot name="two_link">', '<robot name="two_link"'),
+        'd_not_urdf': '<?xml version="1.0"?>\n<notarobot/>\n',
+        'd_floating': urdf.replace('type="revolute">\n    <parent link="base"/>',
+                                   'type="floating">\n    <parent link="base"/>'),
+        'd_mass': urdf.replace('<mass value="1.0"/>', '<mass value="-1.0"/>', 1)}
+    for name, text in descriptions.items():
+        (d / f'{name}.urdf').write_text(text)
+        tree = yaml.safe_load(open(f'{CONFIG}/ur5_1khz.yaml', encoding='utf-8'))
+        tree['/**/adaptive_controller']['ros__parameters']['parameters']['description'] = \
+            str(d / f'{name}.urdf')
+        (d / f'{name}.yaml').write_text(yaml.safe_dump(tree))
+        tree = yaml.safe_load(open(f'{CONFIG}/ur5_1khz.yaml', encoding='utf-8'))
+        plant = tree['/**/plant_simulator']['ros__parameters']['parameters']
+        plant['model'] = str(d / f'{name}.urdf')
+        del plant['payload_body']
+        (d / f'p_{name}.yaml').write_text(yaml.safe_dump(tree))
+    tree = yaml.safe_load(open(f'{CONFIG}/panda_1khz.yaml', encoding='utf-8'))
+    tree['/**/adaptive_controller']['ros__parameters']['parameters']['locked_joints'] = \
+        ['panda_finger_joint1', 'panda_finger_joint9']
+    (d / 'd_locked.yaml').write_text(yaml.safe_dump(tree))
+    (d / 'mesh.xml').write_text(model.replace(
+        '<worldbody>', '<asset><mesh name="m" file="missing.stl"/></asset>\n  <worldbody>'))
+    tree = yaml.safe_load(open(f'{CONFIG}/two_link_mujoco.yaml', encoding='utf-8'))
+    tree['/**/plant_simulator']['ros__parameters']['parameters']['model'] = str(d / 'mesh.xml')
+    (d / 'mj_mesh.yaml').write_text(yaml.safe_dump(tree))
+    # baselines: a controller that is not one, a gain of the wrong length
+    for name, change in (('no_controller', {'controller': 'nope'}),
+                         ('bad_gain', {'gains': {'kp': [1.0, 2.0]}})):
+        tree = yaml.safe_load(open(f'{CONFIG}/ur5_1khz_pid.yaml', encoding='utf-8'))
+        tree['/**/adaptive_controller']['ros__parameters'].update(change)
+        (d / f'{name}.yaml').write_text(yaml.safe_dump(tree))
     # campaigns: an unknown key, an unknown distribution, a parameter the experiment lacks
     good = {'experiment': f'{CONFIG}/one_link.yaml', 'trials': 2,
             'draw': {'plant_simulator.parameters.m': {'uniform': [0.8, 1.2]}}}
@@ -82,6 +119,7 @@ def files(tmp_path_factory):
     for name, change in (('t_key', {'budget': 3}), ('t_sampler', {'sampler': 'grid'}),
                          ('t_gain', {'search': {'adaptive_controller.structure': [0.5, 2.0]}}),
                          ('t_bounds', {'search': {'adaptive_controller.Y': [2.0, 0.5]}}),
+                         ('t_saturated', {'cost': {'saturated_samples': -1}}),
                          ('t_ok', {})):
         (d / f'{name}.yaml').write_text(yaml.safe_dump({**tune, **change}))
     from adaptive_ros.tools import sim
@@ -90,6 +128,13 @@ def files(tmp_path_factory):
     data = (d / 'run' / 'run.mcap').read_bytes()
     (d / 'cut.mcap').write_bytes(data[:len(data) // 2])
     return d
+
+
+#: (file, what the refusal says besides the parameter and the file)
+ARM_DESCRIPTIONS = (('d_not_xml', ('a robot description that parses as XML', 'line 9')),
+                    ('d_not_urdf', ('a robot description Pinocchio parses', "'robot' element")),
+                    ('d_floating', ('a fixed-base serial arm', 'shoulder is a FreeFlyer')),
+                    ('d_mass', ('links of positive mass', 'link link1: mass -1.0')))
 
 
 def rows():
@@ -115,6 +160,19 @@ def rows():
             'an MJCF file MuJoCo loads', 'notes.txt')
         add(exe, ['{d}/mj_position.yaml'], 'plant_simulator.parameters.model',
             'motor (effort) actuators only', 'elbow_motor')
+        add(exe, ['{d}/mj_mesh.yaml'], 'plant_simulator.parameters.model', 'missing.stl')
+        add(exe, ['{d}/no_controller.yaml'], 'adaptive_controller.controller',
+            "one of ['pid', 'slotine_li'] or 'module:Class'", 'nope')
+        add(exe, ['{d}/bad_gain.yaml'], 'adaptive_controller.gains.kp', '1 or 6 numbers')
+        for case, expected in ARM_DESCRIPTIONS:
+            add(exe, [f'{{d}}/{case}.yaml'], 'adaptive_controller.parameters.description',
+                f'{case}.urdf', *expected)
+        add(exe, ['{d}/d_locked.yaml'], 'adaptive_controller.parameters.locked_joints',
+            'panda_finger_joint9')
+        add(exe, ['{d}/p_d_floating.yaml'], 'plant_simulator.parameters.model',
+            'free joint', "'link1'", 'd_floating.urdf')
+        add(exe, ['{d}/p_d_mass.yaml'], 'plant_simulator.parameters.model',
+            'mass and inertia of moving bodies', "'link1'", 'd_mass.urdf')
     camp = 'adaptive-ros-campaign'
     add(camp, ['{d}/missing.yaml', '--output', '{d}/c'], 'campaign', 'an existing file')
     add(camp, ['{d}/binary.yaml', '--output', '{d}/c'], 'a well-formed YAML file')
@@ -130,6 +188,13 @@ def rows():
         'factors > 0')
     add(camp, ['{d}/c_ok.yaml', '--output', '{d}/c', '--scheduler', 'tcp://127.0.0.1:9'],
         '--scheduler', 'a reachable Dask scheduler')
+    add('adaptive-ros-compare', ['{d}/missing.yaml', '--output', '{d}/c'], 'campaign',
+        'an existing file')
+    add('adaptive-ros-compare', ['{d}/c_ok.yaml', '{d}/c_ok.yaml', '--output', '{d}/c'],
+        'campaigns', 'files of distinct names')
+    add('adaptive-ros-compare', ['{d}/c_key.yaml', '--output', '{d}/c'], 'campaign.trails')
+    add('adaptive-ros-compare', ['{d}/c_ok.yaml', '--output', '{d}/notes.txt'], '--output',
+        'a directory')
     add('adaptive-ros-tune', ['{d}/t_ok.yaml', '--output', '{d}/t', '--scheduler',
                               'tcp://127.0.0.1:9'], '--scheduler', 'a reachable Dask scheduler')
     add('adaptive-ros-tune', ['{d}/missing.yaml', '--output', '{d}/t'], 'tune', 'an existing file')
@@ -140,6 +205,8 @@ def rows():
         'tune.search.adaptive_controller.structure', 'a gain the experiment sets')
     add('adaptive-ros-tune', ['{d}/t_bounds.yaml', '--output', '{d}/t'],
         'tune.search.adaptive_controller.Y', '0 < low < high')
+    add('adaptive-ros-tune', ['{d}/t_saturated.yaml', '--output', '{d}/t'],
+        'tune.cost.saturated_samples', 'an integer >= 0')
     add('adaptive-ros-tune', ['{d}/t_key.yaml', '--output', '{d}/notes.txt'], '--output',
         'a directory')
     add('adaptive-ros-experiment', [one, '--domain-id', '300'], '--domain-id', 'an integer 0-232')
@@ -178,6 +245,11 @@ def rows():
                            ('mj_position', 'motor (effort) actuators only')):
         add('plant_simulator', ['--ros-args', '--params-file', f'{{d}}/{case}.yaml'],
             'plant_simulator.parameters.model', expected)
+    for case, expected in ARM_DESCRIPTIONS[:2]:
+        add('adaptive_controller', ['--ros-args', '--params-file', f'{{d}}/{case}.yaml'],
+            'adaptive_controller.parameters.description', f'{case}.urdf', *expected)
+    add('plant_simulator', ['--ros-args', '--params-file', '{d}/mj_mesh.yaml'],
+        'plant_simulator.parameters.model', 'missing.stl')
     add('mcap_recorder', ['--ros-args', '-p', 'output:={d}/a_dir'], 'output', 'not a directory')
     add('mcap_recorder', ['--ros-args', '-p', 'output:={d}/notes.txt/run.mcap'], 'output',
         'a directory')

@@ -7,6 +7,7 @@ from adaptive_ros.batch import build_trials
 from adaptive_ros.batch import run_batch
 from adaptive_ros.config import load_experiment
 from adaptive_ros.tools.bench import bench_offline
+from adaptive_ros.tools.bench import bench_period
 from adaptive_ros.tools.bench import bench_step
 from adaptive_ros.tools.bench import EXAMPLES
 from adaptive_ros.tools.bench import plain_flexible_joint_batch
@@ -45,3 +46,12 @@ def test_the_plain_batch_baseline_is_the_packages_batch():
     link = ours.record['positions'][:, steps, 0]
     assert link[0] == pytest.approx(LINK_AT_HALF_A_SECOND, rel=1e-9)   # moving
     assert np.abs(plain['final_link'] - link).max() <= 1e-13 * np.abs(link).max()
+
+
+def test_a_control_periods_work_is_timed_on_the_experiments_own_states():
+    # the row's sizes are the structure's (the UR5's base parameters: 42), and the time is
+    # the supervisor's whole sample, the same run as the offline loop's
+    r = bench_period('ur5_1khz', {'regressor': 'base'}, steps=200)
+    assert r['dims'] == 'N=6 p=42' and r['example'] == 'ur5_1khz regressor=base'
+    assert 0.0 < r['median_us'] <= r['p99_us']
+    assert r['share_of_period'] == pytest.approx(r['median_us'] * 1e3 / 1_000_000)

@@ -50,11 +50,14 @@ def offline(name, duration):
 # (0.146 s), effort (0.084 s) and the mass change (0.5 s); the flexible joint past its largest
 # error (0.859 s) and effort (1.001 s); the paper's gains past their largest effort (0.999 s);
 # the arms past their largest errors (1.04, 2.06 s) and efforts (3.03 s); van der Pol past
-# its largest effort (9.01 s), to 15 s of its 60; the flexible joint at 1 kHz its whole move.
-# The offline tests (test_examples, test_two_link, test_robot_rates) run the whole of each.
+# its largest effort (9.01 s), to 15 s of its 60; the flexible joint at 1 kHz its whole move;
+# the UR5 from its description past the payload (0.5 s): six joints through MuJoCo and
+# Pinocchio in separate processes; Slotine-Li in the controller node (controller:
+# slotine_li) a third of a second. The offline tests (test_examples, test_two_link,
+# test_robot_rates, test_arm, test_baselines) run the whole of each.
 CASES = {'one_link': 0.6, 'flexible_joint': 1.002, 'van_der_pol': 15.0,
          'flexible_joint_paper': 1.0, 'two_link': 3.1, 'two_link_mujoco': 3.1,
-         'flexible_joint_1khz': 1.5}
+         'flexible_joint_1khz': 1.5, 'ur5_1khz': 0.6, 'ur5_1khz_slotine_li': 0.3}
 #: van der Pol's |x(15 s)| / |x(0)| (the offline runner's, to the digits measured)
 VDP_DECAY_15S = 0.1280016461861764
 
@@ -116,6 +119,17 @@ def test_bounds_on_what_a_subscriber_received(experiment):
         assert np.all(np.abs(u).max(axis=0) <= np.array(ARM_FIGURES['1 kHz max |u|']) * within)
         assert np.abs(recorded.x[:, :2]).max(axis=0).tolist() == pytest.approx(
             ARM_FIGURES['1 kHz max |e|'], rel=1e-9)
+    elif name.startswith('ur5_1khz'):
+        # each joint's command by the description's name, and what the recorder received
+        # is the offline run's, number for number
+        run = offline(name, CASES[name])
+        assert all(list(cmd[t].name) == list(run.command_joints) for t in stamps)
+        assert len(run.command_joints) == 6
+        u = np.array([cmd[t].effort for t in stamps])
+        assert np.array_equal(u, run.u)
+        q = np.array([[js[t].position[js[t].name.index(j)] for j in run.joint_names]
+                      for t in stamps])
+        assert np.array_equal(q, run.positions)
     elif name == 'flexible_joint_paper':
         assert np.abs(recorded.u).max() <= FIGURES['paper gains max |u|'] * within
         assert np.abs(recorded.positions[:, 0]).max() < 1e-3      # the link barely moves

@@ -19,7 +19,13 @@ import yaml
 from adaptive_ros.tools import tune as cli
 from conftest import CONFIG
 
-TUNED = sorted(f[:-5] for f in os.listdir(os.path.join(CONFIG, 'tuning')) if f.endswith('.yaml'))
+TUNE_FILES = sorted(f[:-5] for f in os.listdir(os.path.join(CONFIG, 'tuning'))
+                    if f.endswith('.yaml'))
+#: tune files whose configuration still holds their start (their headers say so): the
+#: baselines not tuned yet (doc/baselines.md)
+NOT_RUN = [n for n in TUNE_FILES if '# Not run yet' in
+           open(os.path.join(CONFIG, 'tuning', f'{n}.yaml'), encoding='utf-8').read()]
+TUNED = [n for n in TUNE_FILES if n not in NOT_RUN]
 
 
 @pytest.mark.slow

@@ -13,10 +13,12 @@ import pytest
 import yaml
 
 from adaptive_ros.batch.campaign import run_chunk
+from adaptive_ros.batch.tune import apply_gains
 from adaptive_ros.batch.tune import candidate
 from adaptive_ros.batch.tune import cost
 from adaptive_ros.batch.tune import load_tune
 from adaptive_ros.config import load_experiment
+from adaptive_ros.core.matrices import ConfigurationError
 from adaptive_ros.tools import tune as cli
 from conftest import CONFIG
 
@@ -118,7 +120,7 @@ def test_the_cost_is_the_percentile_of_the_max_errors_asked_for(tmp_path):
     # a skewed set: its median, its 95th percentile and its largest all differ
     err = np.array([1e-4] * 15 + [2e-4, 5e-4, 1e-3, 4e-3, 9e-3])
     columns = {'max_error': err, 'max_effort': np.full(20, 10.0),
-               'failed': np.zeros(20, bool)}
+               'failed': np.zeros(20, bool), 'saturated_samples': np.zeros(20, int)}
     for pct in (95, 50, 80):
         spec = load_tune(write(tmp_path, cost={'percentile': pct, 'effort_limit': 50.0}))
         # the percentile by its definition: linear between the sorted values around rank
@@ -135,7 +137,7 @@ def test_the_cost_is_the_percentile_of_the_max_errors_asked_for(tmp_path):
 def test_a_trial_over_the_effort_limit_or_failed_makes_the_candidate_infeasible(tmp_path):
     spec = load_tune(write(tmp_path, cost={'percentile': 95, 'effort_limit': 50.0}))
     base = {'max_error': np.full(10, 1e-4), 'max_effort': np.full(10, 50.0),
-            'failed': np.zeros(10, bool)}
+            'failed': np.zeros(10, bool), 'saturated_samples': np.array([0] * 9 + [3])}
     assert cost(spec, base)[0] == pytest.approx(1e-4)            # at the limit: feasible
     over = dict(base, max_effort=np.array([50.0] * 8 + [50.5, 60.0]))
     value, figures = cost(spec, over)
@@ -144,6 +146,12 @@ def test_a_trial_over_the_effort_limit_or_failed_makes_the_candidate_infeasible(
     assert cost(spec, failed)[0] == 1.3 and cost(spec, failed)[1]['failed'] == 1
     nan = dict(base, max_effort=np.array([np.nan] + [10.0] * 9))  # a trial with no figure
     assert cost(spec, nan)[0] == 1.1
+    # saturated samples count only when bounded: at the bound feasible, over it not
+    for bound, expected in ((3, 1e-4), (2, 1.1), (0, 1.1)):
+        spec = load_tune(write(tmp_path, cost={'effort_limit': 50.0,
+                                               'saturated_samples': bound}))
+        assert cost(spec, base)[0] == pytest.approx(expected), bound
+    assert cost(spec, base)[1]['saturated'] == 1
 
 
 def test_every_gain_is_searched_log_uniformly_in_its_bounds(study):
@@ -168,3 +176,37 @@ def test_every_gain_is_searched_log_uniformly_in_its_bounds(study):
     # the start itself came first (every factor 1), then the search's own
     assert trials[0].params == dict.fromkeys(SPEC['search'], 1.0)
     assert any(t.params != trials[0].params for t in trials[1:])
+
+
+def test_apply_writes_each_gain_in_its_own_line_nested_ones_too():
+    # a structure's parameter (parameters.poles) in the section's parameters: mapping, a
+    # node's own gain in its line; every other line, comments and all, as it was
+    text = open(f'{CONFIG}/ur5_1khz.yaml', encoding='utf-8').read()
+    new = apply_gains(text, {'adaptive_controller': {'parameters.poles': 150.0,
+                                                     'P1': [0.01]}})
+    changed = [(a, b) for a, b in zip(text.split('\n'), new.split('\n')) if a != b]
+    assert len(new.split('\n')) == len(text.split('\n')) and len(changed) == 2, changed
+    assert changed[0][1].startswith('      poles: 150.0 ') and '# A_c' in changed[0][1]
+    assert changed[1][1] == '    P1: [0.01]'
+    tree = yaml.safe_load(new)['/**/adaptive_controller']['ros__parameters']
+    assert tree['parameters']['poles'] == 150.0 and tree['P1'] == [0.01]
+    # a name the section has no mapping for is refused, naming it
+    with pytest.raises(ConfigurationError, match="a mapping structure: in the node's section"):
+        apply_gains(text, {'adaptive_controller': {'structure.poles': 1.0}})
+
+
+def test_a_file_apply_cannot_write_is_refused_before_the_search(tmp_path):
+    # after a search of an hour the file must still be whole: it is checked first, and
+    # written whole or not at all
+    target = tmp_path / 'ur5.yaml'
+    original = open(f'{CONFIG}/ur5_1khz.yaml', encoding='utf-8').read().replace(
+        '    parameters:\n      description', '    params:\n      description', 1)
+    target.write_text(original)
+    tune = tmp_path / 'tune.yaml'
+    tune.write_text(open(f'{CONFIG}/tuning/ur5_1khz.yaml', encoding='utf-8').read().replace(
+        'experiment: ../ur5_1khz.yaml', f'experiment: {CONFIG}/ur5_1khz.yaml'))
+    out = tmp_path / 'out'
+    code = cli.main([str(tune), '--output', str(out), '--apply', str(target)])
+    assert code == 2
+    assert target.read_text() == original
+    assert not (out / 'study.db').exists()

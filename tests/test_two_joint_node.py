@@ -86,3 +86,37 @@ def test_two_joints_by_name_with_a_limit_each(node):
     # at the start the shoulder holds the arm against gravity beyond its limit; the elbow not
     assert abs(answers[0][0]) > LIMITS[0] and abs(answers[0][1]) < LIMITS[1]
     assert commands[0].effort[0] == np.sign(answers[0][0]) * LIMITS[0]
+
+
+def test_command_joints_in_another_order_reorder_the_forward_command_only():
+    # forward_command_controller takes its array in its own joints' order: the structure's
+    # own names in another order reorder that array; effort_command keeps them by name, and
+    # joints in another order read the same joints (by name)
+    context = rclpy.Context()
+    init_in_process(context, [
+        '--ros-args', '--params-file', FILE, *node_parameters(
+            {'adaptive_controller': {'effort_limit': LIMITS, 'watchdog_timeout': 0.0,
+                                     'command_joints': ['elbow', 'shoulder'],
+                                     'joints': ['elbow', 'shoulder']}})])
+    node = AdaptiveControllerNode(context=context)
+    try:
+        captured = {'command': Captured(JointState), 'forward': Captured(Float64MultiArray)}
+        node.pub_command.publish = captured['command'].publish
+        node.pub_forward.publish = captured['forward'].publish
+        node.pub_state.publish = lambda msg: None
+        core = load_experiment(FILE).build()[2]
+        ref = np.array([-1.0, 0.0, 0.0, 1.0, 0.0, 0.0])
+        q, w = [-0.98, 0.95], [0.5, 0.4]
+        data_ref, data_js = sample(0, q, w, ref)
+        node.on_reference(data_ref)
+        node.on_state(data_js)
+        x, F, w_bar = core.structure.evaluate(0.0, np.array(q), np.array(w), ref)
+        u = np.clip(core._gained(np.array(q), core.law.effort(F, w_bar)), -np.array(LIMITS),
+                    LIMITS)
+        cmd, = captured['command'].messages
+        fwd, = captured['forward'].messages
+        assert list(cmd.name) == ['shoulder', 'elbow'] and list(cmd.effort) == list(u)
+        assert list(fwd.data) == [u[1], u[0]] and u[0] != u[1]
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)

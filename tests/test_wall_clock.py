@@ -33,6 +33,7 @@ import pytest
 from rclpy.node import Node
 from std_srvs.srv import Trigger
 
+from adaptive_ros.inputs import package_file
 from adaptive_ros.tools.lifecycle import LifecycleClient
 from conftest import CONFIG
 from ros_helpers import call_service
@@ -53,10 +54,22 @@ RESTART_AT = 2.0                # s after ~/start
 ROBOT_PRIORITY, NODE_PRIORITY = 50, 45
 # model, configuration, reference columns of each joint's q_r, the run after ~/start (s),
 # the parameter change (s after ~/start), the reference generator's own settings (a second
-# file: a -p loses to the configuration's section for the node). Two-link: the file's one
-# cycle, out (1.5 s), a rest, back with the payload coming at 3 s, at rest from 4 s
-CASES = {'one_link': ('one_link_1khz.yaml', (0,), 6.0, 3.0, ()),
-         'two_link': ('two_link_1khz.yaml', (0, 3), 6.0, 3.0, ())}
+# file: a -p loses to the configuration's section for the node), the controller's. Two-link:
+# the file's one cycle, out (1.5 s), a rest, back with the payload coming at 3 s, at rest
+# from 4 s. UR5: every joint out (1 s) with the payload at 0.5 s, a rest, back, in the
+# robot's own joint order (its commands taken in that order too: command_joints)
+UR5_ORDER = ('wrist_1_joint', 'shoulder_pan_joint', 'wrist_3_joint', 'elbow_joint',
+             'shoulder_lift_joint', 'wrist_2_joint')
+UR5_JOINTS = ('shoulder_pan_joint', 'shoulder_lift_joint', 'elbow_joint', 'wrist_1_joint',
+              'wrist_2_joint', 'wrist_3_joint')           # the description's, q<j>_r
+CASES = {'one_link': ('one_link_1khz.yaml', (0,), 6.0, 3.0, (), ()),
+         'two_link': ('two_link_1khz.yaml', (0, 3), 6.0, 3.0, (), ()),
+         'ur5': ('ur5_1khz.yaml', tuple(3 * UR5_JOINTS.index(j) for j in UR5_ORDER), 3.0, 0.5,
+                 (), ('-p', f"command_joints:=[{','.join(UR5_ORDER)}]"))}
+#: the stand-in's own arguments
+ROBOT_ARGS = {'ur5': ('--description',
+                      package_file('example-robot-data/robots/ur_description/urdf/'
+                                   'ur5_robot.urdf'))}
 
 
 #: the bare loop's largest share of wake-ups over a period late for a run to count
@@ -132,7 +145,7 @@ class Robot:
         self.proc = subprocess.Popen(
             [sys.executable, os.path.join(HERE, 'stand_in_robot.py'), model, '--duration',
              '120', '--output', log, '--priority', str(ROBOT_PRIORITY),
-             *(['--joints', ','.join(joints)] if joints else [])],
+             *(['--joints', ','.join(joints)] if joints else []), *ROBOT_ARGS.get(model, ())],
             env=ros_env(domain), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
             stdin=subprocess.PIPE, text=True)
         self.commanded = threading.Event()
@@ -262,7 +275,7 @@ def run(tmp_path, model, restart=None, seconds=None):
 
 def run_robot(tmp_path, model, restart=None, seconds=None):
     """Robot first, then the reference (waiting) and the controller; ~/start once it answers."""
-    config_name, columns, own_seconds, event, reference_args = CASES[model]
+    config_name, columns, own_seconds, event, reference_args, controller_args = CASES[model]
     seconds = seconds or own_seconds
     config = f'{CONFIG}/{config_name}'
     domain = new_domain_id()
@@ -278,7 +291,7 @@ def run_robot(tmp_path, model, restart=None, seconds=None):
                              'mode:=real_time', '-p', 'wait_for_start:=true', '-p',
                              f'thread_priority:={reference_priority}', *reference_args,
                              domain_id=domain)
-    ctrl = controller(config, domain)
+    ctrl = controller(config, domain, *controller_args)
     standby = Standby(config, domain) if restart == 'standby' else None
     outputs = {}
     try:
@@ -419,6 +432,32 @@ def test_the_stand_in_is_the_packages_robot(model, changed):
         ours = np.array(plant.rhs(0.0, x.tolist(), u.tolist()))[1::2]
         np.testing.assert_allclose(stand_in.accel(list(q), list(qd), list(u)), ours,
                                    rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize('changed', [False, True])
+def test_the_stand_in_ur5_is_the_packages_robot(changed):
+    # Pinocchio's ABA in the stand-in, MuJoCo in the package's plant: the same URDF, the
+    # same accelerations (joints in the robot's order), before and after the payload
+    sys.path.insert(0, HERE)
+    import stand_in_robot
+    from adaptive_ros.config import load_experiment
+    stand_in = stand_in_robot.UR5(ROBOT_ARGS['ur5'][1])
+    assert stand_in.joints == UR5_ORDER
+    plant = load_experiment(f"{CONFIG}/{CASES['ur5'][0]}").build()[0]
+    assert plant.joint_names == UR5_JOINTS
+    if changed:
+        stand_in.event()
+        plant.params['mass.payload'] = 1.0
+        plant._push_params()
+    order = [UR5_JOINTS.index(j) for j in UR5_ORDER]
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        q, qd, u = rng.uniform(-2, 2, 6), rng.uniform(-2, 2, 6), rng.uniform(-20, 20, 6)
+        plant.data.ctrl[plant._actuators] = u
+        plant._set_state(np.concatenate([q, qd]))
+        ours = plant.data.qacc[plant._qvel][order]
+        theirs = stand_in.accel(list(q[order]), list(qd[order]), list(u[order]))
+        np.testing.assert_allclose(theirs, ours, rtol=1e-12, atol=1e-12 * np.abs(ours).max())
 
 
 #: ms of the robot's clock without a new command that a standby's take-over shows (its

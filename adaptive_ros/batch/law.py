@@ -399,3 +399,53 @@ class BatchController:
                 used[faulted] = law.vector[faulted]
             saturated = saturated & ~faulted
         return u, x, law.V_s(x) if params else None, used, saturated, faulted
+
+
+class TrialByTrial:
+    """
+    N controllers with no batched form (a baseline's), each its own supervisor's step.
+
+    The interface of :class:`BatchController` (``sample``, ``keep``, ``law.n``, ``law.m``,
+    ``law.vector``), each trial's step :meth:`Supervisor.sample` itself: one run's numbers
+    by construction. A trial not ``live`` (diverged) is left alone: zero effort and state.
+    """
+
+    class _Law:
+        def __init__(self, controllers):
+            first = controllers[0].law
+            self.n, self.m = first.n, first.m
+            self.controllers = controllers
+
+        @property
+        def vector(self) -> np.ndarray:
+            return np.array([c.law.state.vector for c in self.controllers])
+
+    def __init__(self, controllers: list, supervisors: list):
+        dims = {(c.law.n, c.law.m, c.law.p) for c in controllers}
+        if len(dims) != 1:
+            raise ValueError(f'trials with different law dimensions: {sorted(dims)}')
+        self.controllers, self.supervisors = list(controllers), list(supervisors)
+        self.law = self._Law(self.controllers)
+        self.N = len(controllers)
+
+    def keep(self, idx: np.ndarray) -> None:
+        """Keep only the trials ``idx``."""
+        self.controllers = [self.controllers[i] for i in idx]
+        self.supervisors = [self.supervisors[i] for i in idx]
+        self.law = self._Law(self.controllers)
+        self.N = len(idx)
+
+    def sample(self, t_ns: int, positions, velocities, reference, live, params: bool = True):
+        """Return what BatchController.sample returns, from each trial's supervisor."""
+        law = self.law
+        u, x = np.zeros((self.N, law.m)), np.zeros((self.N, law.n))
+        V = np.zeros(self.N)
+        used = np.zeros((self.N, law.vector.shape[1])) if params else None
+        saturated, faulted = np.zeros(self.N, dtype=bool), np.zeros(self.N, dtype=bool)
+        for i in np.flatnonzero(live):
+            out = self.supervisors[i].sample(t_ns, positions[i], velocities[i], reference)
+            u[i], x[i], V[i] = out.u, out.x, out.V_s
+            saturated[i], faulted[i] = out.saturated, out.fault
+            if params:
+                used[i] = out.params
+        return u, x, V if params else None, used, saturated, faulted

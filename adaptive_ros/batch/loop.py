@@ -20,11 +20,13 @@ import time
 import numpy as np
 
 from adaptive_ros.batch.law import BatchController
+from adaptive_ros.batch.law import TrialByTrial
 from adaptive_ros.config import build_controller
 from adaptive_ros.config import build_plant
 from adaptive_ros.config import build_reference
 from adaptive_ros.config import build_supervisor
 from adaptive_ros.config import check_compatible
+from adaptive_ros.core.controller import AdaptiveController
 from adaptive_ros.core.integrate import rk4_zoh_rows
 from adaptive_ros.loop import index_map
 from adaptive_ros.loop import step_plant
@@ -216,7 +218,10 @@ def run_batch(trials: list[tuple], dt_ns: int, steps: int, record: bool = False)
     if any(type(t[1]) is not type(reference) or t[1].params != reference.params
            for t in trials):
         raise ValueError('the trials of one batch share their reference')
-    ctl = BatchController([t[2] for t in trials], [t[3] for t in trials])
+    controllers = [t[2] for t in trials]
+    # the paper's law as arrays; a baseline (no batched form) trial by trial
+    batched = all(isinstance(c, AdaptiveController) for c in controllers)
+    ctl = (BatchController if batched else TrialByTrial)(controllers, [t[3] for t in trials])
     st = trials[0][2].structure
     N, Ns = len(trials), steps + 1
     j_idx = _columns(index_map(st.joint_names, plants.joint_names, 'controller joints'),

@@ -15,7 +15,7 @@ A tune file (YAML)::
       adaptive_controller.Y: [0.1, 10.0]
       adaptive_controller.Z: [0.1, 10.0]
       adaptive_controller.A_c: [0.5, 2.0]   # on A_c: its poles (and K0, if set, with them)
-    cost: {percentile: 95, effort_limit: 150.0}
+    cost: {percentile: 95, effort_limit: 150.0}   # saturated_samples: 0 besides, optional
     sampler: tpe                       # Optuna's TPE, or cmaes (CMA-ES)
     candidates: 40
     seed: 0
@@ -23,7 +23,9 @@ A tune file (YAML)::
 The cost of a candidate is the ``percentile`` of the max tracking error over the set; a
 candidate with a trial that diverged, latched a fault or needed more than ``effort_limit``
 is infeasible and costs 1 + the fraction of trials that broke the specification (above any
-error a tracking controller is asked for, in rad).
+error a tracking controller is asked for, in rad). ``saturated_samples: k`` makes a trial
+with more than k samples at the controller's own effort limits (an arm's: its description's,
+joint by joint) break it too.
 
 With ``start``, the search and its result do not depend on the gains the experiment file
 holds: a configuration whose gains came from a tune file names it, and that tune file,
@@ -71,6 +73,7 @@ class TuneSpec:
     gains: list
     percentile: float
     effort_limit: float
+    saturated_samples: float        # most samples a trial may saturate (inf: no bound)
     sampler: str
     candidates: int
     seed: int
@@ -111,14 +114,19 @@ def load_tune(path: str) -> TuneSpec:
     if not gains:
         raise ConfigurationError('tune.search', 'at least one gain', tree['search'])
     cost = tree.get('cost') or {}
-    if set(cost) - {'percentile', 'effort_limit'}:
-        raise ConfigurationError('tune.cost', "'percentile' and 'effort_limit'", cost)
+    if set(cost) - {'percentile', 'effort_limit', 'saturated_samples'}:
+        raise ConfigurationError('tune.cost', "'percentile', 'effort_limit' and "
+                                 "'saturated_samples'", cost)
     pct = cost.get('percentile', 95)
     if not isinstance(pct, (int, float)) or not 0 <= pct <= 100:
         raise ConfigurationError('tune.cost.percentile', 'a number 0-100', pct)
     limit = cost.get('effort_limit', math.inf)
     if not isinstance(limit, (int, float)) or not limit > 0:
         raise ConfigurationError('tune.cost.effort_limit', 'a number > 0', limit)
+    saturated = cost.get('saturated_samples', math.inf)
+    if not (saturated == math.inf or (isinstance(saturated, int)
+                                      and not isinstance(saturated, bool) and saturated >= 0)):
+        raise ConfigurationError('tune.cost.saturated_samples', 'an integer >= 0', saturated)
     sampler = tree.get('sampler', 'tpe')
     if sampler not in SAMPLERS:
         raise ConfigurationError('tune.sampler', f'one of {list(SAMPLERS)}', sampler)
@@ -127,7 +135,7 @@ def load_tune(path: str) -> TuneSpec:
         if not isinstance(value, int) or isinstance(value, bool) or value < minimum:
             raise ConfigurationError(f'tune.{key}', f'an integer >= {minimum}', value)
     return TuneSpec(os.path.abspath(path), campaign, start, gains, float(pct), float(limit),
-                    sampler, candidates, seed)
+                    float(saturated), sampler, candidates, seed)
 
 
 def _start(tree, exp) -> dict:
@@ -260,9 +268,12 @@ def cost(spec: TuneSpec, columns: dict) -> tuple[float, dict]:
     """Return the cost of a candidate from its set's columns, and the figures behind it."""
     err = np.asarray(columns['max_error'], dtype=float)
     effort = np.asarray(columns['max_effort'], dtype=float)
-    broke = np.asarray(columns['failed'], dtype=bool) | ~(effort <= spec.effort_limit)
+    saturated = np.asarray(columns['saturated_samples']) > spec.saturated_samples
+    broke = (np.asarray(columns['failed'], dtype=bool) | ~(effort <= spec.effort_limit)
+             | saturated)
     figures = {'failed': int(np.count_nonzero(columns['failed'])),
                'over_effort_limit': int(np.count_nonzero(~(effort <= spec.effort_limit))),
+               'saturated': int(np.count_nonzero(saturated)),
                'max_effort': float(np.nanmax(effort))}
     if broke.any():
         return 1.0 + float(broke.mean()), figures
@@ -286,8 +297,8 @@ def apply_gains(text: str, values: dict, width: int = 99) -> str:
     ``ros__parameters``) gets the new value, its comment and every other line kept: a list
     laid out over several lines (a matrix row by row) keeps as many numbers on each, a comment
     keeps its column where the line leaves room. A parameter the section does not set is
-    added at its end. Nested names (``parameters.mu``) are not handled: a tuner searches the
-    node's own gains.
+    added at its end. A nested name (``parameters.poles``) is set in the section's mapping of
+    that name (``parameters:``, which must be there), at two more spaces a level.
     """
     lines = text.split('\n')
     for node, params in values.items():
@@ -299,13 +310,22 @@ def apply_gains(text: str, values: dict, width: int = 99) -> str:
         end = next((i for i in range(start + 1, len(lines))
                     if lines[i] and not lines[i].startswith((' ', '#'))), len(lines))
         for name, value in params.items():
-            if '.' in name:
-                raise ConfigurationError(f'{node}.{name}', 'a parameter of the node itself',
-                                         name)
-            key = f'    {name}:'
-            at = next((i for i in range(start, end) if lines[i].startswith(key)), None)
+            *parents, leaf = name.split('.')
+            lo, hi, indent = start, end, 4
+            for parent in parents:               # into the mapping ``parent:`` of the node's
+                at = next((i for i in range(lo, hi)
+                           if lines[i].startswith(' ' * indent + parent + ':')), None)
+                if at is None or lines[at].split('#')[0].strip() != parent + ':':
+                    raise ConfigurationError(f'{node}.{name}', f'a mapping {parent}: in the '
+                                             "node's section", 'none')
+                indent += 2
+                lo = at + 1
+                hi = next((i for i in range(lo, hi) if lines[i].strip()
+                           and not lines[i].startswith(' ' * indent)), hi)
+            key = ' ' * indent + f'{leaf}:'
+            at = next((i for i in range(lo, hi) if lines[i].startswith(key)), None)
             if at is None:
-                lines.insert(end, f'{key} {_flow(value)}')
+                lines.insert(hi, f'{key} {_flow(value)}')
                 end += 1
                 continue
             stop = at

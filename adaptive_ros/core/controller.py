@@ -80,6 +80,8 @@ class AdaptiveController:
         self.anti_windup = anti_windup
         self.integral_states = int(integral_states)
         self.sigma = np.zeros(self.integral_states)
+        #: u's entries in the forward command's order (command_joints reordered), or None
+        self.forward_order = None
 
     def reset(self) -> None:
         """Adaptive parameters back to their initial values, the integral states to zero."""

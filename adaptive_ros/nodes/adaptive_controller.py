@@ -387,7 +387,9 @@ class AdaptiveControllerNode(ManagedNode):
         """
         for cmd in commands:
             self.pub_command.publish(self.msg_command.pack(cmd.t_ns, effort=cmd.u))
-            self.pub_forward.publish(self.msg_forward.pack(cmd.u))
+            order = self.controller.forward_order         # command_joints' order
+            self.pub_forward.publish(self.msg_forward.pack(
+                cmd.u if order is None else cmd.u[order]))
             self.pub_state.publish(self.msg_state.pack(cmd.t_ns, position=cmd.state()))
 
     def on_watchdog(self) -> None:

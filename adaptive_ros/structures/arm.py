@@ -26,7 +26,10 @@ q_r'' as ``q<j>_r``, ``q<j>_r_dot``, ``q<j>_r_ddot`` (j = 1..N, the joint_move r
 
 from __future__ import annotations
 
+import contextlib
 import os
+import tempfile
+import xml.etree.ElementTree as ET
 
 import numpy as np
 
@@ -55,13 +58,21 @@ def load_description(path: str, name: str = 'structure.description'):
     if not found or not os.path.isfile(found):
         raise ConfigurationError(name, 'an existing URDF or MJCF file', path)
     try:
-        if found.endswith(('.xml', '.mjcf')):
-            model = pin.buildModelFromMJCF(found)
-        else:
-            model = pin.buildModelFromUrdf(found)
-    except Exception as exc:      # noqa: BLE001 - Pinocchio's own message names the element
-        text = ' '.join(str(exc).split())[:300]
-        raise ConfigurationError(name, f'a robot description Pinocchio parses ({text})',
+        ET.parse(found)
+    except ET.ParseError as exc:
+        raise ConfigurationError(name, f'a robot description that parses as XML ({exc})',
+                                 found) from None
+    with _stderr_captured() as said:
+        try:
+            if found.endswith(('.xml', '.mjcf')):
+                model = pin.buildModelFromMJCF(found)
+            else:
+                model = pin.buildModelFromUrdf(found)
+            failure = None
+        except Exception as exc:  # noqa: BLE001 - Pinocchio's own message names the element
+            failure = ' '.join((str(exc) + ' ' + said()).split())[:300]
+    if failure is not None:
+        raise ConfigurationError(name, f'a robot description Pinocchio parses ({failure})',
                                  found) from None
     for j in range(1, model.njoints):
         kind = model.joints[j].shortname()
@@ -73,6 +84,31 @@ def load_description(path: str, name: str = 'structure.description'):
             raise ConfigurationError(name, 'joints of one position each (revolute, '
                                      f'prismatic): {model.names[j]} is a {kind}', found)
     return model, found
+
+
+@contextlib.contextmanager
+def _stderr_captured():
+    """
+    Hold what C++ writes to file descriptor 2 (urdfdom's parse errors) for the error message.
+
+    Yields a function that returns it, so that a refusal stays one line.
+    """
+    with tempfile.TemporaryFile(mode='w+b') as held:
+        saved = os.dup(2)
+        os.dup2(held.fileno(), 2)
+        try:
+            yield lambda: (held.seek(0), held.read().decode('utf-8', 'replace'))[1]
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+
+
+def _link_of(model, joint: int) -> str:
+    """Return the name of the link joint ``joint`` moves (its first body frame)."""
+    for frame in model.frames:
+        if frame.parentJoint == joint and str(frame.type) == 'BODY':
+            return frame.name
+    return model.names[joint]
 
 
 class ArmStructure(Structure):
@@ -110,18 +146,24 @@ class ArmStructure(Structure):
             eig = np.linalg.eigvalsh(inertia.inertia)
             if not inertia.mass > 0.0 or eig.min() < -1e-12 * max(1.0, eig.max()):
                 raise ConfigurationError('structure.description', 'links of positive mass and '
-                                         'positive semi-definite inertia', f'{model.names[j]}: '
+                                         'positive semi-definite inertia',
+                                         f'link {_link_of(model, j)}: '
                                          f'mass {inertia.mass}, inertia eigenvalues '
                                          f'{eig.round(12).tolist()} ({self.path})')
         self.model, self.data = model, model.createData()
         self._pin = pin
         N = model.nv
+        self._eye, self._lower = np.eye(N), np.tril_indices(N, -1)
+        from scipy.linalg.lapack import dposv
+        self._dposv, self._diagonal = dposv, np.diag_indices(N)
+        self._links = 10 * (model.njoints - 1)
         self.joint_names = self.command_joints = tuple(model.names[1:])
         self.reference_signals = arm_signals(N)
         self.pi_hat = np.concatenate([model.inertias[j].toDynamicParameters()
                                       for j in range(1, model.njoints)])
         if p['friction']:
             self.pi_hat = np.concatenate([self.pi_hat, np.asarray(model.damping, float)])
+        self._Y = np.zeros((N, len(self.pi_hat)))          # evaluate's regressor, reused
         self.basis = self._base_basis() if p['regressor'] == 'base' else None
         self.theta_hat = self.pi_hat if self.basis is None else self.basis.T @ self.pi_hat
         self.n, self.s, self.d, self.m = 2 * N, 2 * N, N, N
@@ -161,10 +203,9 @@ class ArmStructure(Structure):
         rng = np.random.default_rng(0)
         rows = []
         N = self.model.nv
-        for _ in range(samples):
-            q = self._pin.randomConfiguration(self.model, -np.pi * np.ones(N),
-                                              np.pi * np.ones(N))
-            rows.append(self._regressor(q, rng.standard_normal(N), rng.standard_normal(N)))
+        for _ in range(samples):       # numpy's generator: Pinocchio's is seeded per process
+            rows.append(self._regressor(rng.uniform(-np.pi, np.pi, N), rng.standard_normal(N),
+                                        rng.standard_normal(N)))
         _, sv, vt = np.linalg.svd(np.vstack(rows), full_matrices=False)
         rank = int(np.sum(sv > sv[0] * 1e-10))
         return vt[:rank].T
@@ -173,13 +214,55 @@ class ArmStructure(Structure):
         """Return Y (N, 10 N [+ N]): M(q) a + C q' + g + F_v q' = Y pi."""
         Y = self._pin.computeJointTorqueRegressor(self.model, self.data, q, v, a)
         if self.params['friction']:
-            Y = np.hstack([Y, np.diag(v)])
+            Y = np.hstack([Y, v * self._eye])
         return Y
+
+    def gravity(self, positions) -> np.ndarray:
+        """Return the nominal gravity torques g_hat(q) (N,): Y(q, 0, 0) pi_hat."""
+        q = np.asarray(positions, dtype=float)
+        zero = np.zeros_like(q)
+        return self._regressor(q, zero, zero) @ self.pi_hat
+
+    def reference_regressor(self, q, v, v_ref, a_ref) -> np.ndarray:
+        """
+        Return Y(q, q', q_ref', q_ref'') (N, p) in this structure's parameters (Slotine-Li's).
+
+        Y pi = M(q) q_ref'' + C(q, q') q_ref' + g(q) + F_v q_ref', C of Christoffel symbols.
+        C(q, a) b is the symmetric bilinear form B(a, b) with B(v, v) = Y(q, v, 0) pi - g, so
+        it is formed from the joint-torque regressor alone (polarisation):
+        B(a, b) = [Y(q, a + b, 0) - Y(q, a, 0) - Y(q, b, 0) + Y(q, 0, 0)] pi / 2.
+        """
+        q, v = np.asarray(q, dtype=float), np.asarray(v, dtype=float)
+        v_ref, a_ref = np.asarray(v_ref, dtype=float), np.asarray(a_ref, dtype=float)
+        zero = np.zeros_like(q)
+        rnea = self._pin.computeJointTorqueRegressor
+        m, d = self.model, self.data
+        Y = rnea(m, d, q, zero, a_ref).copy() + 0.5 * (
+            rnea(m, d, q, v + v_ref, zero) - rnea(m, d, q, v, zero)
+            - rnea(m, d, q, v_ref, zero) + rnea(m, d, q, zero, zero))
+        if self.params['friction']:
+            Y = np.hstack([Y, v_ref * self._eye])
+        return Y if self.basis is None else Y @ self.basis
 
     def inertia(self, q) -> np.ndarray:
         """Return the nominal M_hat(q) (N, N), symmetric."""
-        M = self._pin.crba(self.model, self.data, q)
-        return np.triu(M) + np.triu(M, 1).T
+        M = np.array(self._pin.crba(self.model, self.data, q))   # its upper triangle
+        M[self._lower] = M.T[self._lower]
+        return M
+
+    def joint_inertias(self, samples: int = 200) -> np.ndarray:
+        """
+        Return each joint's mean inertia M_hat_jj over its range (N,), kg m^2 (or kg).
+
+        At configurations drawn uniformly within the description's position limits (+-pi
+        where it gives none); seeded: the same values every time.
+        """
+        rng = np.random.default_rng(0)
+        low, high = self.model.lowerPositionLimit.copy(), self.model.upperPositionLimit.copy()
+        open_ = ~(np.isfinite(low) & np.isfinite(high) & (high > low))
+        low[open_], high[open_] = -np.pi, np.pi
+        return np.mean([np.diag(self.inertia(rng.uniform(low, high)))
+                        for _ in range(samples)], axis=0)
 
     def defaults(self) -> dict:
         """
@@ -187,13 +270,21 @@ class ArmStructure(Structure):
 
         A_c = [[0, I], [-p^2 I, -2 p I]] (a double pole at -p, p = ``poles``), B0 = D0 = [0; I],
         K0 = K_g = [-p^2 I, -2 p I], Phi0 = -I, theta1_0 = -pi_hat (in the regressor's
-        parameters), and the effort limits the description gives its joints: each
-        row-major, as the file would give it.
+        parameters), R = diag(p^2 W, W) with W = :meth:`joint_inertias`, and the effort
+        limits the description gives its joints: each row-major, as the file would give it.
+
+        R weighs each joint's error in V_s = x^T P x (25) by its inertia: P then is W times
+        the one-joint solution, B0^T V_s'^T = 2 W (P_12 e + P_22 e') and (8) adapts with
+        w_bar^T W ~ Y^T M_hat^-1 W, like rates for every joint. With R = I the wrist's small
+        inertia (large rows of M_hat^-1 Y) made its loop the fastest: at 1 kHz a gain that
+        helped the shoulder drove the wrist unstable (doc/arms.md gives the figures).
         """
         N, p = self.model.nv, self.params['poles']
         eye, zero = np.eye(N), np.zeros((N, N))
         K_g = np.hstack([-p * p * eye, -2.0 * p * eye])
+        W = np.diag(self.joint_inertias())
         return {'A_c': np.block([[zero, eye], [K_g]]).ravel().tolist(),
+                'R': np.block([[p * p * W, zero], [zero, W]]).ravel().tolist(),
                 'B0': np.vstack([zero, eye]).ravel().tolist(),
                 'D0': np.vstack([zero, eye]).ravel().tolist(),
                 'K0': K_g.ravel().tolist(), 'Phi0': (-eye).ravel().tolist(),
@@ -205,12 +296,22 @@ class ArmStructure(Structure):
         v = np.asarray(velocities, dtype=float)
         r = np.asarray(reference, dtype=float).reshape(-1, 3)
         x = np.concatenate([q - r[:, 0], v - r[:, 1]])
-        M = self.inertia(q)
-        self._last = (positions, M)
-        Y = self._regressor(q, v, r[:, 2])
+        M = np.array(self._pin.crba(self.model, self.data, q))    # its upper triangle
+        Y = self._Y                       # [joint-torque regressor, diag(q')]: its zeros kept
+        pin = self._pin
+        Y[:, :self._links] = pin.computeJointTorqueRegressor(self.model, self.data, q, v,
+                                                             r[:, 2])
+        if self.params['friction']:
+            Y[:, self._links:][self._diagonal] = v
         if self.basis is not None:
             Y = Y @ self.basis
-        w_bar = np.linalg.solve(M, Y)
+        # w_bar = M_hat^-1 Y by Cholesky on the upper triangle (LAPACK dposv: a third of
+        # numpy's solve here, its checks and copies being most of a 6 x 6 solve's cost)
+        _, w_bar, info = self._dposv(M, Y, lower=0)
+        M[self._lower] = M.T[self._lower]
+        if info != 0:                    # not positive definite (a bad description): say so
+            w_bar = np.linalg.solve(M, Y)
+        self._last = (positions, M)
         return x, x.copy(), w_bar
 
     def input_gain(self, positions):

@@ -3,6 +3,9 @@ adaptive-ros-bench: every performance figure, each beside its baseline in the sa
 
 1. controller step (effort + update of K, Phi, theta1_hat, theta2_hat) per example,
    median and p99, beside a plain NumPy implementation written as the paper reads;
+1b. one control period's whole work (the structure's evaluation, the laws, the checks) for
+   the two-link arm and the UR5 and Panda from their descriptions (full and base
+   parameters), median and p99, and its share of the 1 ms period;
 2. offline closed loop, steps/s, beside the same loop on that baseline; the batched loop
    (1000 trials) beside it, and the flexible joint's beside a plain NumPy batch;
 3. lock-step across processes (with and without the recorder), steps/s, beside a bare
@@ -43,6 +46,9 @@ CONFIG = os.path.join(ROOT, 'config')
 EXAMPLES = ('van_der_pol', 'one_link', 'flexible_joint', 'two_link')
 #: The offline loop's rows: the examples, and the two-link arm on MuJoCo.
 OFFLINE = EXAMPLES + ('two_link_mujoco',)
+#: The control period's rows: (config, structure overrides), the arms from their descriptions.
+PERIOD = (('two_link_1khz', {}), ('ur5_1khz', {}), ('ur5_1khz', {'regressor': 'base'}),
+          ('panda_1khz', {}), ('panda_1khz', {'regressor': 'base'}))
 #: (label, thread_priority): the schedulings items 3 and 4 are each measured under.
 SCHEDULING = (('normal scheduling', 0), ('thread_priority 50', 50))
 
@@ -147,6 +153,47 @@ def bench_step(name, n=5000, random_start=False):
             'speedup': float(np.median(base) / np.median(ours)),
             'max_rel_effort_difference': float(diff / scale),
             'max_rel_parameter_difference': float(params)}
+
+
+def timed_run(exp, steps: int):
+    """
+    Run ``exp`` offline for ``steps`` periods, timing each period's work.
+
+    The supervisor's ``sample`` (the structure's evaluation, the law's step, the input gain,
+    the checks): what the node does with each paired sample, on the experiment's own states.
+    Return the record and the microseconds of each period (steps + 1,).
+    """
+    plant, reference, controller = exp.build()
+    supervisor = exp.supervisor(controller)          # the file's own settings, lock-step
+    inner, spent = supervisor.sample, []
+
+    def timed(*args):
+        t0 = time.perf_counter_ns()
+        out = inner(*args)
+        spent.append(time.perf_counter_ns() - t0)
+        return out
+
+    supervisor.sample = timed
+    run = run_closed_loop(plant, reference, controller, exp.sample_period_ns, steps, supervisor)
+    return run, controller, np.array(spent) / 1e3
+
+
+def bench_period(name, structure=None, steps=3000):
+    """
+    Time one control period's work (:func:`timed_run`): median and p99 in microseconds.
+
+    ``structure``: overrides of the structure's parameters (``regressor: base``).
+    """
+    exp = load_experiment(os.path.join(CONFIG, f'{name}.yaml'))
+    for key, value in (structure or {}).items():
+        exp.nodes['adaptive_controller'][f'parameters.{key}'] = value
+    _, controller, us = timed_run(exp, steps)
+    us = us[100:]                                    # past the first calls' warm-up
+    law = controller.law
+    return {'example': name + ''.join(f' {k}={v}' for k, v in (structure or {}).items()),
+            'dims': f'N={law.m} p={law.p}', 'median_us': float(np.median(us)),
+            'p99_us': float(np.percentile(us, 99)),
+            'share_of_period': float(np.median(us) * 1e3 / exp.sample_period_ns)}
 
 
 def bench_offline(name, steps=2000, rounds=5):
@@ -370,6 +417,13 @@ def main(argv=None) -> int:
         print(f"   {name:<16}{r['dims']:<22}{r['median_us']:>8.1f}{r['p99_us']:>8.1f}"
               f"{r['baseline_median_us']:>8.1f}{r['baseline_p99_us']:>8.1f}{r['speedup']:>8.2f}x"
               f"{r['max_rel_effort_difference']:>10.1e}")
+    print('1b. one control period (structure + laws + checks), microseconds')
+    result['period'] = []
+    for name, structure in PERIOD:
+        r = bench_period(name, structure)
+        result['period'].append(r)
+        print(f"   {r['example']:<28}{r['dims']:<10}{r['median_us']:>8.1f}{r['p99_us']:>8.1f}"
+              f"   {r['share_of_period']:.1%} of the period")
     print('2. offline closed loop, steps/s')
     result['offline'] = []
     for name in OFFLINE:

@@ -255,23 +255,15 @@ def rerun_worst(campaign, summary: dict, output: str) -> list[str]:
     return paths
 
 
-def main(argv=None) -> int:
-    ap = Parser(prog='adaptive-ros-campaign', description=__doc__.splitlines()[1])
-    ap.add_argument('campaign', type=as_type('campaign', input_file), help='campaign file (YAML)')
-    ap.add_argument('--output', required=True, type=as_type('--output', output_dir),
-                    help='directory for trials.parquet, summary.json, figures, worst/')
-    ap.add_cluster()
-    args = ap.parse_args(argv)
-    try:
-        campaign = load_campaign(args.campaign)
-    except (ConfigurationError, BadInput) as exc:
-        return ap.fail(exc)
-    try:
-        runner = ChunkRunner(campaign, args.workers, args.scheduler)
-    except BadInput as exc:          # before the table is made: nothing written
-        return ap.fail(exc)
-    os.makedirs(args.output, exist_ok=True)
-    table = OrderedTable(os.path.join(args.output, 'trials.parquet'))
+def run_campaign(campaign, output: str, workers=None, scheduler=None) -> dict:
+    """
+    Run ``campaign`` into ``output`` (trials.parquet, summary.json, figures, worst/).
+
+    Return the summary; BadInput before anything is written if the workers cannot start.
+    """
+    runner = ChunkRunner(campaign, workers, scheduler)
+    os.makedirs(output, exist_ok=True)
+    table = OrderedTable(os.path.join(output, 'trials.parquet'))
     progress = Progress(campaign.total)
     start, interrupted = time.perf_counter(), False
     try:
@@ -287,12 +279,32 @@ def main(argv=None) -> int:
     wall = time.perf_counter() - start
     summary = summarise(campaign, table.rows, wall, interrupted)
     if not interrupted and table.rows:
-        summary['figures'] = plot(campaign, table.rows, summary, args.output)
-        summary['worst_runs'] = rerun_worst(campaign, summary, args.output)
-    with open(os.path.join(args.output, 'summary.json'), 'w', encoding='utf-8') as fh:
-        json.dump(summary, fh, indent=2)
+        summary['figures'] = plot(campaign, table.rows, summary, output)
+        summary['worst_runs'] = rerun_worst(campaign, summary, output)
+    summary['rows'] = table.rows
+    with open(os.path.join(output, 'summary.json'), 'w', encoding='utf-8') as fh:
+        json.dump({k: v for k, v in summary.items() if k != 'rows'}, fh, indent=2)
+    return summary
+
+
+def main(argv=None) -> int:
+    ap = Parser(prog='adaptive-ros-campaign', description=__doc__.splitlines()[1])
+    ap.add_argument('campaign', type=as_type('campaign', input_file), help='campaign file (YAML)')
+    ap.add_argument('--output', required=True, type=as_type('--output', output_dir),
+                    help='directory for trials.parquet, summary.json, figures, worst/')
+    ap.add_cluster()
+    args = ap.parse_args(argv)
+    try:
+        campaign = load_campaign(args.campaign)
+    except (ConfigurationError, BadInput) as exc:
+        return ap.fail(exc)
+    try:
+        summary = run_campaign(campaign, args.output, args.workers, args.scheduler)
+    except BadInput as exc:          # before the table is made: nothing written
+        return ap.fail(exc)
     p50, p95 = (summary['max_error'].get(k, float('nan')) for k in ('p50', 'p95'))
-    print(f'{len(table.rows)} of {campaign.total} trials in {wall:.1f} s '
+    wall, interrupted = summary['wall_time_s'], summary['interrupted']
+    print(f"{summary['trials_done']} of {campaign.total} trials in {wall:.1f} s "
           f"({summary['trials_per_s'] or 0:,.0f} trials/s), {summary['failed']} failed; "
           f'max error p50 {p50:.3g}, p95 {p95:.3g} -> {args.output}')
     return 130 if interrupted else 0

@@ -95,6 +95,10 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     try:
         spec = load_tune(args.tune)
+        if args.apply:                # the file takes the gains' lines: known before the search
+            with open(args.apply, encoding='utf-8') as fh:
+                apply_gains(fh.read(), trial_settings(spec, candidate(
+                    spec, {g.name: 1.0 for g in spec.gains})))
     except (ConfigurationError, BadInput) as exc:
         return ap.fail(exc)
     import optuna
@@ -145,9 +149,12 @@ def main(argv=None) -> int:
         if args.apply:
             gains = trial_settings(spec, candidate(spec, summary['best']['factors']))
             with open(args.apply, encoding='utf-8') as fh:
-                text = fh.read()
-            with open(args.apply, 'w', encoding='utf-8') as fh:
-                fh.write(apply_gains(text, gains))
+                text = apply_gains(fh.read(), gains)
+            # the whole new file or the old one: never a file cut short
+            held = f'{args.apply}.tmp'
+            with open(held, 'w', encoding='utf-8') as fh:
+                fh.write(text)
+            os.replace(held, args.apply)
             summary['applied_to'] = os.path.abspath(args.apply)
     with open(os.path.join(args.output, 'report.json'), 'w', encoding='utf-8') as fh:
         json.dump(summary, fh, indent=2)

@@ -75,7 +75,7 @@ class NodeParameters(SphinxDirective):
 
 
 class ClassParameters(SphinxDirective):
-    """The ``parameters.*`` of each built-in plant, structure or reference."""
+    """The ``parameters.*`` of each built-in plant, structure, reference (``gains.*``: baseline)."""
 
     required_arguments = 1
 
@@ -87,6 +87,8 @@ class ClassParameters(SphinxDirective):
             from adaptive_ros.structures import STRUCTURES as table
         elif kind == 'references':
             from adaptive_ros.references import REFERENCES as table
+        elif kind == 'baselines':
+            from adaptive_ros.baselines import BASELINES as table
         else:
             raise self.error(f'no such kind: {kind!r}')
         out = []
@@ -99,7 +101,8 @@ class ClassParameters(SphinxDirective):
                 para += nodes.Text('No parameters.')
                 out.append(para)
                 continue
-            rows = [[f'parameters.{key}', type(p.default).__name__, _value(p.default),
+            prefix = 'gains' if kind == 'baselines' else 'parameters'
+            rows = [[f'{prefix}.{key}', p.kind, _value(p.default),
                      p.description] for key, p in params.items()]
             out.append(_table(['parameter', 'type', 'default', 'description'], rows,
                               [26, 8, 14, 52]))

@@ -1,0 +1,213 @@
+"""
+The baselines beside the paper's law: PID (control_toolbox's form) and Slotine-Li.
+
+Each reproduces a step computed by hand; PID's integral clamp and anti-windup, and
+Slotine-Li's regressor and update, are held to their equations at random states (the
+regressor against Pinocchio's M(q), Coriolis matrix and gravity, computed apart); a batch
+of baseline trials is the one-run loop's, number for number; the comparison command runs on
+a few plants.
+"""
+
+import json
+
+import numpy as np
+import pytest
+import yaml
+
+from adaptive_ros.baselines import PID
+from adaptive_ros.baselines import SlotineLi
+from adaptive_ros.batch.loop import build_trials
+from adaptive_ros.batch.loop import run_batch
+from adaptive_ros.config import load_experiment
+from adaptive_ros.core.matrices import ConfigurationError
+from adaptive_ros.loop import run_closed_loop
+from adaptive_ros.structures import ArmStructure
+from adaptive_ros.structures import OneLinkStructure
+from adaptive_ros.tools import compare
+from conftest import CONFIG
+
+TWO_LINK = f'{CONFIG}/models/two_link.urdf'
+UR5 = 'example-robot-data/robots/ur_description/urdf/ur5_robot.urdf'
+
+
+def two_link():
+    return ArmStructure({'description': TWO_LINK})
+
+
+def test_pid_reproduces_a_step_computed_by_hand():
+    st = two_link()
+    pid = PID(st, {'kp': [2.0, 3.0], 'ki': [4.0], 'kd': [0.5], 'i_clamp': 0.0})
+    q, v = np.array([0.1, -0.2]), np.array([0.3, 0.0])
+    ref = np.array([[0.5, 1.0, 0.0], [0.0, -1.0, 0.0]]).ravel()    # q_r, q_r', q_r''
+    out = pid.step(0.0, q, v, ref, 0.01)
+    # e = q_r - q = [0.4, 0.2], e' = [0.7, -1.0]; i = ki e dt = [0.016, 0.008]
+    np.testing.assert_allclose(out.u, [2.0 * 0.4 + 0.016 + 0.5 * 0.7,
+                                       3.0 * 0.2 + 0.008 - 0.5], rtol=1e-15)
+    np.testing.assert_allclose(pid.law.state.vector, [0.016, 0.008], rtol=1e-15)
+    out = pid.step(0.01, q, v, ref, 0.01)         # the integral goes on from there
+    np.testing.assert_allclose(pid.law.state.vector, [0.032, 0.016], rtol=1e-15)
+    np.testing.assert_allclose(out.params, [0.016, 0.008], rtol=1e-15)   # what u used before
+
+
+def test_pid_gravity_feedforward_is_the_nominal_models_gravity():
+    st = two_link()
+    plain = PID(st, {'kp': [1.0]})
+    fed = PID(st, {'kp': [1.0], 'gravity_feedforward': True})
+    q = np.array([0.3, -0.7])
+    ref = np.zeros(6)
+    diff = fed.step(0.0, q, np.zeros(2), ref, 0.001).u - \
+        plain.step(0.0, q, np.zeros(2), ref, 0.001).u
+    # g(q) of example D's arm: links of 1 m and 1 kg, centres at mid-length, g = 9.81
+    g = 9.81
+    c1, c12 = np.cos(q[0]), np.cos(q[0] + q[1])
+    np.testing.assert_allclose(diff, [(0.5 + 1.0) * g * c1 + 0.5 * g * c12, 0.5 * g * c12],
+                               rtol=1e-12)
+
+
+def test_pid_integral_is_clamped_and_held_while_saturated_with_anti_windup():
+    rng = np.random.default_rng(4)
+    st = two_link()
+    for _ in range(20):
+        clamp, ki = rng.uniform(0.1, 1.0), rng.uniform(10.0, 100.0)
+        q, v = rng.uniform(-1, 1, 2), rng.uniform(-1, 1, 2)
+        ref = rng.uniform(-1, 1, 6)
+        e = ref.reshape(2, 3)[:, 0] - q
+        free = PID(st, {'kp': [1.0], 'ki': [ki], 'i_clamp': clamp})
+        start = rng.uniform(-clamp, clamp, 2)
+        free.law.state.vector[:] = start
+        free.step(0.0, q, v, ref, 0.01)
+        np.testing.assert_allclose(free.law.state.vector,
+                                   np.clip(start + ki * e * 0.01, -clamp, clamp), rtol=1e-14)
+        assert np.all(np.abs(free.law.state.vector) <= clamp)
+        # saturated: held with anti-windup, advanced without
+        held = PID(st, {'kp': [1e6], 'ki': [ki], 'i_clamp': clamp}, effort_limit=[1.0, 1.0],
+                   anti_windup=True)
+        held.law.state.vector[:] = start
+        out = held.step(0.0, q, v, ref, 0.01)
+        assert out.saturated and not out.adapted
+        np.testing.assert_array_equal(held.law.state.vector, start)
+        assert np.all(np.abs(out.u) <= 1.0)
+        windup = PID(st, {'kp': [1e6], 'ki': [ki], 'i_clamp': clamp}, effort_limit=[1.0, 1.0])
+        windup.law.state.vector[:] = start
+        windup.step(0.0, q, v, ref, 0.01)
+        np.testing.assert_allclose(windup.law.state.vector,
+                                   np.clip(start + ki * e * 0.01, -clamp, clamp), rtol=1e-14)
+
+
+def independent_slotine_li(st, q, v, ref, lam, kd, gamma, theta, dt):
+    """Slotine-Li's u and its theta_hat after one step from Pinocchio's M, C and g."""
+    import pinocchio as pin
+    model, data = st.model, st.data
+    r = ref.reshape(-1, 3)
+    e, e_dot = q - r[:, 0], v - r[:, 1]
+    s = e_dot + lam * e
+    v_ref, a_ref = r[:, 1] - lam * e, r[:, 2] - lam * e_dot
+    M = pin.crba(model, data, q)
+    M = np.triu(M) + np.triu(M, 1).T
+    C = pin.computeCoriolisMatrix(model, data, q, v)
+    g = pin.computeGeneralizedGravity(model, data, q)
+    friction = np.asarray(model.damping) * v_ref
+    tau_model = M @ a_ref + C @ v_ref + g + friction
+    K_D = kd * st.joint_inertias()
+    return tau_model, s, K_D
+
+
+@pytest.mark.parametrize('regressor', ['full', 'base'])
+def test_slotine_li_regressor_and_update_follow_their_equations(regressor):
+    st = ArmStructure({'description': UR5, 'regressor': regressor})
+    rng = np.random.default_rng(9)
+    lam, kd, gamma, dt = 50.0, 80.0, 0.3, 1e-3
+    for _ in range(10):
+        q, v = rng.uniform(-2, 2, 6), rng.uniform(-2, 2, 6)
+        ref = rng.uniform(-1, 1, 18)
+        sl = SlotineLi(st, {'lambda_': lam, 'kd': kd, 'gamma': gamma})
+        theta = sl.law.state.vector.copy()                 # the description's parameters
+        tau_model, s, K_D = independent_slotine_li(st, q, v, ref, lam, kd, gamma, theta, dt)
+        out = sl.step(0.0, q, v, ref, dt)
+        # u = Y theta_hat - K_D s, Y theta_hat the model's torque at the reference motion
+        np.testing.assert_allclose(out.u, tau_model - K_D * s, rtol=1e-9,
+                                   atol=1e-9 * np.abs(tau_model).max())
+        r = ref.reshape(-1, 3)
+        e, e_dot = q - r[:, 0], v - r[:, 1]
+        Y = st.reference_regressor(q, v, r[:, 1] - lam * e, r[:, 2] - lam * e_dot)
+        np.testing.assert_allclose(Y @ theta, tau_model, rtol=1e-9,
+                                   atol=1e-9 * np.abs(tau_model).max())
+        # theta_hat' = -Gamma Y^T s, forward Euler
+        np.testing.assert_allclose(sl.law.state.vector, theta - dt * gamma * Y.T @ s,
+                                   rtol=1e-12, atol=1e-15)
+
+
+def test_a_baseline_refuses_a_structure_it_cannot_use():
+    with pytest.raises(ConfigurationError, match='gravity'):
+        PID(OneLinkStructure(), {'gravity_feedforward': True})
+    with pytest.raises(ConfigurationError, match='reference_regressor'):
+        SlotineLi(OneLinkStructure(), {})
+    with pytest.raises(ConfigurationError, match='gains.kp'):
+        PID(two_link(), {'kp': [1.0, 2.0, 3.0]})
+    with pytest.raises(ConfigurationError) as err:
+        load_experiment(f'{CONFIG}/ur5_1khz_pid.yaml',
+                        overrides={'adaptive_controller': {'gains.kq': [1.0]}})
+    assert 'adaptive_controller.gains.kq' in str(err.value)
+
+
+@pytest.mark.parametrize('name', ['pid_gravity', 'slotine_li'])
+def test_a_batch_of_baseline_trials_is_the_one_run_loop(name):
+    # no batched form: each trial's own supervisor steps it, as one run does
+    exp = load_experiment(f'{CONFIG}/ur5_1khz_{name}.yaml')
+    masses = (0.15, 0.2)
+    trials = build_trials(exp, [{'plant_simulator': {'parameters.mass.wrist_3_link': m}}
+                                for m in masses])
+    batch = run_batch(trials, exp.sample_period_ns, 300, record=True)
+    for i, m in enumerate(masses):
+        one = load_experiment(f'{CONFIG}/ur5_1khz_{name}.yaml', overrides={
+            'plant_simulator': {'parameters.mass.wrist_3_link': m}})
+        plant, reference, controller = one.build()
+        run = run_closed_loop(plant, reference, controller, one.sample_period_ns, 300,
+                              one.supervisor(controller))
+        np.testing.assert_array_equal(batch.record['u'][i], run.u)
+        np.testing.assert_array_equal(batch.record['adaptive'][i], run.adaptive)
+    assert np.abs(batch.record['u'][0] - batch.record['u'][1]).max() > 0.0
+
+
+def test_the_comparison_command_gives_a_row_per_campaign(tmp_path, capsys):
+    rows = []
+    for name in ('adaptive', 'pid_gravity'):
+        tree = yaml.safe_load(open(f'{CONFIG}/campaigns/compare_ur5_1khz/{name}.yaml',
+                                   encoding='utf-8'))
+        tree['experiment'] = f"{CONFIG}/{tree['experiment'].split('/')[-1]}"
+        tree.update(trials=3, chunk=3, duration=0.6, worst=0)
+        (tmp_path / f'{name}.yaml').write_text(yaml.safe_dump(tree))
+        rows.append(str(tmp_path / f'{name}.yaml'))
+    out = tmp_path / 'out'
+    assert compare.main(rows + ['--output', str(out), '--workers', '1']) == 0
+    table = json.loads((out / 'comparison.json').read_text())
+    assert [r['row'] for r in table] == ['adaptive', 'pid_gravity']
+    for r in table:
+        summary = json.loads((out / r['row'] / 'summary.json').read_text())
+        assert r['plants'] == 3 and r['failed_share'] == 0.0
+        assert r['worst_max_error'] == pytest.approx(summary['max_error']['max'], rel=1e-12)
+        assert r['p95_max_error'] <= r['worst_max_error']
+        assert r['p95_max_effort'] == pytest.approx(summary['max_effort']['p95'], rel=1e-12)
+        assert len(r['nominal']['max_error']) == 6 and r['nominal']['us_per_period'] > 0
+    # the nominal figure is the experiment's own run (3 s here, the file's duration)
+    exp = load_experiment(f'{CONFIG}/ur5_1khz.yaml')
+    plant, reference, controller = exp.build()
+    run = run_closed_loop(plant, reference, controller, exp.sample_period_ns, 3000,
+                          exp.supervisor(controller))
+    assert max(table[0]['nominal']['max_error'].values()) == np.abs(run.x[:, :6]).max()
+    text = (out / 'comparison.md').read_text()
+    assert text in capsys.readouterr().out and text.count('\n') == 4
+
+
+def test_a_baseline_refuses_the_paper_laws_live_gains_and_takes_an_effort_limit():
+    from adaptive_ros.config import build_controller
+    from adaptive_ros.config import check_live_gain
+    exp = load_experiment(f'{CONFIG}/ur5_1khz_pid_gravity.yaml')
+    controller = build_controller(exp.nodes['adaptive_controller'])
+    with pytest.raises(ConfigurationError, match='a baseline'):
+        check_live_gain('P1', [1.0], controller)
+    limit = check_live_gain('effort_limit', [10.0] * 6, controller)
+    controller.set_effort_limit(limit)
+    plant, reference, _ = exp.build()
+    run = run_closed_loop(plant, reference, controller, exp.sample_period_ns, 50)
+    assert np.abs(run.u).max() <= 10.0 and run.saturated.any()
