@@ -1,6 +1,7 @@
 import ctypes
 import json
 import os
+import signal
 import sys
 import tempfile
 
@@ -22,6 +23,12 @@ discovery_env(os.environ)
 os.environ.setdefault(RUN_DIRECTORY, tempfile.mkdtemp(prefix='adaptive_ros_run_'))
 # an orphan of a test's process stays this process's descendant, so it is still found
 ctypes.CDLL(None).prctl(36, 1, 0, 0, 0)            # PR_SET_CHILD_SUBREAPER
+# started from a shell that ignores SIGINT (a background job, nohup), every process a test
+# starts would inherit the ignored signal: a SIGINT the tests send to stop one then did
+# nothing, and each wall-clock run waited 20 s to kill its two awake loops (the real-time
+# phase took 365 s instead of 90). With a handler here, exec gives the children the default.
+if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
 @pytest.fixture

@@ -20,6 +20,7 @@ phase's.
 
 import json
 import os
+import signal
 import subprocess
 import sys
 import tempfile
@@ -38,6 +39,9 @@ def start(selection, argv, env, log):
 
 
 def main(argv) -> int:
+    # the phases' processes inherit what this one ignores: SIGINT stops them (conftest.py)
+    if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
     run = tempfile.mkdtemp(prefix='adaptive_ros_run_')
     env = dict(os.environ, ADAPTIVE_ROS_TEST_RUN=run)
     codes, lines = [], []
