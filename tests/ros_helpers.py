@@ -68,6 +68,26 @@ def isolated_env() -> dict:
     return env
 
 
+def refuse_in_one_process(rows: list, directory) -> list:
+    """
+    Run refusal ``rows`` ({'entry', 'argv', 'cwd'}) in one process (tests/refusals.py).
+
+    Return each row's {'code', 'output'}, in order; ``directory`` holds the two JSON files.
+    """
+    import json
+    rows_path, results_path = os.path.join(directory, 'rows.json'), os.path.join(
+        directory, 'results.json')
+    with open(rows_path, 'w', encoding='utf-8') as fh:
+        json.dump(rows, fh)
+    done = subprocess.run([sys.executable, os.path.join(os.path.dirname(__file__),
+                                                        'refusals.py'), rows_path, results_path],
+                          capture_output=True, text=True, timeout=600, env=isolated_env(),
+                          stdin=subprocess.DEVNULL)
+    assert done.returncode == 0, done.stdout + done.stderr
+    with open(results_path, encoding='utf-8') as fh:
+        return json.load(fh)
+
+
 def ros_env(domain_id: int) -> dict:
     env = dict(os.environ)
     env['ROS_DOMAIN_ID'] = str(domain_id)

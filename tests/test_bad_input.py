@@ -10,7 +10,6 @@ of setup.py must have rows here. A refusal meets no one: discovery is off for th
 """
 
 import ast
-import json
 import os
 import subprocess
 import sys
@@ -20,6 +19,7 @@ import pytest
 from conftest import CONFIG
 from conftest import ROOT
 from ros_helpers import isolated_env
+from ros_helpers import refuse_in_one_process
 
 BIN = os.path.dirname(sys.executable)
 NODES = {'plant_simulator', 'reference_generator', 'adaptive_controller', 'mcap_recorder',
@@ -294,14 +294,7 @@ def refused(files, tmp_path_factory):
     cwds = [tmp_path_factory.mktemp('row') for _ in ROWS]
     rows = [{'entry': entries[exe], 'argv': [a.format(d=files) for a in args], 'cwd': str(cwd)}
             for (exe, args, _), cwd in zip(ROWS, cwds)]
-    batch = tmp_path_factory.mktemp('batch')
-    (batch / 'rows.json').write_text(json.dumps(rows))
-    done = subprocess.run([sys.executable, os.path.join(ROOT, 'tests', 'refusals.py'),
-                           str(batch / 'rows.json'), str(batch / 'results.json')],
-                          capture_output=True, text=True, timeout=600, env=isolated_env(),
-                          stdin=subprocess.DEVNULL)
-    assert done.returncode == 0, done.stdout + done.stderr
-    results = json.loads((batch / 'results.json').read_text())
+    results = refuse_in_one_process(rows, tmp_path_factory.mktemp('batch'))
     return [(r['code'], r['output'], cwd) for r, cwd in zip(results, cwds)]
 
 

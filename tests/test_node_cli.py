@@ -1,6 +1,5 @@
 """Nodes as programs: bad configurations, --help, colcon build, ~/reset and ~/freeze."""
 
-import json
 import os
 import re
 import shutil
@@ -28,6 +27,7 @@ from ros_helpers import InProcess
 from ros_helpers import isolated_env
 from ros_helpers import new_domain_id
 from ros_helpers import node_process
+from ros_helpers import refuse_in_one_process
 from ros_helpers import send_one_link_sample
 from test_config import base
 from test_config import MALFORMED
@@ -155,14 +155,7 @@ def refused(tmp_path_factory):
     keys = list(cases)
     rows = [{'entry': f'adaptive_ros.nodes.{cases[k][0]}:main', 'argv': cases[k][1],
              'cwd': str(tmp_path_factory.mktemp('cwd'))} for k in keys]
-    batch = tmp_path_factory.mktemp('batch')
-    (batch / 'rows.json').write_text(json.dumps(rows))
-    done = subprocess.run([sys.executable, os.path.join(ROOT, 'tests', 'refusals.py'),
-                           str(batch / 'rows.json'), str(batch / 'results.json')],
-                          capture_output=True, text=True, timeout=600, env=isolated_env(),
-                          stdin=subprocess.DEVNULL)
-    assert done.returncode == 0, done.stdout + done.stderr
-    results = json.loads((batch / 'results.json').read_text())
+    results = refuse_in_one_process(rows, tmp_path_factory.mktemp('batch'))
     return {k: (r['code'], r['output']) for k, r in zip(keys, results)}
 
 

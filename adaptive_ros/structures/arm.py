@@ -296,7 +296,7 @@ class ArmStructure(Structure):
         v = np.asarray(velocities, dtype=float)
         r = np.asarray(reference, dtype=float).reshape(-1, 3)
         x = np.concatenate([q - r[:, 0], v - r[:, 1]])
-        M = np.array(self._pin.crba(self.model, self.data, q))    # its upper triangle
+        M = self.inertia(q)
         Y = self._Y                       # [joint-torque regressor, diag(q')]: its zeros kept
         pin = self._pin
         Y[:, :self._links] = pin.computeJointTorqueRegressor(self.model, self.data, q, v,
@@ -305,10 +305,9 @@ class ArmStructure(Structure):
             Y[:, self._links:][self._diagonal] = v
         if self.basis is not None:
             Y = Y @ self.basis
-        # w_bar = M_hat^-1 Y by Cholesky on the upper triangle (LAPACK dposv: a third of
-        # numpy's solve here, its checks and copies being most of a 6 x 6 solve's cost)
+        # w_bar = M_hat^-1 Y by Cholesky (LAPACK dposv: a third of numpy's solve here, its
+        # checks and copies being most of a 6 x 6 solve's cost)
         _, w_bar, info = self._dposv(M, Y, lower=0)
-        M[self._lower] = M.T[self._lower]
         if info != 0:                    # not positive definite (a bad description): say so
             w_bar = np.linalg.solve(M, Y)
         self._last = (positions, M)
