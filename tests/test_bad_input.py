@@ -109,17 +109,22 @@ def files(tmp_path_factory):
                          ('c_param', {'draw': {'plant_simulator.parameters.mass':
                                                {'uniform': [0.8, 1.2]}}}),
                          ('c_trials', {'trials': 0}),
+                         ('c_same', {'draw': None,
+                                     'grid': {'adaptive_controller.start_frozen': [False,
+                                                                                   True]}}),
                          ('c_spd', {'draw': {'adaptive_controller.Y':
                                              {'scale': {'normal': [-1.0, 0.1]}}}}),
                          ('c_ok', {})):
         (d / f'{name}.yaml').write_text(yaml.safe_dump({**good, **change}))
     # tune files: an unknown key, an unknown sampler, a search on what is not a gain, bounds
-    tune = {'experiment': f'{CONFIG}/one_link.yaml', 'campaign': {'trials': 2},
+    tune = {'experiment': f'{CONFIG}/one_link.yaml',
+            'campaign': {'trials': 2, 'draw': good['draw']},
             'search': {'adaptive_controller.Y': [0.5, 2.0]}}
     for name, change in (('t_key', {'budget': 3}), ('t_sampler', {'sampler': 'grid'}),
                          ('t_gain', {'search': {'adaptive_controller.structure': [0.5, 2.0]}}),
                          ('t_bounds', {'search': {'adaptive_controller.Y': [2.0, 0.5]}}),
                          ('t_saturated', {'cost': {'saturated_samples': -1}}),
+                         ('t_same', {'campaign': {'trials': 40}}),
                          ('t_ok', {})):
         (d / f'{name}.yaml').write_text(yaml.safe_dump({**tune, **change}))
     from adaptive_ros.tools import sim
@@ -181,6 +186,8 @@ def rows():
         "one of ['uniform', 'normal', 'log_uniform']")
     add(camp, ['{d}/c_param.yaml', '--output', '{d}/c'], 'plant_simulator.parameters.mass')
     add(camp, ['{d}/c_trials.yaml', '--output', '{d}/c'], 'campaign.trials', 'an integer >= 1')
+    add(camp, ['{d}/c_same.yaml', '--output', '{d}/c'], 'campaign.trials',
+        'a draw that makes the trials differ', '2 trials and nothing drawn')
     add(camp, ['{d}/c_key.yaml', '--output', '{d}/notes.txt'], '--output', 'a directory')
     add(camp, ['{d}/c_ok.yaml', '--output', '{d}/c', '--workers', '0'], '--workers',
         'an integer 1-1024')
@@ -207,6 +214,8 @@ def rows():
         'tune.search.adaptive_controller.Y', '0 < low < high')
     add('adaptive-ros-tune', ['{d}/t_saturated.yaml', '--output', '{d}/t'],
         'tune.cost.saturated_samples', 'an integer >= 0')
+    add('adaptive-ros-tune', ['{d}/t_same.yaml', '--output', '{d}/t'], 'campaign.trials',
+        '40 trials and nothing drawn')
     add('adaptive-ros-tune', ['{d}/t_key.yaml', '--output', '{d}/notes.txt'], '--output',
         'a directory')
     add('adaptive-ros-experiment', [one, '--domain-id', '300'], '--domain-id', 'an integer 0-232')

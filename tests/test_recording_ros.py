@@ -25,6 +25,7 @@ from std_msgs.msg import Float64MultiArray
 
 from adaptive_ros.nodes.common import QOS
 from adaptive_ros.nodes.common import to_ns
+from adaptive_ros.nodes.common import wait_acknowledged
 from adaptive_ros.recording import topics as T
 from adaptive_ros.recording.mcap_io import read_metadata
 from adaptive_ros.recording.recover import recover
@@ -221,6 +222,82 @@ def test_sigkill_leaves_a_file_recoverable_up_to_the_flush_bound(tmp_path):
     assert values == [float(i) for i in range(len(values))]
     assert len(values) >= sent - rate * flush - 1
     assert result['messages']['/counter'] == len(values)
+
+
+def test_a_node_waits_for_its_samples_to_be_acknowledged_as_it_stops(tmp_path):
+    # A reliable sample is sent again only while its publisher lives: a node that stops
+    # first waits (bounded) for its subscribers' acknowledgments. A subscriber that does not
+    # acknowledge (stopped with SIGSTOP) costs the limit and a warning naming the topic; once
+    # it runs again it gets every sample.
+    domain = new_domain_id()
+    path = tmp_path / 'acked.mcap'
+    ros = InProcess(domain)
+    counter = ros.add(Counter(ros.context))
+    ros.start()
+    recorder = node_process('mcap_recorder', '-p', f'output:={path}',
+                            '-p', "topics:=['/counter']", domain_id=domain)
+    logged = []
+    counter.get_logger().warning = logged.append
+    try:
+        deadline = time.monotonic() + 30
+        while counter.pub.get_subscription_count() < 1:
+            assert time.monotonic() < deadline, 'recorder not discovered'
+            time.sleep(0.02)
+        time.sleep(0.5)                         # the recorder has matched this writer too
+        for _ in range(10):
+            counter.send()
+        assert wait_acknowledged(counter, limit=10.0) and logged == []
+        recorder.send_signal(signal.SIGSTOP)
+        for _ in range(10):
+            counter.send()
+        started = time.monotonic()
+        assert not wait_acknowledged(counter, limit=0.5)
+        assert time.monotonic() - started >= 0.5
+        assert len(logged) == 1 and "['/counter']" in logged[0], logged
+        recorder.send_signal(signal.SIGCONT)
+        assert wait_acknowledged(counter, limit=10.0)
+        recorder.send_signal(signal.SIGINT)
+        out = recorder.communicate(timeout=20)[0].decode()
+    finally:
+        if recorder.poll() is None:
+            recorder.send_signal(signal.SIGCONT)
+            recorder.kill()
+            recorder.wait()
+        ros.close()
+    assert recorder.returncode == 0, out
+    assert read_counter(path) == [float(i) for i in range(20)]
+
+
+def test_teardown_waits_for_the_acknowledgments_before_it_destroys_the_node(monkeypatch):
+    from adaptive_ros.nodes import common
+    ros = InProcess(None)
+    node = Counter(ros.context)
+    order = []
+    monkeypatch.setattr(common, 'wait_acknowledged', lambda n: order.append(('wait', n)))
+    destroy = node.destroy_node
+    monkeypatch.setattr(node, 'destroy_node', lambda: (order.append(('destroy', node)),
+                                                       destroy()))
+    try:
+        common.teardown(node, None)
+    finally:
+        ros.close()
+    assert order == [('wait', node), ('destroy', node)]
+
+
+def test_the_experiment_stops_the_recorder_after_the_publishers(tmp_path, monkeypatch):
+    # the order that lets every publisher's acknowledgments come from a recorder still there
+    from adaptive_ros.tools import experiment
+    stopped = []
+    original = experiment.ProcessGroup.stop
+
+    def stop(self, names=None, grace=10.0):
+        stopped.append(sorted(self.procs if names is None else names))
+        return original(self, names, grace)
+
+    monkeypatch.setattr(experiment.ProcessGroup, 'stop', stop)
+    run_experiment(f'{CONFIG}/one_link.yaml', str(tmp_path), duration=0.01,
+                   domain_id=new_domain_id(), plot=False)
+    assert stopped == [['adaptive_controller', 'reference_generator'], ['mcap_recorder']]
 
 
 # ----------------------------------------------------------------------------- replay

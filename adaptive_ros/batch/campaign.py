@@ -162,9 +162,14 @@ def load_campaign(path: str, tree: dict | None = None) -> Campaign:
     names = [q.name for q in quantities]
     if len(set(names)) != len(names):
         raise ConfigurationError('campaign.grid', 'quantities not also drawn', names)
+    trials = integer('trials', 100, 1)
+    if trials > 1 and not any(not q.grid for q in quantities):
+        # every trial would be the same plant: a set of one, counted `trials` times
+        raise ConfigurationError('campaign.trials', '1, or a draw that makes the trials '
+                                 'differ', f'{trials} trials and nothing drawn')
     with open(exp_path, encoding='utf-8') as fh:
         text = fh.read()
-    campaign = Campaign(os.path.abspath(path), exp_path, text, integer('trials', 100, 1),
+    campaign = Campaign(os.path.abspath(path), exp_path, text, trials,
                         integer('seed', 0, 0), integer('chunk', 250, 1), float(duration),
                         integer('worst', 3, 0), quantities)
     values = draw(campaign)                  # the first trial is built as a check

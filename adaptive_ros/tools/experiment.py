@@ -6,8 +6,9 @@ plant_simulator at once. The recorder subscribes to joint_states only once it
 has matched the controller's and reference's publishers (its gate_topics), and
 the simulator waits for its joint_states subscribers (discovery, not a sleep),
 so the lock-step loop begins with the recording and runs to the configured
-duration. Then every other process gets SIGINT (then
-SIGTERM, then SIGKILL if it will not stop), the recording is summarised and
+duration. Then the controller and the reference generator get SIGINT (then
+SIGTERM, then SIGKILL if they will not stop; each waits for its samples to be
+acknowledged as it stops), then the recorder: the recording is summarised and
 its figures drawn. If any process fails, all are stopped and the exit code is
 non-zero, naming it.
 
@@ -187,7 +188,12 @@ def run_experiment(config: str, output: str, duration: float | None = None,
               'the simulator to finish')
         sim_code = group.procs['plant_simulator'].returncode
         wall = time.monotonic() - started
-        codes = group.stop([n for n in group.procs if n != 'plant_simulator'])
+        # the publishers first: each waits for its samples' acknowledgments as it stops,
+        # so the recorder, stopped last, has all of them to take
+        codes = group.stop([n for n in group.procs if n not in ('plant_simulator',
+                                                                'mcap_recorder')])
+        if record:
+            codes.update(group.stop(['mcap_recorder']))
         codes['plant_simulator'] = sim_code
     except ExperimentFailed as exc:
         group.stop()
