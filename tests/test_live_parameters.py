@@ -15,6 +15,7 @@ from rcl_interfaces.msg import ParameterType
 from rcl_interfaces.msg import ParameterValue
 from rcl_interfaces.srv import GetParameters
 from rcl_interfaces.srv import SetParameters
+from rcl_interfaces.srv import SetParametersAtomically
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
@@ -29,6 +30,16 @@ from ros_helpers import one_link_sample
 from ros_helpers import send_one_link_sample
 
 
+def parameter_msg(name, value) -> ParameterMsg:
+    if isinstance(value, list):
+        v = ParameterValue(type=ParameterType.PARAMETER_DOUBLE_ARRAY, double_array_value=value)
+    else:
+        kind = {str: (ParameterType.PARAMETER_STRING, 'string_value'),
+                float: (ParameterType.PARAMETER_DOUBLE, 'double_value')}[type(value)]
+        v = ParameterValue(type=kind[0], **{kind[1]: value})
+    return ParameterMsg(name=name, value=v)
+
+
 class Operator(Node):
     """Calls the controller's parameter services and feeds it samples."""
 
@@ -36,6 +47,8 @@ class Operator(Node):
         super().__init__('operator', context=context)
         self.set_client = self.create_client(SetParameters, '/adaptive_controller/set_parameters')
         self.get_client = self.create_client(GetParameters, '/adaptive_controller/get_parameters')
+        self.atomic_client = self.create_client(
+            SetParametersAtomically, '/adaptive_controller/set_parameters_atomically')
         self.pub_js = self.create_publisher(JointState, 'joint_states', QOS)
         self.pub_ref = self.create_publisher(JointState, 'reference', QOS)
         self.commands = {}
@@ -43,14 +56,13 @@ class Operator(Node):
             to_ns(m.header.stamp), list(m.effort)), QOS)
 
     def set_parameter(self, name, value):
-        if isinstance(value, list):
-            v = ParameterValue(type=ParameterType.PARAMETER_DOUBLE_ARRAY, double_array_value=value)
-        else:
-            kind = {str: (ParameterType.PARAMETER_STRING, 'string_value'),
-                    float: (ParameterType.PARAMETER_DOUBLE, 'double_value')}[type(value)]
-            v = ParameterValue(type=kind[0], **{kind[1]: value})
         result = call_service(self.set_client, SetParameters.Request(
-            parameters=[ParameterMsg(name=name, value=v)])).results[0]
+            parameters=[parameter_msg(name, value)])).results[0]
+        return result.successful, result.reason
+
+    def set_atomically(self, values: dict):
+        result = call_service(self.atomic_client, SetParametersAtomically.Request(
+            parameters=[parameter_msg(n, v) for n, v in values.items()])).result
         return result.successful, result.reason
 
     def get(self, name):
@@ -118,6 +130,17 @@ def test_stale_policy_set_live_is_applied_at_the_next_sample(running):
     running.sample(6, -0.5)
     assert running.sample(7, math.nan) == [0.0]                # rejected: zero now
     assert running.set_parameter('stale_policy', 'hold') == (True, '')
+
+
+def test_a_call_with_one_value_refused_changes_none_of_its_parameters(running):
+    # set atomically: stale_policy 'zero' is valid, max_input_age -5 is not; the call is
+    # refused and the controller still holds the last effort for a rejected state
+    ok, reason = running.set_atomically({'stale_policy': 'zero', 'max_input_age': -5.0})
+    assert not ok and 'max_input_age' in reason, reason
+    assert running.get('stale_policy') == 'hold'
+    for k in range(10, 13):
+        held = running.sample(k, -0.5)
+    assert abs(held[0]) > 1.0 and running.sample(13, math.nan) == held
 
 
 def watchdog_zero_after(running, k, wait):

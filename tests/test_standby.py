@@ -125,6 +125,9 @@ def test_the_watch():
     P, k = len(adaptive_state_names(controller.law)), controller.integral_states
     assert names[P:P + 1 + k] == ['V_s', 'sigma_0'] and names[-3:] == ['saturated', 'fault', 't']
     assert watch.handover() is None and not watch.due(1e9)        # never heard
+    for _ in range(UNANSWERED_STATES):      # joint states before the first ~/state heard
+        watch.state_seen()
+    assert watch.silence(5.0) is None and not watch.due(1e9)
     values = np.arange(len(names), dtype=float)
     values[names.index('fault')], values[names.index('t')] = 0.0, 1.25
     assert watch.layout(names) is None
@@ -156,6 +159,7 @@ def test_the_watch():
         watch.heard(12.0, (7_000_000_000 + i, names, held))
     h = watch.handover()
     assert h.sigma is None and h.origin_ns is None and h.t_ns == 7_000_000_063
+    assert len(watch.recent) == 64                  # keep's default
     # another layout is never taken over from, whatever the silence
     assert 'another structure or law' in watch.layout(names[1:]) and not watch.due(100.0)
     with pytest.raises(ValueError, match='timeout'):
