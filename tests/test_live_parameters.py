@@ -188,6 +188,7 @@ def test_a_watchdog_switched_on_live_from_off_acts(running):
     ('Y', [1.0, 2.0, 3.0], 'expected 1, 2 or 4 numbers for a 2x2 matrix'),
     ('Z', [-1.0], 'expected a positive definite matrix'),
     ('P1', [1.0, 0.0], 'expected 1, 5 or 25 numbers for a 5x5 matrix'),
+    ('P2', [1.0], 'expected no change: theta2_hat was switched off at start (P2 not set)'),
 ])
 def test_a_bad_gain_or_limit_is_refused_with_the_reason(running, name, value, expected):
     ok, reason = running.set_parameter(name, value)
