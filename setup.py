@@ -19,8 +19,10 @@ setup(
          glob('config/models/*.xml') + glob('config/models/*.urdf')),
         (os.path.join('share', package_name, 'config', 'campaigns'),
          glob('config/campaigns/*.yaml')),
-        (os.path.join('share', package_name, 'config', 'campaigns', 'compare_ur5_1khz'),
-         glob('config/campaigns/compare_ur5_1khz/*.yaml')),
+        *[(os.path.join('share', package_name, 'config', 'campaigns', name),
+           glob(f'config/campaigns/{name}/*.yaml'))
+          for name in sorted(os.listdir('config/campaigns'))
+          if os.path.isdir(os.path.join('config/campaigns', name))],
         (os.path.join('share', package_name, 'config', 'tuning'), glob('config/tuning/*.yaml')),
     ],
     # What the package imports at run time beside ROS 2 itself (rclpy and the message

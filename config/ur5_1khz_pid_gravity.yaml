@@ -43,7 +43,7 @@
       kp: [36350.69938330759]     # 1/s^2, times each joint's inertia
       kd: [194.55137609156756]
       ki: [2663.5109929785376]
-      i_clamp: 50.0               # N m
+      i_clamp: 50.0               # |i_term| before the scaling: w_j i_clamp N m a joint
       inertia_scaled: true
       gravity_feedforward: true
     reference_timing: extrapolate

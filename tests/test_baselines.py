@@ -9,6 +9,7 @@ a few plants.
 """
 
 import json
+import os
 
 import numpy as np
 import pytest
@@ -211,3 +212,28 @@ def test_a_baseline_refuses_the_paper_laws_live_gains_and_takes_an_effort_limit(
     plant, reference, _ = exp.build()
     run = run_closed_loop(plant, reference, controller, exp.sample_period_ns, 50)
     assert np.abs(run.u).max() <= 10.0 and run.saturated.any()
+
+
+@pytest.mark.parametrize('table', ['compare_two_link_1khz', 'compare_ur5_1khz'])
+def test_every_row_of_a_comparison_runs_on_the_same_plants(table):
+    # the same draws, seed and trials; experiments that differ in the controller alone
+    from adaptive_ros.batch.campaign import draw
+    from adaptive_ros.batch.campaign import load_campaign
+    directory = f'{CONFIG}/campaigns/{table}'
+    rows = sorted(os.listdir(directory))
+    assert rows == ['adaptive.yaml', 'computed_torque.yaml', 'pid.yaml', 'pid_gravity.yaml',
+                    'slotine_li.yaml']
+    campaigns = [load_campaign(os.path.join(directory, row)) for row in rows]
+    first = draw(campaigns[0])
+    for c in campaigns[1:]:
+        assert (c.trials, c.seed, c.duration) == (campaigns[0].trials, campaigns[0].seed,
+                                                  campaigns[0].duration)
+        values = draw(c)
+        assert values.keys() == first.keys()
+        for name in first:
+            np.testing.assert_array_equal(values[name], first[name])
+    experiments = [load_experiment(c.experiment_path).nodes for c in campaigns]
+    for nodes in experiments[1:]:
+        for node in ('plant_simulator', 'reference_generator'):
+            assert nodes[node] == experiments[0][node], node
+        assert nodes['adaptive_controller'] != experiments[0]['adaptive_controller']
