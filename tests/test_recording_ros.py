@@ -25,7 +25,6 @@ from std_msgs.msg import Float64MultiArray
 
 from adaptive_ros.nodes.common import QOS
 from adaptive_ros.nodes.common import to_ns
-from adaptive_ros.nodes.common import wait_acknowledged
 from adaptive_ros.recording import topics as T
 from adaptive_ros.recording.mcap_io import read_metadata
 from adaptive_ros.recording.recover import recover
@@ -224,68 +223,49 @@ def test_sigkill_leaves_a_file_recoverable_up_to_the_flush_bound(tmp_path):
     assert result['messages']['/counter'] == len(values)
 
 
-def test_a_node_waits_for_its_samples_to_be_acknowledged_as_it_stops(tmp_path):
-    # A reliable sample is sent again only while its publisher lives: a node that stops
-    # first waits (bounded) for its subscribers' acknowledgments. A subscriber that does not
-    # acknowledge (stopped with SIGSTOP) costs the limit and a warning naming the topic; once
-    # it runs again it gets every sample.
-    domain = new_domain_id()
-    path = tmp_path / 'acked.mcap'
-    ros = InProcess(domain)
-    counter = ros.add(Counter(ros.context))
-    ros.start()
-    recorder = node_process('mcap_recorder', '-p', f'output:={path}',
-                            '-p', "topics:=['/counter']", domain_id=domain)
-    logged = []
-    counter.get_logger().warning = logged.append
+def test_the_recorder_takes_what_the_executor_has_not_handed_over(tmp_path):
+    # stopped, the recorder writes every message its readers hold, dispatched or not
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.parameter import Parameter as P
+    from adaptive_ros.nodes.mcap_recorder import McapRecorder
+    path = tmp_path / 'left.mcap'
+    ros = InProcess(None)
+    counter = Counter(ros.context)
+    recorder = McapRecorder(context=ros.context, parameter_overrides=[
+        P('output', value=str(path)), P('topics', value=['/counter'])])
+    executor = SingleThreadedExecutor(context=ros.context)
+    for node in (counter, recorder):
+        executor.add_node(node)
     try:
         deadline = time.monotonic() + 30
-        while counter.pub.get_subscription_count() < 1:
-            assert time.monotonic() < deadline, 'recorder not discovered'
-            time.sleep(0.02)
-        time.sleep(0.5)                         # the recorder has matched this writer too
+        while recorder.counts.get('/counter', 0) < 1:
+            assert time.monotonic() < deadline, 'nothing recorded'
+            if '/counter' in recorder.counts:
+                counter.send()
+            executor.spin_once(timeout_sec=0.05)
+        first = counter.sent
         for _ in range(10):
             counter.send()
-        assert wait_acknowledged(counter, limit=10.0) and logged == []
-        recorder.send_signal(signal.SIGSTOP)
-        for _ in range(10):
-            counter.send()
-        started = time.monotonic()
-        assert not wait_acknowledged(counter, limit=0.5)
-        assert time.monotonic() - started >= 0.5
-        assert len(logged) == 1 and "['/counter']" in logged[0], logged
-        recorder.send_signal(signal.SIGCONT)
-        assert wait_acknowledged(counter, limit=10.0)
-        recorder.send_signal(signal.SIGINT)
-        out = recorder.communicate(timeout=20)[0].decode()
+        assert counter.pub.wait_for_all_acked(Duration(seconds=10))   # in the reader's history
+        held = counter.sent - recorder.counts['/counter']          # 10 and any in flight
+        assert held >= 10 and recorder.take_left() == held
+        assert recorder.counts['/counter'] == counter.sent
+        assert recorder.take_left() == 0
     finally:
-        if recorder.poll() is None:
-            recorder.send_signal(signal.SIGCONT)
-            recorder.kill()
-            recorder.wait()
+        for node in (counter, recorder):
+            executor.remove_node(node)
+        recorder.destroy_node()
+        counter.destroy_node()
+        executor.shutdown()
         ros.close()
-    assert recorder.returncode == 0, out
-    assert read_counter(path) == [float(i) for i in range(20)]
-
-
-def test_teardown_waits_for_the_acknowledgments_before_it_destroys_the_node(monkeypatch):
-    from adaptive_ros.nodes import common
-    ros = InProcess(None)
-    node = Counter(ros.context)
-    order = []
-    monkeypatch.setattr(common, 'wait_acknowledged', lambda n: order.append(('wait', n)))
-    destroy = node.destroy_node
-    monkeypatch.setattr(node, 'destroy_node', lambda: (order.append(('destroy', node)),
-                                                       destroy()))
-    try:
-        common.teardown(node, None)
-    finally:
-        ros.close()
-    assert order == [('wait', node), ('destroy', node)]
+    values = read_counter(path)
+    assert values[-10:] == [float(i) for i in range(first, first + 10)]
+    assert len(values) == counter.sent
 
 
 def test_the_experiment_stops_the_recorder_after_the_publishers(tmp_path, monkeypatch):
-    # the order that lets every publisher's acknowledgments come from a recorder still there
+    # the recorder last: what the publishers send as they stop (a zero on deactivate, the
+    # watchdog's) is still recorded, and the drain starts when nothing more can come
     from adaptive_ros.tools import experiment
     stopped = []
     original = experiment.ProcessGroup.stop

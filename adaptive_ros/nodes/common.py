@@ -9,14 +9,12 @@ import math
 import os
 import signal
 import sys
-import time
 
 from builtin_interfaces.msg import Time
 from rcl_interfaces.msg import ParameterDescriptor
 from rcl_interfaces.msg import ParameterType
 import rclpy
 from rclpy._rclpy_pybind11 import RCLError
-from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.lifecycle import LifecycleNode
@@ -464,33 +462,6 @@ def wants_help(argv, name: str, doc: str) -> bool:
 TEARDOWN_DEADLINE = 5.0
 
 
-#: How long a node that stops waits for its reliable subscribers to acknowledge what it sent.
-ACK_LIMIT = 2.0
-
-
-def wait_acknowledged(node, limit: float = ACK_LIMIT) -> bool:
-    """
-    Wait until every sample the node's publishers sent is acknowledged, ``limit`` s at most.
-
-    A reliable sample the reader lost (a full shared-memory port under load) is sent again
-    only on the writer's next heartbeat; a writer destroyed first never sends it, and a
-    recording ends short (seen here: three samples). Logs the topics not acknowledged.
-    """
-    deadline = time.monotonic() + limit
-    late = []
-    for pub in list(getattr(node, 'publishers', [])):
-        left = max(0.0, deadline - time.monotonic())
-        try:
-            if not pub.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9))):
-                late.append(pub.topic_name)
-        except Exception:                    # noqa: BLE001 - teardown goes on regardless
-            pass
-    if late:
-        node.get_logger().warning(f'not acknowledged within {limit} s by every subscriber: '
-                                  f'{sorted(late)}')
-    return not late
-
-
 def teardown(node, executor) -> None:
     """
     Stop the node's timers, take it out of the executor, then destroy both and the context.
@@ -511,7 +482,6 @@ def teardown(node, executor) -> None:
                 pass
         executor.shutdown(timeout_sec=1.0)
     if node is not None:
-        wait_acknowledged(node)
         counts = published_counts(node)
         if counts:
             # one JSON line: the recorder's completeness is checked against it

@@ -169,6 +169,25 @@ class McapRecorder(Node):
             total = sum(self.counts.values())
             if total != last:
                 last, since = total, time.monotonic()
+        self.take_left()
+
+    def take_left(self) -> int:
+        """
+        Take from each reader what the executor has not handed over; returns how many.
+
+        The reader's history is the record of what arrived: a message whose event the
+        executor has not dispatched yet is still there, and is written like the others.
+        """
+        taken = 0
+        for sub in self.subscriptions_by_topic.values():
+            while sub is not None:
+                with sub.handle:
+                    message = sub.handle.take_message(sub.msg_type, True)
+                if message is None:
+                    break
+                sub.callback(message[0])
+                taken += 1
+        return taken
 
     def destroy_node(self):
         self.writer.finish()

@@ -7,10 +7,9 @@ has matched the controller's and reference's publishers (its gate_topics), and
 the simulator waits for its joint_states subscribers (discovery, not a sleep),
 so the lock-step loop begins with the recording and runs to the configured
 duration. Then the controller and the reference generator get SIGINT (then
-SIGTERM, then SIGKILL if they will not stop; each waits for its samples to be
-acknowledged as it stops), then the recorder: the recording is summarised and
-its figures drawn. If any process fails, all are stopped and the exit code is
-non-zero, naming it.
+SIGTERM, then SIGKILL if they will not stop), then the recorder, which takes
+what its readers still hold: the recording is summarised and its figures drawn.
+If any process fails, all are stopped and the exit code is non-zero, naming it.
 
 Discovery stays on loopback (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST) unless
 the caller set it; ``--domain-id`` gives the run its own ROS_DOMAIN_ID.
@@ -188,8 +187,7 @@ def run_experiment(config: str, output: str, duration: float | None = None,
               'the simulator to finish')
         sim_code = group.procs['plant_simulator'].returncode
         wall = time.monotonic() - started
-        # the publishers first: each waits for its samples' acknowledgments as it stops,
-        # so the recorder, stopped last, has all of them to take
+        # the publishers first: the recorder, stopped last, then holds all they sent
         codes = group.stop([n for n in group.procs if n not in ('plant_simulator',
                                                                 'mcap_recorder')])
         if record:
