@@ -263,23 +263,6 @@ def test_the_recorder_takes_what_the_executor_has_not_handed_over(tmp_path):
     assert len(values) == counter.sent
 
 
-def test_the_experiment_stops_the_recorder_after_the_publishers(tmp_path, monkeypatch):
-    # the recorder last: what the publishers send as they stop (a zero on deactivate, the
-    # watchdog's) is still recorded, and the drain starts when nothing more can come
-    from adaptive_ros.tools import experiment
-    stopped = []
-    original = experiment.ProcessGroup.stop
-
-    def stop(self, names=None, grace=10.0):
-        stopped.append(sorted(self.procs if names is None else names))
-        return original(self, names, grace)
-
-    monkeypatch.setattr(experiment.ProcessGroup, 'stop', stop)
-    run_experiment(f'{CONFIG}/one_link.yaml', str(tmp_path), duration=0.01,
-                   domain_id=new_domain_id(), plot=False)
-    assert stopped == [['adaptive_controller', 'reference_generator'], ['mcap_recorder']]
-
-
 # ----------------------------------------------------------------------------- replay
 class Listener(Node):
     def __init__(self, context):

@@ -6,10 +6,10 @@ plant_simulator at once. The recorder subscribes to joint_states only once it
 has matched the controller's and reference's publishers (its gate_topics), and
 the simulator waits for its joint_states subscribers (discovery, not a sleep),
 so the lock-step loop begins with the recording and runs to the configured
-duration. Then the controller and the reference generator get SIGINT (then
-SIGTERM, then SIGKILL if they will not stop), then the recorder, which takes
-what its readers still hold: the recording is summarised and its figures drawn.
-If any process fails, all are stopped and the exit code is non-zero, naming it.
+duration. Then every other process gets SIGINT (then SIGTERM, then SIGKILL if
+it will not stop; the recorder takes what its readers still hold), the recording
+is summarised and its figures drawn. If any process fails, all are stopped and
+the exit code is non-zero, naming it.
 
 Discovery stays on loopback (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST) unless
 the caller set it; ``--domain-id`` gives the run its own ROS_DOMAIN_ID.
@@ -187,11 +187,7 @@ def run_experiment(config: str, output: str, duration: float | None = None,
               'the simulator to finish')
         sim_code = group.procs['plant_simulator'].returncode
         wall = time.monotonic() - started
-        # the publishers first: the recorder, stopped last, then holds all they sent
-        codes = group.stop([n for n in group.procs if n not in ('plant_simulator',
-                                                                'mcap_recorder')])
-        if record:
-            codes.update(group.stop(['mcap_recorder']))
+        codes = group.stop([n for n in group.procs if n != 'plant_simulator'])
         codes['plant_simulator'] = sim_code
     except ExperimentFailed as exc:
         group.stop()
