@@ -163,7 +163,7 @@ def load_campaign(path: str, tree: dict | None = None) -> Campaign:
     if len(set(names)) != len(names):
         raise ConfigurationError('campaign.grid', 'quantities not also drawn', names)
     trials = integer('trials', 100, 1)
-    if trials > 1 and not any(not q.grid for q in quantities):
+    if trials > 1 and all(q.grid for q in quantities):
         # every trial would be the same plant: a set of one, counted `trials` times
         raise ConfigurationError('campaign.trials', '1, or a draw that makes the trials '
                                  'differ', f'{trials} trials and nothing drawn')

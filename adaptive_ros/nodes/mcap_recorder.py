@@ -180,7 +180,9 @@ class McapRecorder(Node):
         """
         taken = 0
         for sub in self.subscriptions_by_topic.values():
-            while sub is not None:
+            if sub is None:                  # a topic found but not recorded
+                continue
+            while True:
                 with sub.handle:
                     message = sub.handle.take_message(sub.msg_type, True)
                 if message is None:
