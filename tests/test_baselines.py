@@ -214,7 +214,10 @@ def test_a_baseline_refuses_the_paper_laws_live_gains_and_takes_an_effort_limit(
     assert np.abs(run.u).max() <= 10.0 and run.saturated.any()
 
 
-@pytest.mark.parametrize('table', ['compare_two_link_1khz', 'compare_ur5_1khz'])
+COMPARISONS = sorted(d for d in os.listdir(f'{CONFIG}/campaigns') if d.startswith('compare_'))
+
+
+@pytest.mark.parametrize('table', COMPARISONS)
 def test_every_row_of_a_comparison_runs_on_the_same_plants(table):
     # the same draws, seed and trials; experiments that differ in the controller alone
     from adaptive_ros.batch.campaign import draw
@@ -237,3 +240,21 @@ def test_every_row_of_a_comparison_runs_on_the_same_plants(table):
         for node in ('plant_simulator', 'reference_generator'):
             assert nodes[node] == experiments[0][node], node
         assert nodes['adaptive_controller'] != experiments[0]['adaptive_controller']
+
+
+@pytest.mark.parametrize('table', COMPARISONS)
+def test_every_row_of_a_comparison_is_tuned_with_the_laws_budget(table):
+    # the same plants, delays, cost, sampler, seed and number of candidates as the law's own
+    # tune file; each row searches only its own gains
+    rate = table[len('compare_'):]
+    with open(f'{CONFIG}/tuning/{rate}.yaml', encoding='utf-8') as fh:
+        law = yaml.safe_load(fh)
+    for row in ('computed_torque', 'pid', 'pid_gravity', 'slotine_li'):
+        with open(f'{CONFIG}/tuning/{rate}_{row}.yaml', encoding='utf-8') as fh:
+            tune = yaml.safe_load(fh)
+        assert tune['experiment'] == f'../{rate}_{row}.yaml'
+        assert tune['campaign'] == law['campaign'], row
+        for key in ('cost', 'sampler', 'candidates', 'seed'):
+            assert tune[key] == law[key], (row, key)
+        with open(f'{CONFIG}/campaigns/{table}/{row}.yaml', encoding='utf-8') as fh:
+            assert yaml.safe_load(fh)['experiment'] == f'../../{rate}_{row}.yaml'

@@ -134,7 +134,8 @@ def test_a_trial_that_diverges_or_faults_is_its_own_result():
 @pytest.mark.parametrize('name', sorted(STRUCTURES))
 def test_batched_structures_are_the_one_run_forms(name):
     files = {'van_der_pol': 'van_der_pol', 'one_link': 'one_link',
-             'flexible_joint': 'flexible_joint', 'two_link': 'two_link', 'arm': 'ur5_1khz'}
+             'flexible_joint': 'flexible_joint', 'two_link': 'two_link', 'arm': 'ur5_1khz',
+             'one_link_arm': 'one_link_1khz_slotine_li'}
     exp = load_experiment(f'{CONFIG}/{files[name]}.yaml')
     structure = exp.build()[2].structure
     rng = np.random.default_rng(4)
@@ -157,6 +158,30 @@ def test_batched_structures_are_the_one_run_forms(name):
                 np.testing.assert_array_equal(gain[i], structure.input_gain(positions[i]))
 
 
+def test_an_arms_trials_with_their_own_models_and_theta2_are_their_single_runs():
+    # the several-input law with theta2_hat on, (9), and trials whose structures differ (each
+    # its own nominal m2: evaluated and its input gain M_hat(q) formed trial by trial)
+    exp = load_experiment(f'{CONFIG}/two_link.yaml', overrides={'adaptive_controller': {
+        'P2': [1.0]}})
+    overrides = [{}, {'adaptive_controller': {'parameters.m2': 1.1}},
+                 {'adaptive_controller': {'parameters.m2': 0.9},
+                  'plant_simulator': {'parameters.m2': 0.9}}]
+    steps = steps_of(2.0, exp.sample_period_ns)
+    trials = build_trials(exp, overrides)
+    assert trials[0][2].law.use_theta2
+    batch = run_batch(trials, exp.sample_period_ns, steps, record=True)
+    for i, over in enumerate(overrides):
+        single = one_run(exp, over, steps)
+        assert max(differences(batch, i, single).values()) <= REL
+        # theta2_hat (the last d = 2 parameters) moves, and alike: against its own scale,
+        # which the K entries' (~1e4) would hide in the whole vector's
+        theta2 = single.adaptive[:, -2:]
+        assert np.abs(theta2).max() > 1e-5
+        np.testing.assert_allclose(batch.record['adaptive'][i, :, -2:], theta2, rtol=0,
+                                   atol=REL * np.abs(theta2).max())
+    assert np.abs(batch.record['u'][1] - batch.record['u'][0]).max() > 1e-3   # m2 reached it
+
+
 def test_trials_done_leave_the_arrays_without_changing_any_figure():
     # Without a record, trials that diverged or faulted are dropped once a quarter of them
     # are: the figures of every trial are those of the run that keeps them all (a faulted
@@ -166,7 +191,15 @@ def test_trials_done_leave_the_arrays_without_changing_any_figure():
     overrides = [{'plant_simulator': {'parameters.K': K * f}}
                  for f in (1.0, 0.8, 1.2, 0.9, 1.1, 1.0, 0.95, 1.05)]
     overrides[5] = {'plant_simulator': {'parameters.J': 0.007}}
+    # each trial its own adaptation gain and R (so P): the law's per-trial matrices are
+    # dropped too
+    Y, R = (exp.nodes['adaptive_controller'][k] for k in ('Y', 'R'))
+    for i, over in enumerate(overrides):
+        over['adaptive_controller'] = {'Y': [v * (1.0 + 0.01 * i) for v in Y],
+                                       'R': [v * (1.0 + 0.001 * i) for v in R]}
     trials = build_trials(exp, overrides)
+    assert trials[0][2].law.Y.tolist() != trials[1][2].law.Y.tolist()
+    assert trials[0][2].law.P.tolist() != trials[1][2].law.P.tolist()
     kept = run_batch(trials, exp.sample_period_ns, 15000, record=True)
     dropped = run_batch(build_trials(exp, overrides), exp.sample_period_ns, 15000)
     running = np.isnan(kept.fault_at_s)
@@ -182,6 +215,24 @@ def test_trials_done_leave_the_arrays_without_changing_any_figure():
                                atol=1.01e-4)
     np.testing.assert_array_equal(dropped.saturated_samples, kept.saturated_samples)
     np.testing.assert_array_equal(dropped.samples[running], kept.samples[running])
+
+
+def test_trials_of_other_delays_or_their_own_R_or_a_full_Y_are_their_single_runs():
+    # a batch of trials whose commands land after other delays (each plant stepped on its
+    # own) or with an R of their own (so a P each); then trials sharing a full matrix Y
+    # (one product with the fused gain, no diagonal shortcut)
+    exp = load_experiment(f'{CONFIG}/one_link_1khz.yaml')
+    R, Y = (exp.nodes['adaptive_controller'][k] for k in ('R', 'Y'))
+    full = {'Y': [Y[0], 0.3 * Y[0], 0.3 * Y[0], 0.5 * Y[0]]}
+    for overrides in ([{'plant_simulator': {'input_delay': 0}},
+                       {'plant_simulator': {'input_delay': 2}},
+                       {'adaptive_controller': {'R': [2.0 * v for v in R]}}],
+                      [{'adaptive_controller': full},
+                       {'adaptive_controller': full, 'plant_simulator': {'parameters.m': 0.9}}]):
+        batch = run_batch(build_trials(exp, overrides), exp.sample_period_ns, 300, record=True)
+        for i, over in enumerate(overrides):
+            assert max(differences(batch, i, one_run(exp, over, 300)).values()) <= REL
+        assert np.abs(batch.record['u'][1] - batch.record['u'][0]).max() > 1e-3
 
 
 @pytest.mark.parametrize('delay', [0, 1, 3])

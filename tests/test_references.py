@@ -73,6 +73,11 @@ def test_reference_model_is_the_solution_of_27():
     assert exact[:2] == pytest.approx(x, abs=1e-9)
     assert exact[2] == pytest.approx(np.sin(40.0))
     assert ref.sample(0.0)[:2] == pytest.approx([0.0, 0.0], abs=1e-15)
+    # q_r'' is the derivative of q_r' (what a controller that follows q_r'' reads)
+    assert ref.signals[3] == 'q_r_ddot'
+    for t in (0.0, 0.31, 2.0):
+        value, bound = derivative_by_differences(lambda tau: ref.sample(tau)[1], t)
+        assert abs(ref.sample(t)[3] - value) <= bound
 
 
 @pytest.mark.parametrize('times', [(0.3, 0.7, 1.2), (0.25, 0.25, 0.9)])

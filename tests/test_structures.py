@@ -22,6 +22,8 @@ import pytest
 
 from adaptive_ros.config import load_experiment
 from adaptive_ros.loop import index_map
+from adaptive_ros.models.plants import OneLink
+from adaptive_ros.structures import STRUCTURES
 from conftest import CONFIG
 
 I4 = [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0]
@@ -32,6 +34,9 @@ CASES = {
     'van_der_pol (matched, d = 1)': ('van_der_pol', {
         'parameters.disturbance_dim': 1, 'D0': [0.0, 1.0], 'Z': [0.5], 'P1': [25.0]}),
     'one_link': ('one_link', {}),
+    'one_link_arm (the model a baseline knows)': ('one_link', {
+        'structure': 'one_link_arm', 'P1': [1.0],
+        'theta1_0': [-1.0, -1.0, -0.8660254037844386, -0.5]}),
     'flexible_joint linear': ('flexible_joint', {}),
     'flexible_joint linear_matched': ('flexible_joint', {
         'parameters.regressor': 'linear_matched', 'D0': B0_4, 'Z': [10.0], 'P2': [1.0]}),
@@ -77,7 +82,8 @@ def draw(rng, name, plant):
 def error_of(structure, plant, reference, t, x):
     pos, vel = plant.joints(x)
     idx = index_map(structure.joint_names, plant.joint_names, 'joints')
-    e, F, w_bar = structure.evaluate(t, pos[idx], vel[idx], reference.sample(t))
+    r_idx = index_map(structure.reference_signals, reference.signals, 'signals')
+    e, F, w_bar = structure.evaluate(t, pos[idx], vel[idx], reference.sample(t)[r_idx])
     return np.asarray(e, float), np.asarray(F, float), np.atleast_2d(w_bar)
 
 
@@ -169,3 +175,32 @@ def test_flexible_joint_theta1_is_the_derived_one():
     expected = np.array([-K * beta / (I * J), -(K / I + K / J), -beta / J, -1.0])
     # in units of the input: B Ĝ Psi = D0 with B Ĝ = B0 here, so theta1 is the term itself
     assert np.allclose(out['theta1'], expected, rtol=1e-6)
+
+
+@pytest.mark.parametrize('nominal', [{}, {'m': 1.3, 'l': 0.7, 'd': 0.4, 'g': 9.81, 'phi': -0.3}])
+def test_the_one_link_arm_is_its_plants_equations(nominal):
+    # Y(q, q', q', q'') pi_hat is the torque (26) needs for the q'' the plant's own equations
+    # give, at random states and inputs; g_hat and M_hat are its parts
+    structure, plant = STRUCTURES['one_link_arm'](nominal), OneLink(nominal)
+    # its nominal values are the plant's defaults (the paper's nominal robot)
+    assert {k: v.default for k, v in type(structure).PARAMETERS.items()} == \
+        {k: v.default for k, v in OneLink.PARAMETERS.items()}
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        q, v, u = rng.uniform(-3.0, 3.0, 3)
+        a = plant.f(0.0, np.array([q, v]), np.array([u]))[1]
+        Y = structure.reference_regressor([q], [v], [v], [a])
+        assert Y @ structure.theta_hat == pytest.approx([u], abs=1e-12)
+        zero = np.zeros(1)
+        g = structure.reference_regressor([q], zero, zero, zero) @ structure.theta_hat
+        assert structure.gravity([q]) == pytest.approx(g, abs=0.0)
+        assert g + plant.f(0.0, np.array([q, 0.0]), zero)[1] * structure.joint_inertias() \
+            == pytest.approx([0.0], abs=1e-12)
+    M = plant.params['m'] * plant.params['l'] ** 2
+    assert structure.inertia([0.4]).tolist() == [[M]]
+    # evaluate: x = [e, e'] and M_hat w_bar pi_hat = the torque for q_r'' (the arm's form)
+    q, v, q_r, q_r_dot, q_r_ddot = rng.uniform(-3.0, 3.0, 5)
+    x, F, w_bar = structure.evaluate(0.0, [q], [v], [q_r, q_r_dot, q_r_ddot])
+    assert x.tolist() == F.tolist() == [q - q_r, v - q_r_dot]
+    torque = structure.reference_regressor([q], [v], [v], [q_r_ddot]) @ structure.theta_hat
+    assert M * (w_bar @ structure.theta_hat) == pytest.approx(torque, rel=1e-14)

@@ -96,10 +96,11 @@ class ReferenceModel(Reference):
 
     Solved exactly: x_r(t) = e^{A t} (x_r(0) - x_p(0)) + x_p(t), with x_p the
     sinusoidal steady state and e^{A t} of A = [[0, 1], [-a0, -a1]] in closed form
-    (:func:`expm_companion`). Publishes q_r, q_r_dot and r.
+    (:func:`expm_companion`). Publishes q_r, q_r_dot, r and q_r_ddot (27) itself (what a
+    controller that follows q_r'' reads: the baselines'; the paper's structure does not).
     """
 
-    signals = ('q_r', 'q_r_dot', 'r')
+    signals = ('q_r', 'q_r_dot', 'r', 'q_r_ddot')
     PARAMETERS = {
         'a0': Parameter(16.0, 'stiffness of (27) (16 in the paper)'),
         'a1': Parameter(8.0, 'damping of (27) (8 in the paper)'),
@@ -131,9 +132,10 @@ class ReferenceModel(Reference):
         E = expm_companion(p['a0'], p['a1'], t)
         xp = self._particular(t)
         x0, x1 = self._x0
-        return np.array([E[0][0] * x0 + E[0][1] * x1 + xp[0],
-                         E[1][0] * x0 + E[1][1] * x1 + xp[1],
-                         p['r_amplitude'] * math.sin(p['r_omega'] * t)])
+        q_r = E[0][0] * x0 + E[0][1] * x1 + xp[0]
+        q_r_dot = E[1][0] * x0 + E[1][1] * x1 + xp[1]
+        r = p['r_amplitude'] * math.sin(p['r_omega'] * t)
+        return np.array([q_r, q_r_dot, r, -p['a0'] * q_r - p['a1'] * q_r_dot + r])
 
 
 def expm_companion(a0: float, a1: float, t: float) -> tuple:

@@ -2,6 +2,7 @@
 
 from adaptive_ros.structures.arm import ArmStructure
 from adaptive_ros.structures.regressors import FlexibleJointStructure
+from adaptive_ros.structures.regressors import OneLinkArmStructure
 from adaptive_ros.structures.regressors import OneLinkStructure
 from adaptive_ros.structures.regressors import Structure
 from adaptive_ros.structures.regressors import STRUCTURES as _PAPERS
@@ -11,5 +12,5 @@ from adaptive_ros.structures.regressors import VanDerPolStructure
 #: every built-in structure by the name a file gives (``structure: arm``)
 STRUCTURES = {**_PAPERS, 'arm': ArmStructure}
 
-__all__ = ['STRUCTURES', 'ArmStructure', 'FlexibleJointStructure', 'OneLinkStructure',
-           'Structure', 'TwoLinkStructure', 'VanDerPolStructure']
+__all__ = ['STRUCTURES', 'ArmStructure', 'FlexibleJointStructure', 'OneLinkArmStructure',
+           'OneLinkStructure', 'Structure', 'TwoLinkStructure', 'VanDerPolStructure']

@@ -188,6 +188,71 @@ class OneLinkStructure(Structure):
         return e, e.copy(), w_bar[:, None, :]
 
 
+class OneLinkArmStructure(Structure):
+    """
+    Example B's robot as an arm: what a controller that uses a model (the baselines) knows.
+
+    The nominal model is the plant's (26) at the nominal parameters (``parameters``: the
+    plant's names, the paper's nominal values), M q'' + F_v q' + g(q) = u with M = m l^2,
+    F_v = d and g(q) = m g l cos(q + phi), linear in pi = [m l^2, d, m l cos(phi),
+    m l sin(phi)]:
+
+        Y(q, q', a) = [a, q', g cos(q), -g sin(q)]    (g the nominal gravity),
+
+    and, as :class:`adaptive_ros.structures.ArmStructure` forms any arm, x = [q - q_r,
+    q' - q_r'], F = x, w_bar = M_hat^-1 Y(q, q', q_r'') (d = 1), input_gain M_hat. The
+    reference gives q_r'' (the reference model's ``q_r_ddot``). tests/test_structures.py
+    holds Y pi to the plant's equations.
+    """
+
+    joint_names = command_joints = ('link',)
+    reference_signals = ('q_r', 'q_r_dot', 'q_r_ddot')
+    n, s, d, p, m = 2, 2, 1, 4, 1
+    PARAMETERS = {
+        'm': Parameter(1.0, 'nominal link mass, kg'),
+        'l': Parameter(1.0, 'nominal link length, m'),
+        'd': Parameter(1.0, 'nominal viscous friction, N m s/rad'),
+        'g': Parameter(9.8, 'gravity, m/s^2'),
+        'phi': Parameter(math.pi / 6, 'nominal surface tilt phi, rad'),
+    }
+
+    def __init__(self, parameters=None):
+        super().__init__(parameters)
+        p = self.params
+        if not (p['m'] > 0.0 and p['l'] > 0.0):
+            raise ConfigurationError('structure.m/l', 'positive numbers', (p['m'], p['l']))
+        self._M = p['m'] * p['l'] ** 2
+        self.theta_hat = np.array([self._M, p['d'], p['m'] * p['l'] * math.cos(p['phi']),
+                                   p['m'] * p['l'] * math.sin(p['phi'])])
+
+    def reference_regressor(self, q, v, v_ref, a_ref) -> np.ndarray:
+        """Return Y (1, 4) with Y pi = M q_ref'' + F_v q_ref' + g(q) (one joint: no C)."""
+        g, q = self.params['g'], float(q[0])
+        return np.array([[float(a_ref[0]), float(v_ref[0]), g * math.cos(q), -g * math.sin(q)]])
+
+    def gravity(self, positions) -> np.ndarray:
+        """Return the nominal gravity torque g_hat(q) (1,)."""
+        zero = np.zeros(1)
+        return self.reference_regressor(positions, zero, zero, zero) @ self.theta_hat
+
+    def inertia(self, q) -> np.ndarray:
+        """Return M_hat (1, 1): the link's m l^2, the same at every q."""
+        return np.array([[self._M]])
+
+    def joint_inertias(self) -> np.ndarray:
+        """Return the joint's inertia (1,)."""
+        return np.array([self._M])
+
+    def evaluate(self, t, positions, velocities, reference):
+        q, qd = positions[0], velocities[0]
+        x = np.array([q - reference[0], qd - reference[1]])
+        Y = self.reference_regressor(positions, velocities, velocities, reference[2:3])
+        return x, x.copy(), Y / self._M
+
+    def input_gain(self, positions):
+        return self.inertia(positions)
+
+
 class FlexibleJointStructure(Structure):
     """
     Example C (37)-(40), corrected (doc/paper.md).
@@ -367,6 +432,7 @@ class TwoLinkStructure(Structure):
 STRUCTURES = {
     'van_der_pol': VanDerPolStructure,
     'one_link': OneLinkStructure,
+    'one_link_arm': OneLinkArmStructure,
     'flexible_joint': FlexibleJointStructure,
     'two_link': TwoLinkStructure,
 }

@@ -1,6 +1,6 @@
-# A row of the two-link arm's comparison (doc/baselines.md): computed torque, the law frozen at its nominal start,
-# on the same 1000 arms (seed 7: every physical parameter within +-20 %, the 0.5 kg
-# payload at 1 s), the commands one period late:
+# A row of the two-link arm's comparison (doc/baselines.md): computed torque, the law frozen
+# at its nominal start, on the same 1000 arms (seed 7: every physical parameter within +-20 %,
+# the 0.5 kg payload at 1 s), the commands one period late:
 #   adaptive-ros-compare config/campaigns/compare_two_link_1khz/*.yaml \
 #       --output runs/compare_two_link_1khz
 experiment: ../../two_link_1khz_computed_torque.yaml

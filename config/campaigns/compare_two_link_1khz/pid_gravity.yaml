@@ -1,5 +1,5 @@
-# A row of the two-link arm's comparison (doc/baselines.md): PID per joint with gravity feed-forward,
-# on the same 1000 arms (seed 7: every physical parameter within +-20 %, the 0.5 kg
+# A row of the two-link arm's comparison (doc/baselines.md): PID per joint with gravity feed-
+# forward, on the same 1000 arms (seed 7: every physical parameter within +-20 %, the 0.5 kg
 # payload at 1 s), the commands one period late:
 #   adaptive-ros-compare config/campaigns/compare_two_link_1khz/*.yaml \
 #       --output runs/compare_two_link_1khz

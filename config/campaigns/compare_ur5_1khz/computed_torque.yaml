@@ -1,5 +1,6 @@
-# A row of the UR5's comparison (doc/baselines.md): computed torque on the nominal model, each on the same 200 plants
-# (seed 7: every link's mass and inertia within +-20 %, the 1 kg payload mid-move):
+# A row of the UR5's comparison (doc/baselines.md): computed torque on the nominal model, each
+# on the same 200 plants (seed 7: every link's mass and inertia within +-20 %, the 1 kg
+# payload mid-move):
 #   adaptive-ros-compare config/campaigns/compare_ur5_1khz/*.yaml --output runs/compare_ur5
 experiment: ../../ur5_1khz_computed_torque.yaml
 trials: 200
