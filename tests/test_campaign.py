@@ -8,6 +8,7 @@ to the same figures; an interrupted campaign leaves a valid table of the chunks 
 """
 
 import json
+import math
 import os
 import signal
 import subprocess
@@ -25,6 +26,7 @@ from adaptive_ros.batch.campaign import load_campaign
 from adaptive_ros.batch.campaign import overrides
 from adaptive_ros.batch.campaign import run_chunk
 from adaptive_ros.config import load_experiment
+from adaptive_ros.core.matrices import ConfigurationError
 from adaptive_ros.loop import run_closed_loop
 from adaptive_ros.recording.run_file import read_trajectory
 from adaptive_ros.tools import campaign as cli
@@ -221,6 +223,118 @@ def test_grid_points_compare_on_the_same_plants_frozen_or_adapting(tmp_path):
     assert rows['adaptive_controller.Z'] == [[8000.0]] * 12
     err = np.array(rows['max_error'])
     assert (err[6:] != err[:6]).all()          # the switch reached the controller
+
+
+def test_the_progress_line_goes_to_stderr_as_it_is_when_the_campaign_runs(tmp_path, capsys):
+    # capsys replaces sys.stderr after the modules were imported: a stream bound at import
+    # wrote elsewhere (and raised once that stream was closed)
+    spec = write(tmp_path, trials=2, chunk=2, worst=1)
+    assert cli.main([spec, '--output', str(tmp_path / 'out'), '--workers', '1']) == 0
+    assert 'campaign: 2/2 trials' in capsys.readouterr().err
+
+
+NODES = "['plant_simulator', 'reference_generator', 'adaptive_controller']"
+KEYS = "one of ['chunk', 'draw', 'duration', 'experiment', 'grid', 'seed', 'trials', 'worst']"
+DIST = ("one of ['uniform', 'normal', 'log_uniform'] (optionally under 'scale'), e.g. "
+        '{uniform: [0.8, 1.2]}')
+M = 'plant_simulator.parameters.m'
+# a change to a good campaign: the parameter named, what it expects, what it was given
+REFUSED = [
+    ({'budget': 3}, 'campaign.budget', KEYS, 'budget'),
+    ({'experiment': None}, 'campaign.experiment', 'a value', None),
+    ({'trials': 0}, 'campaign.trials', 'an integer >= 1', 0),
+    ({'trials': True}, 'campaign.trials', 'an integer >= 1', True),
+    ({'seed': -1}, 'campaign.seed', 'an integer >= 0', -1),
+    ({'chunk': 0}, 'campaign.chunk', 'an integer >= 1', 0),
+    ({'worst': -1}, 'campaign.worst', 'an integer >= 0', -1),
+    ({'worst': 1.5}, 'campaign.worst', 'an integer >= 0', 1.5),
+    ({'duration': 0}, 'campaign.duration', 'a finite number > 0', 0),
+    ({'duration': math.inf}, 'campaign.duration', 'a finite number > 0', math.inf),
+    ({'duration': '1 s'}, 'campaign.duration', 'a finite number > 0', '1 s'),
+    ({'draw': {'controller.Y': {'uniform': [1, 2]}}}, 'campaign.draw.controller.Y',
+     f"'node.parameter' with a node of {NODES}", 'controller.Y'),
+    ({'draw': {'adaptive_controller': {'uniform': [1, 2]}}}, 'campaign.draw.adaptive_controller',
+     f"'node.parameter' with a node of {NODES}", 'adaptive_controller'),
+    ({'draw': {M: {'beta': [1, 2]}}}, f'campaign.draw.{M}', DIST, {'beta': [1, 2]}),
+    ({'draw': {M: {'uniform': [1, 2], 'normal': [1, 0.1]}}}, f'campaign.draw.{M}', DIST,
+     {'normal': [1, 0.1], 'uniform': [1, 2]}),
+    ({'draw': {M: 0.9}}, f'campaign.draw.{M}', DIST, 0.9),
+    ({'draw': {M: {'uniform': [1]}}}, f'campaign.draw.{M}', 'two finite numbers', [1]),
+    ({'draw': {M: {'uniform': [1, math.nan]}}}, f'campaign.draw.{M}', 'two finite numbers',
+     [1, math.nan]),
+    ({'draw': {M: {'uniform': ['a', 1]}}}, f'campaign.draw.{M}', 'two finite numbers', ['a', 1]),
+    ({'draw': {M: {'uniform': [1.2, 0.8]}}}, f'campaign.draw.{M}', 'low < high', [1.2, 0.8]),
+    ({'draw': {M: {'log_uniform': [0, 1]}}}, f'campaign.draw.{M}',
+     'positive bounds for log_uniform', [0, 1]),
+    ({'draw': {M: {'normal': [1, -0.1]}}}, f'campaign.draw.{M}', 'a standard deviation >= 0',
+     [1, -0.1]),
+    ({'grid': {'adaptive_controller.Z': []}}, 'campaign.grid.adaptive_controller.Z',
+     'a non-empty list of values', []),
+    ({'grid': {M: [0.9, 1.1]}}, 'campaign.grid', 'quantities not also drawn',
+     ['adaptive_controller.Y', M, M]),
+    ({'draw': {}, 'grid': {'adaptive_controller.Z': [[1.0]]}}, 'campaign.trials',
+     '1, or a draw that makes the trials differ', '40 trials and nothing drawn'),
+    ({'draw': {'adaptive_controller.Y': {'scale': {'normal': [-1.0, 0.1]}}}},
+     'campaign.draw.adaptive_controller.Y', 'factors > 0 (that keep Y positive definite)',
+     '-1.192 among the draws'),                  # the smallest of the seeded draws
+    ({'draw': {'plant_simulator.parameters.mass': {'uniform': [1, 2]}}},
+     'campaign.plant_simulator.parameters.mass', 'a parameter of plant_simulator in the '
+     'experiment', 'parameters.mass'),
+    ({'draw': {'adaptive_controller.structure': {'scale': {'uniform': [1, 2]}}}},
+     'campaign.adaptive_controller.structure', 'a number or list of numbers set in the '
+     'experiment (to scale)', 'one_link'),
+]
+
+
+@pytest.mark.parametrize('change, name, expected, received', REFUSED,
+                         ids=[f'{i}-{r[1]}' for i, r in enumerate(REFUSED)])
+def test_a_bad_campaign_is_refused_naming_what_it_expected(tmp_path, change, name, expected,
+                                                           received):
+    # in this process (tests/test_bad_input.py runs the executable on some of these): the
+    # whole message, so that a refusal that names the wrong entry fails here
+    tree = {**SPEC, **change}
+    if tree['experiment'] is None:
+        del tree['experiment']
+    (tmp_path / 'c.yaml').write_text(yaml.safe_dump(tree))
+    with pytest.raises(ConfigurationError) as err:
+        load_campaign(str(tmp_path / 'c.yaml'))
+    assert str(err.value) == str(ConfigurationError(name, expected, received))
+
+
+def test_a_campaign_that_sets_only_its_draw_takes_the_documented_defaults(tmp_path):
+    # the format's defaults (adaptive_ros.batch.campaign): 100 trials, seed 0, chunks of 250,
+    # the 3 worst rerun, the experiment's own duration; seed 0 and worst 0 are accepted
+    (tmp_path / 'c.yaml').write_text(yaml.safe_dump({'experiment': SPEC['experiment'],
+                                                     'draw': SPEC['draw']}))
+    c = load_campaign(str(tmp_path / 'c.yaml'))
+    exp = load_experiment(SPEC['experiment'])
+    assert (c.trials, c.seed, c.chunk, c.worst, c.duration) == (100, 0, 250, 3, exp.duration)
+    (tmp_path / 'c.yaml').write_text(yaml.safe_dump({**SPEC, 'seed': 0, 'worst': 0}))
+    assert (load_campaign(str(tmp_path / 'c.yaml')).seed,
+            load_campaign(str(tmp_path / 'c.yaml')).worst) == (0, 0)
+
+
+@pytest.mark.parametrize('text, expected, received', [
+    ('[1, 2]\n', "a mapping of ['chunk', 'draw', 'duration', 'experiment', 'grid', 'seed', "
+     "'trials', 'worst']", 'list'),
+    ('trials: [1\n', 'a well-formed YAML file', 'while parsing a flow sequence'),
+])
+def test_a_campaign_that_is_no_mapping_is_refused_naming_its_file(tmp_path, text, expected,
+                                                                  received):
+    path = tmp_path / 'c.yaml'
+    path.write_text(text)
+    with pytest.raises(ConfigurationError) as err:
+        load_campaign(str(path))
+    assert str(err.value) == str(ConfigurationError(str(path), expected, received))
+
+
+def test_a_section_the_experiment_has_is_not_written_over():
+    from adaptive_ros.batch.campaign import with_sections
+    text = '/plant_simulator:\n  ros__parameters:\n    substeps: 4\n'
+    with pytest.raises(ConfigurationError) as err:
+        with_sections(text, {'plant_simulator': {'substeps': 8}})
+    assert str(err.value) == str(ConfigurationError(
+        '/plant_simulator', 'a section name the experiment does not use', '/plant_simulator'))
 
 
 def test_the_error_of_an_integral_controller_is_the_link_s_not_sigma(tmp_path):

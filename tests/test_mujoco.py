@@ -182,3 +182,44 @@ def test_a_mass_event_scales_the_bodys_inertia_with_its_mass():
         m11, m12, m22 = inertia(a, q[1])
         np.testing.assert_allclose(M, [[m11, m12], [m12, m22]], rtol=1e-12)
         np.testing.assert_allclose(b, bias(a, q[0], q[1], w[0], w[1]), rtol=1e-12, atol=1e-12)
+
+
+def test_each_body_and_joint_parameter_reaches_its_own_body_and_joint():
+    # link1's mass and inertia factor and the shoulder's damping: only link1 and the shoulder
+    # change, and M(q) and the bias are the package's arm's with m1, I1 and fv1 so changed
+    plant = MujocoPlant({'model': MODEL, 'mass.link1': 1.5, 'inertia_scale.link1': 2.0,
+                         'damping.shoulder': 1.5})
+    plant.reset()
+    m, fresh = plant.model, arm().model
+    body = {name: m.body(name).id for name in ('link1', 'link2', 'payload')}
+    assert m.body_mass[body['link1']] == 1.5
+    np.testing.assert_allclose(m.body_inertia[body['link1']],
+                               fresh.body_inertia[body['link1']] * 1.5 * 2.0, rtol=1e-15)
+    for name in ('link2', 'payload'):
+        assert m.body_mass[body[name]] == fresh.body_mass[body[name]]
+        assert (m.body_inertia[body[name]] == fresh.body_inertia[body[name]]).all()
+    dof = {name: m.jnt_dofadr[m.joint(name).id] for name in ('shoulder', 'elbow')}
+    assert (m.dof_damping[dof['shoulder']], m.dof_damping[dof['elbow']]) == (1.5, 0.5)
+    a = base_parameters(dict(DEFAULTS, m1=1.5, I1=2.0 * 1.5 / 12.0, fv1=1.5))
+    rng = np.random.default_rng(6)
+    for _ in range(10):
+        q, w = rng.uniform(-3, 3, 2), rng.uniform(-3, 3, 2)
+        M, b = mujoco_dynamics(plant, q, w)
+        m11, m12, m22 = inertia(a, q[1])
+        np.testing.assert_allclose(M, [[m11, m12], [m12, m22]], rtol=1e-12)
+        np.testing.assert_allclose(b, bias(a, q[0], q[1], w[0], w[1]), rtol=1e-12, atol=1e-12)
+
+
+def test_the_model_offers_each_named_bodys_mass_and_each_joints_damping():
+    # what a file, a campaign or an event may set on this model (the node declares them)
+    params = MujocoPlant.parameters_for({'model': MODEL})
+    own = {k: v for k, v in params.items() if k not in MujocoPlant.PARAMETERS}
+    assert sorted(own) == sorted([f'{kind}.{body}' for kind in ('mass', 'inertia_scale')
+                                  for body in ('link1', 'link2', 'payload')]
+                                 + ['damping.elbow', 'damping.shoulder'])
+    assert (own['mass.link1'].default, own['inertia_scale.link2'].default,
+            own['damping.elbow'].default) == (1.0, 1.0, 0.5)
+    for key, spec in own.items():
+        assert key.split('.', 1)[1] in spec.description, key
+    with pytest.raises(ConfigurationError, match=r"^parameter 'plant.actuators': expected a str"):
+        MujocoPlant.parameters_for({'model': MODEL, 'actuators': 3})

@@ -7,6 +7,7 @@ runs as an experiment of its own; a study resumes from its storage up to ``candi
 """
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -178,6 +179,93 @@ def test_every_gain_is_searched_log_uniformly_in_its_bounds(study):
     assert any(t.params != trials[0].params for t in trials[1:])
 
 
+def test_a_K0_shorter_than_x_is_refused_by_the_pole_scaling():
+    from adaptive_ros.batch.tune import scaled_poles
+    A_c = np.array([[0.0, 1.0], [-4.0, -4.0]])
+    with pytest.raises(ValueError, match='^K0 of 1 columns: F must begin with the 2 of x$'):
+        scaled_poles(A_c, 1.5, np.array([[0.0], [1.0]]), np.array([[-4.0]]))
+
+
+def test_a_searched_A_c_moves_every_pole_and_K0_follows_into_the_file():
+    # every shipped law's tune file searches A_c: a candidate's poles are the start's times
+    # the factor, K0 moves with it so that A_c - B0 K0 (the nominal plant K_g cancels) stays,
+    # and what --apply writes over several lines reads back as the candidate's values
+    spec = load_tune(f'{CONFIG}/tuning/two_link_1khz.yaml')
+    start = load_experiment(spec.campaign.experiment_path,
+                            overrides=spec.start).nodes['adaptive_controller']
+    factors = {g.name: 1.0 for g in spec.gains}
+    factors.update({'adaptive_controller.A_c': 1.3, 'adaptive_controller.Y': 2.0})
+    gains = candidate(spec, factors)['adaptive_controller']
+    B0 = np.array(start['B0']).reshape(4, 2)
+    A_c0, K00 = np.array(start['A_c']).reshape(4, 4), np.array(start['K0']).reshape(2, 4)
+    A_c, K0 = np.array(gains['A_c']).reshape(4, 4), np.array(gains['K0']).reshape(2, 4)
+    np.testing.assert_allclose(np.poly(A_c), np.poly(A_c0) * 1.3 ** np.arange(5), rtol=1e-12)
+    np.testing.assert_allclose(A_c - B0 @ K0, A_c0 - B0 @ K00, atol=1e-9)
+    assert gains['Y'] == [2.0 * v for v in start['Y']] and gains['R'] == start['R']
+    with open(spec.campaign.experiment_path, encoding='utf-8') as fh:
+        text = fh.read()
+    added = {'sigma': [0.25, 0.5]}             # a gain the file does not set: a line of its own
+    new = apply_gains(text, {'adaptive_controller': {**added, **gains}})
+    assert len(new.split('\n')) == len(text.split('\n')) + 1     # each list on its lines
+    tree = yaml.safe_load(new)
+    written = tree['/**/adaptive_controller']['ros__parameters']
+    for key, value in {**gains, **added}.items():
+        assert written[key] == value, key
+
+
+GAIN = 'tune.search.adaptive_controller.Y'
+BOUNDS = '[low, high] with 0 < low < high'
+# a change to a good file: the parameter named, what it expects, what it was given
+REFUSED = [
+    ({'search': {'plant_simulator.nothing': [0.5, 2.0]}}, 'tune.search.plant_simulator.nothing',
+     "'node.parameter' the experiment sets", 'plant_simulator.nothing'),
+    ({'search': {'controller.Y': [0.5, 2.0]}}, 'tune.search.controller.Y',
+     "'node.parameter' the experiment sets", 'controller.Y'),
+    ({'search': {'adaptive_controller.structure': [0.5, 2.0]}},
+     'tune.search.adaptive_controller.structure',
+     'a gain the experiment sets (numbers to scale)', 'one_link'),
+    ({'search': {'adaptive_controller.Y': [0.5]}}, GAIN, BOUNDS, [0.5]),
+    ({'search': {'adaptive_controller.Y': [2.0, 0.5]}}, GAIN, BOUNDS, [2.0, 0.5]),
+    ({'search': {'adaptive_controller.Y': [0.0, 0.5]}}, GAIN, BOUNDS, [0.0, 0.5]),
+    ({'search': {'adaptive_controller.Y': ['a', 0.5]}}, GAIN, BOUNDS, ['a', 0.5]),
+    ({'search': {'adaptive_controller.Y': [0.5, math.inf]}}, GAIN, BOUNDS, [0.5, math.inf]),
+    ({'search': {'adaptive_controller.Y': 0.5}}, GAIN, BOUNDS, 0.5),
+    ({'search': {}}, 'tune.search', 'at least one gain', {}),
+    # an A_c whose chains of integrators cycle is not Hurwitz: the experiment refuses it
+    ({'start': {'adaptive_controller.A_c': [0.0, 1.0, 1.0, 0.0]},
+      'search': {'adaptive_controller.A_c': [0.5, 2.0]}}, 'adaptive_controller.A_c',
+     'a Hurwitz matrix (every eigenvalue with negative real part)',
+     '[[0. 1.]\n [1. 0.]] with eigenvalues [ 1. -1.]'),
+    ({'start': {'plant_simulator.nothing': 1.0}}, 'tune.start.plant_simulator.nothing',
+     "'node.parameter' the experiment has", 'plant_simulator.nothing'),
+    ({'cost': {'median': 1}}, 'tune.cost', "'percentile', 'effort_limit' and 'saturated_samples'",
+     {'median': 1}),
+    ({'cost': {'percentile': 101}}, 'tune.cost.percentile', 'a number 0-100', 101),
+    ({'cost': {'percentile': 'p95'}}, 'tune.cost.percentile', 'a number 0-100', 'p95'),
+    ({'cost': {'effort_limit': 0}}, 'tune.cost.effort_limit', 'a number > 0', 0),
+    ({'cost': {'effort_limit': '80'}}, 'tune.cost.effort_limit', 'a number > 0', '80'),
+    ({'cost': {'saturated_samples': -1}}, 'tune.cost.saturated_samples', 'an integer >= 0', -1),
+    ({'cost': {'saturated_samples': True}}, 'tune.cost.saturated_samples', 'an integer >= 0',
+     True),
+    ({'sampler': 'grid'}, 'tune.sampler', "one of ['tpe', 'cmaes']", 'grid'),
+    ({'candidates': 0}, 'tune.candidates', 'an integer >= 1', 0),
+    ({'candidates': True}, 'tune.candidates', 'an integer >= 1', True),
+    ({'seed': -1}, 'tune.seed', 'an integer >= 0', -1),
+    ({'seed': 1.5}, 'tune.seed', 'an integer >= 0', 1.5),
+]
+
+
+@pytest.mark.parametrize('change, name, expected, received', REFUSED,
+                         ids=[f'{i}-{r[1]}' for i, r in enumerate(REFUSED)])
+def test_a_bad_tune_file_is_refused_naming_what_it_expected(tmp_path, change, name, expected,
+                                                            received):
+    # in this process (tests/test_bad_input.py runs the executable on some of these): the
+    # whole message, so that a refusal that names the wrong entry fails here
+    with pytest.raises(ConfigurationError) as err:
+        load_tune(write(tmp_path, **change))
+    assert str(err.value) == str(ConfigurationError(name, expected, received))
+
+
 def test_apply_writes_each_gain_in_its_own_line_nested_ones_too():
     # a structure's parameter (parameters.poles) in the section's parameters: mapping, a
     # node's own gain in its line; every other line, comments and all, as it was
@@ -191,8 +279,28 @@ def test_apply_writes_each_gain_in_its_own_line_nested_ones_too():
     tree = yaml.safe_load(new)['/**/adaptive_controller']['ros__parameters']
     assert tree['parameters']['poles'] == 150.0 and tree['P1'] == [0.01]
     # a name the section has no mapping for is refused, naming it
-    with pytest.raises(ConfigurationError, match="a mapping structure: in the node's section"):
+    with pytest.raises(ConfigurationError, match="'adaptive_controller.structure.poles'.*a "
+                       "mapping structure: in the node's section"):
         apply_gains(text, {'adaptive_controller': {'structure.poles': 1.0}})
+
+
+@pytest.mark.parametrize('old, value, new', [
+    # a value that outgrows the room before its comment pushes the comment along
+    ('    Y: [1.0]  # c', [1.2345678901234567], '    Y: [1.2345678901234567]  # c'),
+    # a comment whose column would take the line past the width comes two spaces after it
+    ('    Y: [1.0]' + ' ' * 78 + '# a comment of 21 ch', [2.0],
+     '    Y: [2.0]  # a comment of 21 ch'),
+])
+def test_apply_keeps_a_comment_where_it_fits(old, value, new):
+    text = f'/**/adaptive_controller:  \n  ros__parameters:\n{old}\n'    # blanks after the name
+    assert apply_gains(text, {'adaptive_controller': {'Y': value}}).split('\n')[2] == new
+
+
+def test_apply_adds_what_a_section_lacks_at_its_end_and_still_finds_the_rest():
+    text = ('/**/adaptive_controller:\n  ros__parameters:\n    Y: [1.0]\n'
+            '/**/plant_simulator:\n  ros__parameters:\n    Y: [5.0]\n')
+    new = apply_gains(text, {'adaptive_controller': {'sigma': [0.5], 'Y': [2.0]}})
+    assert new == text.replace('    Y: [1.0]\n', '    Y: [2.0]\n    sigma: [0.5]\n')
 
 
 def test_a_file_apply_cannot_write_is_refused_before_the_search(tmp_path):

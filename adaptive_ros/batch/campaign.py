@@ -4,11 +4,11 @@ Campaigns: a base experiment, quantities drawn or swept per trial, run in chunks
 A campaign file (YAML)::
 
     experiment: one_link.yaml          # relative to the campaign file
-    trials: 1000                       # per grid point
-    seed: 1
-    chunk: 250                         # trials per chunk: what one worker holds at a time
-    duration: 2.0                      # optional: the experiment's own if not set
-    worst: 3                           # trials re-run alone into MCAP (tools.campaign)
+    trials: 1000                       # per grid point (100 if not set)
+    seed: 1                            # (0)
+    chunk: 250                         # trials per chunk, what one worker holds at a time (250)
+    duration: 2.0                      # (the experiment's own)
+    worst: 3                           # trials re-run alone into MCAP, tools.campaign (3)
     draw:                              # node.parameter (flat names, as the file's sections)
       plant_simulator.parameters.m: {uniform: [0.8, 1.2]}
       plant_simulator.noise.position_std: {log_uniform: [1.0e-6, 1.0e-4]}

@@ -88,15 +88,9 @@ def load_tune(path: str) -> TuneSpec:
     start = _start(tree.get('start'), load_experiment(campaign.experiment_path))
     exp = load_experiment(campaign.experiment_path, overrides=start)
     gains = []
+    # a searched A_c's poles scale in its form (scaled_poles): the experiment's A_c is Hurwitz,
+    # so its chains of integrators hold no cycle (a cycle's eigenvalues are on the unit circle)
     for name, bounds in (tree['search'] or {}).items():
-        if name == 'adaptive_controller.A_c':
-            p = exp.nodes['adaptive_controller']
-            n = int(round(len(p['A_c']) ** 0.5))
-            try:
-                derivative_orders(np.array(p['A_c']).reshape(n, n))
-            except ValueError as exc:
-                raise ConfigurationError(f'tune.search.{name}', 'an A_c whose poles can be '
-                                         f'scaled in its form ({exc})', p['A_c']) from None
         node, _, param = name.partition('.')
         where = f'tune.search.{name}'
         if node not in NODES or param not in exp.nodes[node]:

@@ -34,8 +34,9 @@ from adaptive_ros.tools.cli import Parser
 class Progress:
     """Trials done and trials per second, on one line of stderr."""
 
-    def __init__(self, total: int, out=sys.stderr):
-        self.total, self.done, self.out = total, 0, out
+    def __init__(self, total: int, out=None):
+        # stderr as it is now, not as it was at import (a test's capture replaces it)
+        self.total, self.done, self.out = total, 0, sys.stderr if out is None else out
         self.start = time.perf_counter()
 
     def add(self, n: int) -> None:

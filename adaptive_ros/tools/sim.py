@@ -43,7 +43,7 @@ def simulate(config: str, duration: float | None = None, output: str | None = No
     return summary
 
 
-def print_summary(s: dict, out=sys.stdout) -> None:
+def print_summary(s: dict, out=None) -> None:
     print(f"{os.path.basename(s['config'])}: {s['samples']} samples, {s['duration_s']:.3f} s "
           'simulated', file=out)
     print(f"  position error  final {s['final_position_error']:.3e}  "
