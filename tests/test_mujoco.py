@@ -44,6 +44,17 @@ def mujoco_dynamics(plant, q, w):
     return M, plant.data.qfrc_bias - plant.data.qfrc_passive
 
 
+def assert_the_packages_arm(plant, a, seed, samples, tol):
+    """Assert MuJoCo's M(q) and bias are the package's arm's (base parameters a) at random q."""
+    rng = np.random.default_rng(seed)
+    for _ in range(samples):
+        q, w = rng.uniform(-3, 3, 2), rng.uniform(-3, 3, 2)
+        M, b = mujoco_dynamics(plant, q, w)
+        m11, m12, m22 = inertia(a, q[1])
+        np.testing.assert_allclose(M, [[m11, m12], [m12, m22]], rtol=tol)
+        np.testing.assert_allclose(b, bias(a, q[0], q[1], w[0], w[1]), rtol=tol, atol=tol)
+
+
 @pytest.mark.parametrize('payload', [0.0, 0.5])
 def test_the_mjcf_arm_is_the_packages_arm(payload):
     plant = arm()
@@ -51,13 +62,7 @@ def test_the_mjcf_arm_is_the_packages_arm(payload):
         plant.params['mass.payload'] = payload
         plant._push_params()
     a = base_parameters(dict(DEFAULTS, payload=payload))
-    rng = np.random.default_rng(2)
-    for _ in range(20):
-        q, w = rng.uniform(-3, 3, 2), rng.uniform(-3, 3, 2)
-        M, b = mujoco_dynamics(plant, q, w)
-        m11, m12, m22 = inertia(a, q[1])
-        np.testing.assert_allclose(M, [[m11, m12], [m12, m22]], rtol=1e-13)
-        np.testing.assert_allclose(b, bias(a, q[0], q[1], w[0], w[1]), rtol=1e-13, atol=1e-13)
+    assert_the_packages_arm(plant, a, 2, 20, 1e-13)
 
 
 def test_joints_actuators_and_the_models_quantities():
@@ -175,13 +180,7 @@ def test_a_mass_event_scales_the_bodys_inertia_with_its_mass():
     assert plant.model.body_mass[link2] == 2.0
     np.testing.assert_allclose(plant.model.body_inertia[link2], 2.0 * inertia0, rtol=1e-15)
     a = base_parameters(dict(DEFAULTS, m2=2.0, I2=2.0 / 12.0))
-    rng = np.random.default_rng(5)
-    for _ in range(10):
-        q, w = rng.uniform(-3, 3, 2), rng.uniform(-3, 3, 2)
-        M, b = mujoco_dynamics(plant, q, w)
-        m11, m12, m22 = inertia(a, q[1])
-        np.testing.assert_allclose(M, [[m11, m12], [m12, m22]], rtol=1e-12)
-        np.testing.assert_allclose(b, bias(a, q[0], q[1], w[0], w[1]), rtol=1e-12, atol=1e-12)
+    assert_the_packages_arm(plant, a, 5, 10, 1e-12)
 
 
 def test_each_body_and_joint_parameter_reaches_its_own_body_and_joint():
@@ -201,13 +200,7 @@ def test_each_body_and_joint_parameter_reaches_its_own_body_and_joint():
     dof = {name: m.jnt_dofadr[m.joint(name).id] for name in ('shoulder', 'elbow')}
     assert (m.dof_damping[dof['shoulder']], m.dof_damping[dof['elbow']]) == (1.5, 0.5)
     a = base_parameters(dict(DEFAULTS, m1=1.5, I1=2.0 * 1.5 / 12.0, fv1=1.5))
-    rng = np.random.default_rng(6)
-    for _ in range(10):
-        q, w = rng.uniform(-3, 3, 2), rng.uniform(-3, 3, 2)
-        M, b = mujoco_dynamics(plant, q, w)
-        m11, m12, m22 = inertia(a, q[1])
-        np.testing.assert_allclose(M, [[m11, m12], [m12, m22]], rtol=1e-12)
-        np.testing.assert_allclose(b, bias(a, q[0], q[1], w[0], w[1]), rtol=1e-12, atol=1e-12)
+    assert_the_packages_arm(plant, a, 6, 10, 1e-12)
 
 
 def test_the_model_offers_each_named_bodys_mass_and_each_joints_damping():

@@ -191,10 +191,8 @@ def test_the_one_link_arm_is_its_plants_equations(nominal):
         a = plant.f(0.0, np.array([q, v]), np.array([u]))[1]
         Y = structure.reference_regressor([q], [v], [v], [a])
         assert Y @ structure.theta_hat == pytest.approx([u], abs=1e-12)
-        zero = np.zeros(1)
-        g = structure.reference_regressor([q], zero, zero, zero) @ structure.theta_hat
-        assert structure.gravity([q]) == pytest.approx(g, abs=0.0)
-        assert g + plant.f(0.0, np.array([q, 0.0]), zero)[1] * structure.joint_inertias() \
+        g = structure.gravity([q])
+        assert g + plant.f(0.0, np.array([q, 0.0]), np.zeros(1))[1] * structure.joint_inertias() \
             == pytest.approx([0.0], abs=1e-12)
     M = plant.params['m'] * plant.params['l'] ** 2
     assert structure.inertia([0.4]).tolist() == [[M]]
