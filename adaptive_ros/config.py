@@ -40,11 +40,11 @@ from adaptive_ros.models import MeasurementNoise
 from adaptive_ros.models import ParameterEvent
 from adaptive_ros.models import Plant
 from adaptive_ros.models import PLANTS
-from adaptive_ros.recording.topics import namespace_prefix  # a leaf: names only
 from adaptive_ros.references import Reference
 from adaptive_ros.references import REFERENCES
 from adaptive_ros.structures import Structure
 from adaptive_ros.structures import STRUCTURES
+from adaptive_ros.topics import namespace_prefix
 
 NODES = ('plant_simulator', 'reference_generator', 'adaptive_controller')
 #: A fully qualified node name, as rcl allows its tokens: '/ns/name'.

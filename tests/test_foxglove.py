@@ -7,7 +7,7 @@ test_recording_ros.py go through the same check.
 
 import pytest
 
-from adaptive_ros.recording import topics as T
+from adaptive_ros import topics as T
 from adaptive_ros.tools import sim
 from conftest import CONFIG
 from foxglove_check import assert_foxglove_decodes_everything

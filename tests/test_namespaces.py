@@ -13,9 +13,9 @@ import threading
 from mcap.reader import make_reader
 import numpy as np
 
+from adaptive_ros import topics as T
 from adaptive_ros.config import load_experiment
 from adaptive_ros.loop import run_closed_loop
-from adaptive_ros.recording import topics as T
 from adaptive_ros.recording.run_file import read_trajectory
 from adaptive_ros.tools.experiment import run_experiment
 from adaptive_ros.tools.sim import steps_of

@@ -16,9 +16,9 @@ from test_examples import FIGURES
 from test_robot_rates import CASES as RATE_CASES
 from test_two_link import FIGURES as ARM_FIGURES
 
+from adaptive_ros import topics as T
 from adaptive_ros.config import load_experiment
 from adaptive_ros.loop import run_closed_loop
-from adaptive_ros.recording import topics as T
 from adaptive_ros.recording.mcap_io import read_messages
 from adaptive_ros.recording.mcap_io import stamp_ns
 from adaptive_ros.recording.run_file import read_trajectory

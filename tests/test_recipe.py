@@ -19,7 +19,7 @@ import time
 import pytest
 import yaml
 
-from adaptive_ros.recording import topics as T
+from adaptive_ros import topics as T
 from adaptive_ros.recording.mcap_io import CONFIG_METADATA
 from adaptive_ros.recording.mcap_io import read_messages
 from adaptive_ros.recording.mcap_io import read_metadata

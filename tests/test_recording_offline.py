@@ -10,11 +10,11 @@ from rosbags.highlevel import AnyReader
 from rosbags.typesys import get_typestore
 from rosbags.typesys import Stores
 
+from adaptive_ros import topics as T
 from adaptive_ros.config import load_experiment
 from adaptive_ros.core.supervisor import state_labels
 from adaptive_ros.core.supervisor import state_vector
 from adaptive_ros.loop import run_closed_loop
-from adaptive_ros.recording import topics as T
 from adaptive_ros.recording.mcap_io import Ros2McapWriter
 from adaptive_ros.recording.run_file import joint_state
 from adaptive_ros.recording.run_file import read_trajectory

@@ -23,9 +23,9 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
+from adaptive_ros import topics as T
 from adaptive_ros.nodes.common import QOS
 from adaptive_ros.nodes.common import to_ns
-from adaptive_ros.recording import topics as T
 from adaptive_ros.recording.mcap_io import read_metadata
 from adaptive_ros.recording.recover import recover
 from adaptive_ros.recording.schemas import ros2msg_schema

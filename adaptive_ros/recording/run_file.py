@@ -12,10 +12,10 @@ import os
 
 import numpy as np
 
+from adaptive_ros import topics as T
 from adaptive_ros.core.supervisor import state_labels
 from adaptive_ros.core.supervisor import state_vector
 from adaptive_ros.loop import Trajectory
-from adaptive_ros.recording import topics as T
 from adaptive_ros.recording.mcap_io import CONFIG_METADATA
 from adaptive_ros.recording.mcap_io import read_messages
 from adaptive_ros.recording.mcap_io import Ros2McapWriter

@@ -26,6 +26,7 @@ import time
 
 import yaml
 
+from adaptive_ros import topics as T
 from adaptive_ros.config import ConfigurationError
 from adaptive_ros.config import load_experiment
 from adaptive_ros.inputs import BadInput
@@ -33,7 +34,6 @@ from adaptive_ros.inputs import input_file
 from adaptive_ros.inputs import mcap_file
 from adaptive_ros.inputs import output_dir
 from adaptive_ros.inputs import package_file
-from adaptive_ros.recording import topics as T
 from adaptive_ros.recording.run_file import read_trajectory
 from adaptive_ros.tools.cli import as_type
 from adaptive_ros.tools.cli import integer_in
