@@ -182,7 +182,8 @@ def test_a_dask_cluster_on_loopback_gives_the_same_table(local, dask_cluster, tm
     assert_same(table(tmp_path / 'dask'), table(out))
 
 
-def test_ctrl_c_leaves_a_valid_table_of_the_chunks_finished(tmp_path):
+@pytest.mark.parametrize('stop', [signal.SIGINT, signal.SIGTERM], ids=['ctrl_c', 'sigterm'])
+def test_a_stop_leaves_a_valid_table_of_the_chunks_finished(tmp_path, stop):
     spec = write(tmp_path, trials=400, chunk=10, duration=0.5)
     out = tmp_path / 'out'
     proc = subprocess.Popen([sys.executable, '-m', 'adaptive_ros.tools.campaign', spec,
@@ -197,7 +198,7 @@ def test_ctrl_c_leaves_a_valid_table_of_the_chunks_finished(tmp_path):
         assert time.monotonic() < deadline and proc.poll() is None
         time.sleep(0.05)
     time.sleep(0.5)
-    proc.send_signal(signal.SIGINT)
+    proc.send_signal(stop)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
     rows = table(out)

@@ -318,3 +318,25 @@ def test_a_standby_stands_by_takes_over_and_gives_control_back(monkeypatch):
     finally:
         node.destroy_node()
         rclpy.try_shutdown(context=context)
+
+
+def test_the_watchdogs_timer_runs_at_a_quarter_of_its_timeout_at_most_50_ms():
+    # a timeout of 0.1 s is looked at every 25 ms, one of 1 s every 50 ms; set live, the
+    # timer follows; 0 switches it off
+    from rclpy.parameter import Parameter
+    context = rclpy.Context()
+    init_in_process(context, [
+        '--ros-args', '--params-file', f'{CONFIG}/one_link_1khz.yaml', '-p',
+        'mode:=real_time', '-p', 'watchdog_timeout:=0.1'])
+    node = AdaptiveControllerNode(context=context)
+    try:
+        assert node.active and node.watchdog.timer_period_ns == 25_000_000
+        for timeout, period in ((1.0, 50_000_000), (0.12, 30_000_000)):
+            assert node.set_parameters([Parameter('watchdog_timeout', value=timeout)])[0] \
+                .successful
+            assert node.watchdog.timer_period_ns == period
+        node.set_parameters([Parameter('watchdog_timeout', value=0.0)])
+        assert node.watchdog is None
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)

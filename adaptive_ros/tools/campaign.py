@@ -6,7 +6,7 @@ DIR/summary.json, figures (the distribution of the max error, the error against 
 quantities it depends on most, the worst trials) and DIR/worst/trial_<i>/: each worst trial
 as an experiment file and its single run (run.mcap, summary.json). Chunks of trials run on
 this machine's cores, or on a Dask cluster with --scheduler (or DASK_SCHEDULER_ADDRESS).
-Ctrl-C leaves a valid trials.parquet of the chunks finished (exit code 130).
+Ctrl-C or SIGTERM leaves a valid trials.parquet of the chunks finished (exit code 130).
 """
 
 from __future__ import annotations
@@ -17,6 +17,7 @@ import json
 import os
 import signal
 import sys
+import threading
 import time
 
 import numpy as np
@@ -80,6 +81,10 @@ class OrderedTable:
 
 def chunks(total: int, size: int) -> list[tuple[int, int]]:
     return [(a, min(a + size, total)) for a in range(0, total, size)]
+
+
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt      # SIGTERM stops a campaign as Ctrl-C does
 
 
 def _ignore_sigint() -> None:
@@ -267,6 +272,8 @@ def run_campaign(campaign, output: str, workers=None, scheduler=None) -> dict:
     table = OrderedTable(os.path.join(output, 'trials.parquet'))
     progress = Progress(campaign.total)
     start, interrupted = time.perf_counter(), False
+    main = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _interrupt) if main else None
     try:
         for index, cols in runner.completed():
             table.add(index, cols)
@@ -274,6 +281,8 @@ def run_campaign(campaign, output: str, workers=None, scheduler=None) -> dict:
     except KeyboardInterrupt:
         interrupted = True
     finally:
+        if main:
+            signal.signal(signal.SIGTERM, previous)
         runner.close()
         table.close()
         progress.close()
