@@ -196,8 +196,68 @@ def test_the_comparison_command_gives_a_row_per_campaign(tmp_path, capsys):
     run = run_closed_loop(plant, reference, controller, exp.sample_period_ns, 3000,
                           exp.supervisor(controller))
     assert max(table[0]['nominal']['max_error'].values()) == np.abs(run.x[:, :6]).max()
+    # the second row against the first on the same three plants, from the rows' own trials
+    import pyarrow.parquet as pq
+    a, b = (np.array(pq.read_table(out / name / 'trials.parquet')['max_error'])
+            for name in ('adaptive', 'pid_gravity'))
+    assert table[0]['against_first'] is None
+    against = table[1]['against_first']
+    assert against['first_lower_share'] == np.mean(a < b)
+    assert against['p95_ratio'] == pytest.approx(
+        table[1]['p95_max_error'] / table[0]['p95_max_error'], rel=1e-12)
+    low, high = against['p95_ratio_interval']
+    assert low <= against['p95_ratio'] <= high
     text = (out / 'comparison.md').read_text()
     assert text in capsys.readouterr().out and text.count('\n') == 4
+
+
+def _trials(errors, failed=()):
+    return [{'trial': i, 'max_error': e, 'failed': i in failed} for i, e in enumerate(errors)]
+
+
+def test_a_row_against_the_first_is_paired_plant_by_plant():
+    rng = np.random.default_rng(3)
+    a = rng.uniform(1e-4, 1e-3, 500)
+    # twice the first row's error on every plant: the ratio is 2 in every resample
+    twice = compare.against_first(_trials(a), _trials(2.0 * a))
+    assert twice == {'p95_ratio': 2.0, 'p95_ratio_interval': [2.0, 2.0],
+                     'first_lower_share': 1.0}
+    # the same errors shuffled between the plants: the same p95 from other plants, a
+    # ratio of one whose interval is the resampling's spread, either row lower on half
+    shuffled = compare.against_first(_trials(a), _trials(rng.permutation(a)))
+    assert shuffled['p95_ratio'] == 1.0
+    low, high = shuffled['p95_ratio_interval']
+    assert 0.9 < low < 1.0 < high < 1.1
+    assert 0.4 < shuffled['first_lower_share'] < 0.6
+    # a failed plant is an infinite error: the first row lower there whatever it reached
+    failed = compare.against_first(_trials(a), _trials(0.5 * a, failed={7}))
+    assert failed['first_lower_share'] == 1 / 500
+    with pytest.raises(ConfigurationError, match="the first row's trials"):
+        compare.against_first(_trials(a), _trials(a)[1:] + _trials(a)[:1])
+
+
+@pytest.mark.parametrize('change, received', [
+    ({'seed': 8}, '3 trials from seed 8'),
+    ({'trials': 4}, '4 trials from seed 7'),
+    ({'draw': {'plant_simulator.parameters.mass.tool0': {'uniform': [0.8, 1.2]}}},
+     '3 trials from seed 7, other draws'),
+])
+def test_a_comparison_refuses_rows_on_other_plants(tmp_path, capsys, change, received):
+    rows = []
+    for name in ('adaptive', 'pid'):
+        tree = yaml.safe_load(open(f'{CONFIG}/campaigns/compare_ur5_1khz/{name}.yaml',
+                                   encoding='utf-8'))
+        tree['experiment'] = f"{CONFIG}/{tree['experiment'].split('/')[-1]}"
+        tree.update(trials=3, seed=7)
+        if name == 'pid':
+            tree.update(change)
+        (tmp_path / f'{name}.yaml').write_text(yaml.safe_dump(tree))
+        rows.append(str(tmp_path / f'{name}.yaml'))
+    assert compare.main(rows + ['--output', str(tmp_path / 'out')]) == 2
+    err = capsys.readouterr().err
+    assert "parameter 'pid': expected the plants of the first row, adaptive (its trials, " \
+        'seed and draws: 3 from seed 7)' in err and received in err
+    assert not (tmp_path / 'out' / 'adaptive').exists()          # refused before a trial
 
 
 def test_a_baseline_refuses_the_paper_laws_live_gains_and_takes_an_effort_limit():
@@ -245,16 +305,23 @@ def test_every_row_of_a_comparison_runs_on_the_same_plants(table):
 @pytest.mark.parametrize('table', COMPARISONS)
 def test_every_row_of_a_comparison_is_tuned_with_the_laws_budget(table):
     # the same plants, delays, cost, sampler, seed and number of candidates as the law's own
-    # tune file; each row searches only its own gains
-    rate = table[len('compare_'):]
+    # tune file; each row searches only its own gains. A row's tune file is its
+    # experiment's: config/tuning/<experiment>.yaml
+    def experiment(row):
+        with open(f'{CONFIG}/campaigns/{table}/{row}.yaml', encoding='utf-8') as fh:
+            path = yaml.safe_load(fh)['experiment']
+        assert path.startswith('../../') and path.endswith('.yaml'), path
+        return path[len('../../'):-len('.yaml')]
+
+    rate = experiment('adaptive')
+    assert table in (f'compare_{rate}', f'compare_{rate}_noise')
     with open(f'{CONFIG}/tuning/{rate}.yaml', encoding='utf-8') as fh:
         law = yaml.safe_load(fh)
     for row in ('computed_torque', 'pid', 'pid_gravity', 'slotine_li'):
+        assert experiment(row) == f'{rate}_{row}'
         with open(f'{CONFIG}/tuning/{rate}_{row}.yaml', encoding='utf-8') as fh:
             tune = yaml.safe_load(fh)
         assert tune['experiment'] == f'../{rate}_{row}.yaml'
         assert tune['campaign'] == law['campaign'], row
         for key in ('cost', 'sampler', 'candidates', 'seed'):
             assert tune[key] == law[key], (row, key)
-        with open(f'{CONFIG}/campaigns/{table}/{row}.yaml', encoding='utf-8') as fh:
-            assert yaml.safe_load(fh)['experiment'] == f'../../{rate}_{row}.yaml'

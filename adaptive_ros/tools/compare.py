@@ -8,8 +8,11 @@ baseline, the law frozen). For each: the nominal run's max |e| per joint (the ex
 file itself, offline), over the campaign's plants the p95 and the worst of each plant's
 largest error, p95 of its largest |u|, the share of plants that saturated or failed
 (diverged or faulted), and the controller's work per period (median, microseconds, on the
-nominal run). Writes DIR/<row>/ (each campaign's own output), DIR/comparison.json and
-DIR/comparison.md, and prints the table. Rows run in the order given.
+nominal run). Every row after the first is also set against the first on the same plants
+(``against_first``): the ratio of their p95 errors with a paired bootstrap interval, and the
+share of the plants on which the first row's error is the lower. Writes DIR/<row>/ (each
+campaign's own output), DIR/comparison.json and DIR/comparison.md, and prints the table.
+Rows run in the order given.
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ import sys
 
 import numpy as np
 
+from adaptive_ros.batch.campaign import draw
 from adaptive_ros.batch.campaign import load_campaign
 from adaptive_ros.config import load_experiment
 from adaptive_ros.core.matrices import ConfigurationError
@@ -59,17 +63,72 @@ def row(name: str, campaign, summary: dict) -> dict:
             'saturated_share': float(saturated.mean()), 'failed_share': float(failed.mean())}
 
 
+def check_same_plants(names: list[str], campaigns: list) -> None:
+    """Refuse rows whose campaigns do not draw the first row's plants (trials, seed, draws)."""
+    first = draw(campaigns[0])
+    for name, campaign in zip(names[1:], campaigns[1:]):
+        values = draw(campaign)
+        if values.keys() != first.keys() or not all(
+                np.array_equal(values[k], first[k]) for k in first):
+            raise ConfigurationError(
+                name, f'the plants of the first row, {names[0]} (its trials, seed and draws: '
+                f'{campaigns[0].trials} from seed {campaigns[0].seed})',
+                f'{campaign.trials} trials from seed {campaign.seed}'
+                + (', other draws' if (campaign.trials, campaign.seed) == (
+                    campaigns[0].trials, campaigns[0].seed) else ''))
+
+
+def _errors(rows: list[dict]) -> tuple[np.ndarray, np.ndarray]:
+    """Each plant's trial number and largest error, a failed plant's error +inf."""
+    trial = np.array([r['trial'] for r in rows])
+    err = np.array([np.inf if r['failed'] else r['max_error'] for r in rows], dtype=float)
+    return trial, err
+
+
+def against_first(first: list[dict], rows: list[dict], resamples: int = 2000,
+                  seed: int = 0) -> dict:
+    """
+    Return a row set against the first on the same plants (their campaigns' trial rows).
+
+    ``p95_ratio``: the row's p95 of the plants' largest errors over the first row's;
+    ``p95_ratio_interval``: its 95 % bootstrap interval, the plants resampled with
+    replacement together for both rows (``resamples`` draws, ``seed``), so that what the
+    plants share cancels; ``first_lower_share``: the share of plants whose largest error
+    is lower under the first row. A failed plant counts as an infinite error.
+    """
+    trial_a, a = _errors(first)
+    trial_b, b = _errors(rows)
+    if not np.array_equal(trial_a, trial_b):
+        raise ConfigurationError('rows', "the first row's trials (the same plants)",
+                                 f'trials {trial_b.tolist()[:5]}...')
+    idx = np.random.default_rng(seed).integers(0, len(a), size=(resamples, len(a)))
+    with np.errstate(invalid='ignore'):
+        ratios = np.percentile(b[idx], 95, axis=1) / np.percentile(a[idx], 95, axis=1)
+        ratio = float(np.percentile(b, 95) / np.percentile(a, 95))
+    low, high = np.percentile(ratios, [2.5, 97.5])
+    return {'p95_ratio': ratio, 'p95_ratio_interval': [float(low), float(high)],
+            'first_lower_share': float(np.mean(a < b))}
+
+
 def markdown(rows: list[dict]) -> str:
     def g(v):
         return '—' if v is None else f'{v:.3g}'
+
+    def against(r):
+        if r.get('against_first') is None:
+            return '— | —'
+        v = r['against_first']
+        low, high = v['p95_ratio_interval']
+        return f"{g(v['p95_ratio'])} ({g(low)}-{g(high)}) | {v['first_lower_share']:.1%}"
     out = ['| controller | nominal max \\|e\\| (rad) | p95 max \\|e\\| | worst | p95 max \\|u\\| '
-           '(N·m) | saturated | failed | µs / period |', '|---|---|---|---|---|---|---|---|']
+           "(N·m) | saturated | failed | µs / period | p95 / first row's (95 % interval) | "
+           'first row lower on |', '|---|---|---|---|---|---|---|---|---|---|']
     for r in rows:
         nom = r['nominal']
         out.append(f"| {r['row']} | {g(max(nom['max_error'].values()))} | "
                    f"{g(r['p95_max_error'])} | {g(r['worst_max_error'])} | "
                    f"{g(r['p95_max_effort'])} | {r['saturated_share']:.1%} | "
-                   f"{r['failed_share']:.1%} | {g(nom['us_per_period'])} |")
+                   f"{r['failed_share']:.1%} | {g(nom['us_per_period'])} | {against(r)} |")
     return '\n'.join(out) + '\n'
 
 
@@ -87,9 +146,10 @@ def main(argv=None) -> int:
                                 args.campaigns))
     try:
         campaigns = [load_campaign(p) for p in args.campaigns]
+        check_same_plants(names, campaigns)
     except (ConfigurationError, BadInput) as exc:
         return ap.fail(exc)
-    rows = []
+    rows, first = [], None
     for name, campaign in zip(names, campaigns):
         try:
             summary = run_campaign(campaign, os.path.join(args.output, name), args.workers,
@@ -99,6 +159,10 @@ def main(argv=None) -> int:
         if summary['interrupted']:
             return 130
         rows.append(row(name, campaign, summary))
+        if first is None:
+            first, rows[-1]['against_first'] = summary['rows'], None
+        else:
+            rows[-1]['against_first'] = against_first(first, summary['rows'])
     with open(os.path.join(args.output, 'comparison.json'), 'w', encoding='utf-8') as fh:
         json.dump(rows, fh, indent=2)
     table = markdown(rows)

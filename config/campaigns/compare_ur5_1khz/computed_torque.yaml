@@ -1,9 +1,9 @@
 # A row of the UR5's comparison (doc/baselines.md): computed torque on the nominal model, each
-# on the same 200 plants (seed 7: every link's mass and inertia within +-20 %, the 1 kg
+# on the same 1000 plants (seed 7: every link's mass and inertia within +-20 %, the 1 kg
 # payload mid-move):
 #   adaptive-ros-compare config/campaigns/compare_ur5_1khz/*.yaml --output runs/compare_ur5
 experiment: ../../ur5_1khz_computed_torque.yaml
-trials: 200
+trials: 1000
 seed: 7
 chunk: 50
 worst: 1
