@@ -170,15 +170,24 @@ def test_a_batch_of_baseline_trials_is_the_one_run_loop(name):
     assert np.abs(batch.record['u'][0] - batch.record['u'][1]).max() > 0.0
 
 
-def test_the_comparison_command_gives_a_row_per_campaign(tmp_path, capsys):
+def ur5_rows(tmp_path, names, changes, last=None):
+    """Write compare_ur5_1khz's rows ``names`` with ``changes``, ``last`` on the last only."""
     rows = []
-    for name in ('adaptive', 'pid_gravity'):
+    for name in names:
         tree = yaml.safe_load(open(f'{CONFIG}/campaigns/compare_ur5_1khz/{name}.yaml',
                                    encoding='utf-8'))
         tree['experiment'] = f"{CONFIG}/{tree['experiment'].split('/')[-1]}"
-        tree.update(trials=3, chunk=3, duration=0.6, worst=0)
+        tree.update(changes)
+        if name == names[-1] and last:
+            tree.update(last)
         (tmp_path / f'{name}.yaml').write_text(yaml.safe_dump(tree))
         rows.append(str(tmp_path / f'{name}.yaml'))
+    return rows
+
+
+def test_the_comparison_command_gives_a_row_per_campaign(tmp_path, capsys):
+    rows = ur5_rows(tmp_path, ('adaptive', 'pid_gravity'),
+                    {'trials': 3, 'chunk': 3, 'duration': 0.6, 'worst': 0})
     out = tmp_path / 'out'
     assert compare.main(rows + ['--output', str(out), '--workers', '1']) == 0
     table = json.loads((out / 'comparison.json').read_text())
@@ -243,16 +252,7 @@ def test_a_row_against_the_first_is_paired_plant_by_plant():
      '3 trials from seed 7, other draws'),
 ])
 def test_a_comparison_refuses_rows_on_other_plants(tmp_path, capsys, change, received):
-    rows = []
-    for name in ('adaptive', 'pid'):
-        tree = yaml.safe_load(open(f'{CONFIG}/campaigns/compare_ur5_1khz/{name}.yaml',
-                                   encoding='utf-8'))
-        tree['experiment'] = f"{CONFIG}/{tree['experiment'].split('/')[-1]}"
-        tree.update(trials=3, seed=7)
-        if name == 'pid':
-            tree.update(change)
-        (tmp_path / f'{name}.yaml').write_text(yaml.safe_dump(tree))
-        rows.append(str(tmp_path / f'{name}.yaml'))
+    rows = ur5_rows(tmp_path, ('adaptive', 'pid'), {'trials': 3, 'seed': 7}, last=change)
     assert compare.main(rows + ['--output', str(tmp_path / 'out')]) == 2
     err = capsys.readouterr().err
     assert "parameter 'pid': expected the plants of the first row, adaptive (its trials, " \
