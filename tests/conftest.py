@@ -11,7 +11,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CONFIG = os.path.join(ROOT, 'config')
 sys.path.insert(0, ROOT)
 
-from adaptive_ros.tools.discovery import discovery_env  # noqa: E402 (the path above)
+from adaptive_ros.dds import discovery_env  # noqa: E402 (the path above)
 import leftovers  # noqa: E402
 from ros_helpers import RUN_DIRECTORY  # noqa: E402
 

@@ -3,8 +3,8 @@ The one-way stairs of doc/architecture.md, read from the source.
 
 Every ``import`` of the package's own modules (read with ``ast``, the lazy ones inside
 functions included) goes to the same layer or one above it; the layers below the nodes import
-no ROS module. The two leaves (``inputs``, ``topics``: checks and names, importing nothing of
-the package) may be used from any layer.
+no ROS module. The leaves (``inputs``, ``topics``, ``dds``: checks, names and DDS settings,
+importing nothing of the package) may be used from any layer.
 """
 
 import ast
@@ -17,7 +17,7 @@ from conftest import ROOT
 #: doc/architecture.md's table, top first: a layer imports only from itself and above.
 LAYERS = ['core', 'models', 'references', 'structures', 'baselines', 'config', 'loops',
           'recording', 'nodes', 'tools']
-LEAVES = {'inputs', 'topics'}
+LEAVES = {'inputs', 'topics', 'dds'}
 #: the modules that talk to ROS (rclpy and the message packages)
 ROS = {'rclpy', 'rosidl_runtime_py', 'sensor_msgs', 'std_msgs', 'rosgraph_msgs',
        'builtin_interfaces', 'lifecycle_msgs', 'rcl_interfaces', 'std_srvs', 'rosbag2_py'}

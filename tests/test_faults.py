@@ -422,3 +422,42 @@ def test_a_fault_offline_and_on_the_nodes_alike(tmp_path):
     assert summary['fault_at_s'] == offline.summary()['fault_at_s']
     for name in ('t_ns', 'positions', 'velocities', 'u', 'x', 'adaptive', 'fault'):
         np.testing.assert_array_equal(getattr(nodes, name), getattr(offline, name), err_msg=name)
+
+
+def test_a_shared_memory_file_whose_owner_died_is_told_from_a_live_ones(tmp_path):
+    # What a node that stops reads before it closes its DDS participant: the Fast DDS files
+    # it has mapped (/proc/self/maps) whose owner no longer holds their _el lock. Closing it
+    # then crashed Fast DDS now and then (nodes.common.teardown).
+    import fcntl
+    import os
+    from adaptive_ros.nodes.common import dead_peers_mapped
+    from adaptive_ros.nodes.common import remove_own_segments
+    base = f'/dev/shm/fastrtps_adaptive_ros_test_{os.getpid()}'
+    live, dead, gone = base + '_live', base + '_dead', base + '_gone'
+    created = [live, live + '_el', dead, dead + '_el', gone]
+    for path in created:
+        open(path, 'wb').close()
+    held = os.open(live + '_el', os.O_RDONLY)
+    try:
+        fcntl.flock(held, fcntl.LOCK_EX)              # its owner, alive
+        maps = tmp_path / 'maps'
+        maps.write_text(''.join(
+            f'7f00-7f01 rw-s 00000000 00:1a 42                         {p}\n'
+            for p in (live, dead, gone + ' (deleted)')) +
+            '7f02-7f03 r-xp 00000000 08:01 7                          /usr/lib/libc.so.6\n')
+        # a file removed while mapped was closed by its owner
+        assert dead_peers_mapped(str(maps)) == [dead]
+        assert dead_peers_mapped(str(tmp_path / 'none')) == []
+        # the files a process holds open are its own: its data segments go, ports stay
+        fds = tmp_path / 'fd'
+        fds.mkdir()
+        (fds / '3').symlink_to(live + '_el')
+        (fds / '4').symlink_to('/dev/shm/fastrtps_port7000_el')
+        (fds / '5').symlink_to(str(tmp_path / 'maps'))
+        assert remove_own_segments(str(fds)) == [live, live + '_el']
+        assert not os.path.exists(live) and os.path.exists(dead)
+    finally:
+        os.close(held)
+        for path in created:
+            if os.path.exists(path):
+                os.unlink(path)

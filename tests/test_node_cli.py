@@ -15,11 +15,11 @@ from std_srvs.srv import SetBool
 from std_srvs.srv import Trigger
 import yaml
 
+from adaptive_ros.dds import discovery_env
+from adaptive_ros.dds import PROFILE
+from adaptive_ros.dds import PROFILE_VARIABLE
 from adaptive_ros.nodes.common import QOS
 from adaptive_ros.nodes.common import to_ns
-from adaptive_ros.tools.discovery import discovery_env
-from adaptive_ros.tools.discovery import PROFILE
-from adaptive_ros.tools.discovery import PROFILE_VARIABLE
 from conftest import CONFIG
 from conftest import ROOT
 from ros_helpers import call_service
@@ -223,7 +223,7 @@ def test_colcon_build_installs_executables_index_and_config(tmp_path):
               f'"{prefix}/lib/adaptive_ros/adaptive-ros-sim" '
               f'"{prefix}/share/adaptive_ros/config/two_link_mujoco.yaml" --duration 0.01 && '
               # the Fast DDS profile the tools set, installed with the package
-              f'"{sys.executable}" -c "import os; from adaptive_ros.tools.discovery import '
+              f'"{sys.executable}" -c "import os; from adaptive_ros.dds import '
               f'PROFILE; print(\'profile\', PROFILE, os.path.isfile(PROFILE))"')
     run = subprocess.run(['bash', '-c', script], capture_output=True, text=True, timeout=120,
                          env=isolated_env(), cwd=tmp_path)

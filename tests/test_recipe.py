@@ -87,11 +87,14 @@ def run_recipe(order, config, output=None):
         while not outs['adaptive_controller'].has(ENDED) and time.monotonic() < deadline:
             time.sleep(0.05)
     finally:
-        for node, proc in procs.items():
-            if proc.poll() is None:
-                proc.send_signal(signal.SIGINT)
-        for proc in procs.values():
-            proc.wait(30)
+        # the recorder last, as doc/recording.md says: it then holds all the others sent
+        last = [n for n in procs if n == 'mcap_recorder']
+        for group in ([n for n in procs if n not in last], last):
+            for node in group:
+                if procs[node].poll() is None:
+                    procs[node].send_signal(signal.SIGINT)
+            for node in group:
+                procs[node].wait(30)
         logs = {node: out.text() for node, out in outs.items()}
     assert all(p.returncode == 0 for p in procs.values()), logs
     # the run's end is not a fault: the watchdog says so at INFO, nobody logs an error
@@ -125,13 +128,17 @@ def test_the_readme_recipe_records_every_sample_in_any_start_order(tmp_path, ord
         if hasattr(msg, 'header'):
             stamps[topic].add(stamp_ns(msg.header.stamp) // 100_000)
     for topic, seen in stamps.items():
+        # the reference may also carry its preview of the tick after the last
+        extra = {max(samples) + 1} if topic == T.REFERENCE else set()
         if topic != T.FORWARD_COMMANDS:
-            assert samples <= seen, (topic, sorted(samples - seen)[:5])
-    # the forward command has no stamp: one per sample at least, and no more than the
-    # controller published (after the run it repeats the zero effort, while both stop)
-    published = json.loads(re.search(r'^published counts: (\{.*\})$',
-                                     logs['adaptive_controller'], re.M).group(1))
-    assert len(samples) <= counts[T.FORWARD_COMMANDS] <= published[T.FORWARD_COMMANDS]
+            assert samples <= seen <= samples | extra, (topic, sorted(samples ^ seen)[:5])
+    # and on every topic exactly what its node published (a sample sent again after
+    # retry_period, the reference's preview of the tick after the last: the nodes count them)
+    published = {}
+    for node in ('plant_simulator', 'reference_generator', 'adaptive_controller'):
+        published.update(json.loads(re.search(r'^published counts: (\{.*\})$',
+                                              logs[node], re.M).group(1)))
+    assert counts == {t: published[t] for t in T.RUN_TOPICS}, (counts, published)
     metadata = read_metadata(str(output))[CONFIG_METADATA]
     assert metadata['config_path'] == str(config)
     assert yaml.safe_load(metadata['config']) == tree

@@ -24,6 +24,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from adaptive_ros import topics as T
+from adaptive_ros.nodes.common import LOSSLESS
 from adaptive_ros.nodes.common import QOS
 from adaptive_ros.nodes.common import to_ns
 from adaptive_ros.recording.mcap_io import read_metadata
@@ -129,9 +130,9 @@ def test_same_figures_from_a_recording_as_from_an_offline_run(recorded, tmp_path
 
 # ----------------------------------------------------------------------------- signals
 class Counter(Node):
-    def __init__(self, context):
+    def __init__(self, context, qos=QOS):
         super().__init__('counter_pub', context=context)
-        self.pub = self.create_publisher(Float64MultiArray, '/counter', QOS)
+        self.pub = self.create_publisher(Float64MultiArray, '/counter', qos)
         self.sent = 0
 
     def send(self):
@@ -221,6 +222,51 @@ def test_sigkill_leaves_a_file_recoverable_up_to_the_flush_bound(tmp_path):
     assert values == [float(i) for i in range(len(values))]
     assert len(values) >= sent - rate * flush - 1
     assert result['messages']['/counter'] == len(values)
+
+
+@pytest.mark.parametrize('qos', [LOSSLESS, QOS], ids=['lock-step output', 'real-time output'])
+def test_a_recorder_held_off_the_cpu_loses_nothing_of_a_lock_step_output(tmp_path, qos):
+    # The recorder's process stopped (SIGSTOP) for 1.5 s while 3 000 messages are sent,
+    # as a loaded machine can hold it off the CPU. A lock-step output's writer (keep-all)
+    # holds every sample until the recorder has acknowledged it, and waits while its history
+    # is full: the file has every message, in order. A real-time output (keep-last 1000)
+    # never waits: what the recorder did not acknowledge in time is gone (doc/recording.md),
+    # which also shows that the pause took hold.
+    domain = new_domain_id()
+    path = tmp_path / 'paused.mcap'
+    ros = InProcess(domain)
+    counter = ros.add(Counter(ros.context, qos))
+    ros.start()
+    recorder = node_process('mcap_recorder', '-p', f'output:={path}',
+                            '-p', "topics:=['/counter']", domain_id=domain)
+    try:
+        deadline = time.monotonic() + 30
+        while counter.pub.get_subscription_count() < 1:
+            assert time.monotonic() < deadline, 'recorder not discovered'
+            time.sleep(0.02)
+        time.sleep(0.5)                         # the recorder has matched this writer too
+        for i in range(3000):
+            if i == 500:
+                recorder.send_signal(signal.SIGSTOP)
+                resume = time.monotonic() + 1.5
+            if i >= 500 and recorder.returncode is None and time.monotonic() > resume:
+                recorder.send_signal(signal.SIGCONT)
+                resume = float('inf')
+            counter.send()
+            time.sleep(0.0005)
+        recorder.send_signal(signal.SIGCONT)
+        assert counter.pub.wait_for_all_acked(Duration(seconds=30))
+        recorder.send_signal(signal.SIGINT)
+        out = recorder.communicate(timeout=30)[0].decode()
+    finally:
+        recorder.send_signal(signal.SIGCONT)
+        ros.close()
+    assert recorder.returncode == 0, out
+    values = read_counter(path)
+    if qos is LOSSLESS:
+        assert values == [float(i) for i in range(3000)]
+    else:
+        assert len(values) < 3000 and values == sorted(set(values)), len(values)
 
 
 def test_the_recorder_takes_what_the_executor_has_not_handed_over(tmp_path):

@@ -92,6 +92,7 @@ from adaptive_ros.nodes.common import CountingPublisher
 from adaptive_ros.nodes.common import input_qos
 from adaptive_ros.nodes.common import ManagedNode
 from adaptive_ros.nodes.common import NameIndex
+from adaptive_ros.nodes.common import output_qos
 from adaptive_ros.nodes.common import QOS
 from adaptive_ros.nodes.common import ros_parameters
 from adaptive_ros.nodes.common import run
@@ -122,9 +123,11 @@ class AdaptiveControllerNode(ManagedNode):
         self.joint_index = NameIndex(self.joints, 'joints')
         self.signal_index = NameIndex(self.signals, 'signals')
 
-        self.pub_command = CountingPublisher(self, JointState, 'effort_command')
-        self.pub_forward = CountingPublisher(self, Float64MultiArray, 'effort_controller/commands')
-        self.pub_state = CountingPublisher(self, JointState, '~/state')
+        out = output_qos(self.lock_step)
+        self.pub_command = CountingPublisher(self, JointState, 'effort_command', out)
+        self.pub_forward = CountingPublisher(self, Float64MultiArray, 'effort_controller/commands',
+                                             out)
+        self.pub_state = CountingPublisher(self, JointState, '~/state', out)
         # lock-step: the subscribers each output waits for (a reader that has matched this
         # writer does not prove this writer has matched it)
         self.min_subscribers = [(pub, p[f'min_subscribers.{key}']) for pub, key in (

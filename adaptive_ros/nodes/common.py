@@ -3,18 +3,21 @@
 from __future__ import annotations
 
 import faulthandler
+import fcntl
 import gc
 import json
 import math
 import os
 import signal
 import sys
+import time
 
 from builtin_interfaces.msg import Time
 from rcl_interfaces.msg import ParameterDescriptor
 from rcl_interfaces.msg import ParameterType
 import rclpy
 from rclpy._rclpy_pybind11 import RCLError
+from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.lifecycle import LifecycleNode
@@ -36,6 +39,7 @@ from adaptive_ros.config import file_sections
 from adaptive_ros.config import NODE_PARAMETERS
 from adaptive_ros.config import parameter_specs
 from adaptive_ros.config import SELECTORS
+from adaptive_ros.dds import profile_env
 from adaptive_ros.inputs import BadInput
 from adaptive_ros.inputs import input_file
 from adaptive_ros.loop import index_map
@@ -52,9 +56,28 @@ LATEST = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                     reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
 
 
+#: A lock-step loop's outputs: keep-all, so that the writer holds each sample until every
+#: reliable reader (a recorder among them) has acknowledged it, and a publish waits while its
+#: history is full (adaptive_ros/fastdds_profile.xml: up to 30 s). A lock-step loop has no
+#: deadline to miss; with KEEP_LAST 1000 a recorder held off the CPU for 2 s lost 3 140 of
+#: every topic's samples (the writer dropped what was not yet acknowledged).
+LOSSLESS = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.VOLATILE)
+
+
 def input_qos(lock_step: bool) -> QoSProfile:
     """Return the QoS of a loop's input: every sample in lock-step, the newest in real time."""
     return QOS if lock_step else LATEST
+
+
+def output_qos(lock_step: bool) -> QoSProfile:
+    """
+    Return the QoS of a loop's output: keep-all in lock-step, QOS in real time.
+
+    In real time a publish must never wait for a slow subscriber: a robot's loop goes on, and
+    a recorder more than QOS's depth behind loses samples (doc/recording.md says which).
+    """
+    return LOSSLESS if lock_step else QOS
 
 
 _TYPES = {
@@ -462,6 +485,68 @@ def wants_help(argv, name: str, doc: str) -> bool:
 TEARDOWN_DEADLINE = 5.0
 
 
+#: How long a node that stops waits for its reliable subscribers' acknowledgments.
+ACK_LIMIT = 2.0
+
+
+def wait_acknowledged(node, limit: float = ACK_LIMIT) -> list:
+    """
+    Wait until every reliable subscriber has acknowledged what the node published.
+
+    A sample a reader missed (its shared-memory port full while it was descheduled) is sent
+    again only while its writer lives: a node destroyed first loses it for good (seen: a
+    recording short of the last 3 of 3 001 samples). With the package's profile a writer asks
+    for acknowledgments every 20 ms, so this is quick; ``limit`` bounds it for a subscriber
+    that no longer answers. Returns the topics not acknowledged in time (logged).
+    """
+    deadline = time.monotonic() + limit
+    late = []
+    for pub in list(getattr(node, 'publishers', [])):
+        left = max(0.0, deadline - time.monotonic())
+        try:
+            if not pub.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9))):
+                late.append(pub.topic_name)
+        except Exception:                    # noqa: BLE001 - teardown goes on regardless
+            pass
+    if late:
+        node.get_logger().warning(f'not acknowledged within {limit} s by every subscriber '
+                                  f'(their last samples may be lost): {sorted(late)}')
+    return late
+
+
+def dead_peers_mapped(maps: str = '/proc/self/maps') -> list:
+    """
+    Return the Fast DDS shared-memory files this process has mapped whose owner has died.
+
+    Every process that shares memory with a peer (its data segment, its port) maps the
+    peer's file; the owner holds a lock on the file's ``_el`` companion for as long as it
+    lives, so a free lock is an owner that died without closing it (SIGKILL, a crash).
+    """
+    dead = []
+    try:
+        with open(maps, encoding='utf-8') as fh:
+            mapped = {line.split(None, 5)[5].strip() for line in fh
+                      if '/dev/shm/fastrtps_' in line}
+    except OSError:
+        return dead
+    for path in sorted(mapped):
+        if path.endswith(' (deleted)'):
+            continue                              # removed by its owner as it closed
+        try:
+            fd = os.open(path + '_el', os.O_RDONLY)
+        except OSError:
+            continue
+        try:
+            fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
+            fcntl.flock(fd, fcntl.LOCK_UN)
+            dead.append(path)
+        except BlockingIOError:
+            pass                                  # held: its owner lives
+        finally:
+            os.close(fd)
+    return dead
+
+
 def teardown(node, executor) -> None:
     """
     Stop the node's timers, take it out of the executor, then destroy both and the context.
@@ -482,6 +567,7 @@ def teardown(node, executor) -> None:
                 pass
         executor.shutdown(timeout_sec=1.0)
     if node is not None:
+        wait_acknowledged(node)
         counts = published_counts(node)
         if counts:
             # one JSON line: the recorder's completeness is checked against it
@@ -489,8 +575,69 @@ def teardown(node, executor) -> None:
         ages = getattr(node, 'ages', None)
         if ages is not None and ages.n:
             print(f'ages of the states answered: {json.dumps(ages.summary())}', flush=True)
+        dead = dead_peers_mapped()
+        if dead:
+            # Fast DDS 2.14 can crash (SIGSEGV) closing this process's shared-memory port
+            # once a peer that wrote into it was killed: seen in 2 of 12 stops under load
+            # (core: rcl_node_fini ... SharedMemChannelResource::release), never in 40 with
+            # the peer stopped cleanly. The node's entities go (peers see them leave), the
+            # participant is left to the operating system: os._exit in run().
+            node.get_logger().warning(
+                f'a peer died without closing its shared memory ({len(dead)} files): '
+                'leaving the DDS participant to the operating system')
+            finish = getattr(node, 'finish', None)
+            if finish is not None:
+                finish()                          # what its destroy_node would have done
+            destroy_entities(node)
+            remove_own_segments()
+            raise _LeaveParticipant()
         node.destroy_node()
     rclpy.try_shutdown()
+
+
+def remove_own_segments(fds: str = '/proc/self/fd') -> list:
+    """
+    Remove this process's own Fast DDS data segments (not its ports) from /dev/shm.
+
+    What Fast DDS does as it closes a participant, for a process that leaves its
+    participant to the operating system: a segment is its own where it holds the lock file
+    open (``_el``). A peer that still reads one keeps its mapping; ports are shared, and
+    Fast DDS reclaims a dead one as it opens it again.
+    """
+    removed = []
+    try:
+        links = [os.readlink(os.path.join(fds, fd)) for fd in os.listdir(fds)]
+    except OSError:
+        return removed
+    for target in links:
+        name = os.path.basename(target)
+        if target.startswith('/dev/shm/fastrtps_') and name.endswith('_el') \
+                and not name.startswith('fastrtps_port'):
+            for path in (target[:-len('_el')], target):
+                try:
+                    os.unlink(path)
+                    removed.append(path)
+                except OSError:
+                    pass
+    return removed
+
+
+class _LeaveParticipant(Exception):
+    """Teardown's word to run(): exit without closing the DDS participant."""
+
+
+def destroy_entities(node) -> None:
+    """Destroy the node's publishers, subscriptions, services, clients and timers."""
+    for entities, destroy in ((node.publishers, node.destroy_publisher),
+                              (node.subscriptions, node.destroy_subscription),
+                              (node.services, node.destroy_service),
+                              (node.clients, node.destroy_client),
+                              (node.timers, node.destroy_timer)):
+        for entity in list(entities):
+            try:
+                destroy(entity)
+            except Exception:                    # noqa: BLE001 - teardown goes on regardless
+                pass
 
 
 def check_params_files(paths) -> None:
@@ -515,6 +662,7 @@ def run(node_class, argv=None) -> int:
     # from its signal handler while the EventsExecutor's timer thread still fires callbacks
     # crashed the process now and then (SIGSEGV at exit, seen here).
     _ARGV[:] = argv
+    profile_env(os.environ)             # read by Fast DDS at this process's first participant
     try:
         check_params_files(params_files(argv))
         rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
@@ -536,6 +684,7 @@ def run(node_class, argv=None) -> int:
     node = None
     executor = None
     code = 0
+    ended = False                     # no exception on its way out of the loop below
     try:
         node = node_class()
         executor = make_executor()
@@ -559,10 +708,18 @@ def run(node_class, argv=None) -> int:
     except (ConfigurationError, BadInput) as exc:
         rclpy.logging.get_logger(name).error(f'bad configuration: {exc}')
         code = 2
+        ended = True
     except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        ended = True
+    else:
+        ended = True
     finally:
         faulthandler.dump_traceback_later(TEARDOWN_DEADLINE, exit=True)
-        teardown(node, executor)
+        try:
+            teardown(node, executor)
+        except _LeaveParticipant:
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os._exit(code if ended else 1)      # an error on its way out is not a success
         faulthandler.cancel_dump_traceback_later()
     return code

@@ -74,6 +74,7 @@ class McapRecorder(Node):
         self.gate_topics = {self.resolve_topic_name(t) for t in (p['gate_topics'] or [])}
         self.gate_delay = p['gate_delay']
         self.thread_priority = p['thread_priority']
+        self.finished = False
         self.writer = Ros2McapWriter(p['output'], chunk_size=p['chunk_size'],
                                      library=f'adaptive_ros mcap_recorder {__version__}')
         # the experiment file: given, or the one this node was started with (ros2 run)
@@ -191,9 +192,15 @@ class McapRecorder(Node):
                 taken += 1
         return taken
 
+    def finish(self) -> None:
+        """Finish the file (summary, statistics, index) and print the counts; once."""
+        if not self.finished:
+            self.finished = True
+            self.writer.finish()
+            print(f'recorded counts: {json.dumps(self.counts, sort_keys=True)}', flush=True)
+
     def destroy_node(self):
-        self.writer.finish()
-        print(f'recorded counts: {json.dumps(self.counts, sort_keys=True)}', flush=True)
+        self.finish()
         return super().destroy_node()
 
 

@@ -42,8 +42,10 @@ from adaptive_ros.nodes.cdr import JointStateWriter
 from adaptive_ros.nodes.cdr import MalformedMessage
 from adaptive_ros.nodes.common import CountingPublisher
 from adaptive_ros.nodes.common import input_qos
+from adaptive_ros.nodes.common import LOSSLESS
 from adaptive_ros.nodes.common import ManagedNode
 from adaptive_ros.nodes.common import NameIndex
+from adaptive_ros.nodes.common import output_qos
 from adaptive_ros.nodes.common import published_counts
 from adaptive_ros.nodes.common import ros_parameters
 from adaptive_ros.nodes.common import run
@@ -91,13 +93,14 @@ class PlantSimulator(ManagedNode):
         self.max_gap = 0.0
         self.last_tick = None
 
-        self.pub_states = CountingPublisher(self, JointState, 'joint_states')
+        self.pub_states = CountingPublisher(self, JointState, 'joint_states',
+                                            output_qos(self.lock_step))
         # in real time the newest command only (a robot's command buffer holds one)
         self.sub_command = self.create_subscription(JointState, 'effort_command',
                                                     self.on_command, input_qos(self.lock_step),
                                                     raw=True)
         if self.lock_step:
-            self.pub_clock = CountingPublisher(self, ClockMsg, '/clock')
+            self.pub_clock = CountingPublisher(self, ClockMsg, '/clock', LOSSLESS)
             self.started = False
             self.sent_at = self.first_sent_at = 0.0
         else:

@@ -41,6 +41,7 @@ from adaptive_ros.nodes.cdr import JointStateWriter
 from adaptive_ros.nodes.cdr import MalformedMessage
 from adaptive_ros.nodes.cdr import read_clock
 from adaptive_ros.nodes.common import CountingPublisher
+from adaptive_ros.nodes.common import output_qos
 from adaptive_ros.nodes.common import QOS
 from adaptive_ros.nodes.common import ros_parameters
 from adaptive_ros.nodes.common import run
@@ -59,9 +60,10 @@ class ReferenceGenerator(Node):
         self.ahead_ns = None              # the stamp sent one tick ahead, last tick
         signals = self.reference.signals
         self.msg = JointStateWriter(signals, (len(signals), 0, 0))   # serialised once
-        self.pub = CountingPublisher(self, JointState, 'reference')
+        lock_step = p['mode'] == 'lock_step'
+        self.pub = CountingPublisher(self, JointState, 'reference', output_qos(lock_step))
         steady = Clock(clock_type=ClockType.STEADY_TIME)
-        if p['mode'] == 'lock_step':
+        if lock_step:
             self.sim_clock = StampClock(self)
             self.min_subscribers = p['min_subscribers']
             self.sub_clock = None

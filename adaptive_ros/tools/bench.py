@@ -30,12 +30,12 @@ import time
 import numpy as np
 
 from adaptive_ros.config import load_experiment
+from adaptive_ros.dds import discovery_env
 from adaptive_ros.inputs import output_file
 from adaptive_ros.loop import run_closed_loop
 from adaptive_ros.tools.cli import as_type
 from adaptive_ros.tools.cli import integer_in
 from adaptive_ros.tools.cli import Parser
-from adaptive_ros.tools.discovery import discovery_env
 from adaptive_ros.tools.experiment import node_command
 from adaptive_ros.tools.experiment import ProcessGroup
 from adaptive_ros.tools.experiment import ros_env

@@ -6,10 +6,12 @@ plant_simulator at once. The recorder subscribes to joint_states only once it
 has matched the controller's and reference's publishers (its gate_topics), and
 the simulator waits for its joint_states subscribers (discovery, not a sleep),
 so the lock-step loop begins with the recording and runs to the configured
-duration. Then every other process gets SIGINT (then SIGTERM, then SIGKILL if
-it will not stop; the recorder takes what its readers still hold), the recording
-is summarised and its figures drawn. If any process fails, all are stopped and
-the exit code is non-zero, naming it.
+duration. Then the controller and the reference generator get SIGINT (then
+SIGTERM, then SIGKILL if they will not stop; each waits for its samples to be
+acknowledged as it stops), then the recorder. The recording must hold exactly
+what each node says it published; it is then summarised and its figures drawn.
+If any process fails, or a message is missing, all are stopped and the exit
+code is non-zero, naming it.
 
 Discovery stays on loopback (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST) unless
 the caller set it; ``--domain-id`` gives the run its own ROS_DOMAIN_ID.
@@ -29,6 +31,7 @@ import yaml
 from adaptive_ros import topics as T
 from adaptive_ros.config import ConfigurationError
 from adaptive_ros.config import load_experiment
+from adaptive_ros.dds import discovery_env
 from adaptive_ros.inputs import BadInput
 from adaptive_ros.inputs import input_file
 from adaptive_ros.inputs import mcap_file
@@ -40,7 +43,6 @@ from adaptive_ros.tools.cli import integer_in
 from adaptive_ros.tools.cli import nonnegative
 from adaptive_ros.tools.cli import Parser
 from adaptive_ros.tools.cli import positive
-from adaptive_ros.tools.discovery import discovery_env
 from adaptive_ros.tools.sim import print_summary
 
 #: The recording's settings: the recorder's section and the nodes' start-up waits for it.
@@ -62,9 +64,10 @@ def node_command(node: str, *ros_args: str) -> list[str]:
 class ExperimentFailed(RuntimeError):
     """A run that produced no usable result; ``pids`` names every child it started."""
 
-    def __init__(self, message: str, pids: dict):
+    def __init__(self, message: str, pids: dict, lost: dict | None = None):
         super().__init__(message)
         self.pids = dict(pids)
+        self.lost = dict(lost or {})         # {topic: messages the recording lacks}
 
 
 class ProcessGroup:
@@ -187,7 +190,12 @@ def run_experiment(config: str, output: str, duration: float | None = None,
               'the simulator to finish')
         sim_code = group.procs['plant_simulator'].returncode
         wall = time.monotonic() - started
-        codes = group.stop([n for n in group.procs if n != 'plant_simulator'])
+        # the publishers first (each waits for its samples' acknowledgments as it stops),
+        # then the recorder: it then holds every message they sent
+        codes = group.stop([n for n in group.procs if n not in ('plant_simulator',
+                                                                'mcap_recorder')])
+        if record:
+            codes.update(group.stop(['mcap_recorder']))
         codes['plant_simulator'] = sim_code
     except ExperimentFailed as exc:
         group.stop()
@@ -196,6 +204,11 @@ def run_experiment(config: str, output: str, duration: float | None = None,
         group.stop()
         raise
     warnings = _judge(codes, group, mcap_path if record else None)
+    if record:
+        lost = lost_messages(mcap_path, group)
+        if lost:
+            raise ExperimentFailed(f'the recording lacks messages its publishers sent '
+                                   f'(topic: missing): {lost}; {mcap_path}', group.pids, lost)
     first = _first_command_wall(group.tail('plant_simulator', 10_000))
     timing = {'wall_time_s': wall, 'steps_per_s': steps / wall, 'exit_codes': codes,
               'startup_to_first_command_s': None if first is None else first - started_wall,
@@ -251,6 +264,35 @@ def _judge(codes: dict, group: ProcessGroup, mcap_path: str | None) -> list:
                          'stopped_by': group.forced.get(name, 'SIGINT'),
                          'log_tail': group.tail(name, 60)})
     return warnings
+
+
+def published_counts(log: str) -> dict:
+    """Return the ``published counts`` a node's log ends with (nodes.common.teardown)."""
+    counts = {}
+    for line in log.splitlines():
+        if line.startswith('published counts: '):
+            counts.update(json.loads(line[len('published counts: '):]))
+    return counts
+
+
+def lost_messages(mcap_path: str, group: ProcessGroup) -> dict:
+    """
+    Return {topic: messages published but not recorded} over the recorded topics.
+
+    What each node says it published against the recording's Statistics record; exact,
+    since the recorder is stopped after the publishers (doc/recording.md, the stop).
+    """
+    from mcap.reader import make_reader
+    with open(mcap_path, 'rb') as fh:
+        summary = make_reader(fh).get_summary()
+    recorded = {c.topic: summary.statistics.channel_message_counts.get(c.id, 0)
+                for c in summary.channels.values()}
+    published = {}
+    for name in group.procs:
+        if name != 'mcap_recorder':
+            published.update(published_counts(group.tail(name, 100_000)))
+    return {topic: published[topic] - recorded[topic] for topic in sorted(recorded)
+            if topic in published and published[topic] != recorded[topic]}
 
 
 def _complete(path: str) -> bool:

@@ -15,7 +15,7 @@ from lifecycle_msgs.srv import GetState
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 
-from adaptive_ros.tools.discovery import discovery_env
+from adaptive_ros.dds import discovery_env
 
 TRANSITIONS = {'configure': Transition.TRANSITION_CONFIGURE,
                'activate': Transition.TRANSITION_ACTIVATE,
