@@ -318,3 +318,37 @@ def test_a_file_apply_cannot_write_is_refused_before_the_search(tmp_path):
     assert code == 2
     assert target.read_text() == original
     assert not (out / 'study.db').exists()
+
+
+def test_no_candidate_meeting_the_specification_is_said_and_never_applied(tmp_path, capsys):
+    # An effort limit no candidate can keep (the one-link arm holds ~8 N·m against gravity):
+    # every candidate breaks it, the tuner says so with the best one's gains and what it
+    # broke, writes no best.yaml, leaves --apply's file as it was and exits 1.
+    target = tmp_path / 'one_link.yaml'
+    original = open(f'{CONFIG}/one_link.yaml', encoding='utf-8').read()
+    target.write_text(original)
+    out = tmp_path / 'out'
+    code = cli.main([write(tmp_path, cost={'percentile': 95, 'effort_limit': 1.0},
+                           candidates=3), '--output', str(out), '--workers', '1',
+                     '--apply', str(target)])
+    said = capsys.readouterr().err
+    assert code == 1
+    assert target.read_text() == original and not (out / 'best.yaml').exists()
+    report = json.loads((out / 'report.json').read_text())
+    best = report['best']
+    assert best['feasible'] is False and best['cost'] == 2.0     # all 6 plants over the limit
+    assert 'no candidate of 3 meets the specification' in said
+    assert '6 of 6 plants over the effort limit 1' in said
+    # the gains themselves, not factors: the start's Y times its factor
+    Y = load_experiment(f'{CONFIG}/one_link.yaml').nodes['adaptive_controller']['Y']
+    assert best['gains']['adaptive_controller']['Y'] == [
+        y * best['factors']['adaptive_controller.Y'] for y in Y]
+    assert f"adaptive_controller.Y = [{best['gains']['adaptive_controller']['Y'][0]:.4g}]" \
+        in said
+
+
+def test_a_feasible_best_is_printed_as_gains(study, capsys):
+    d, report = study
+    assert report['best']['feasible'] is True
+    assert report['best']['gains'] == candidate(load_tune(str(d / 'tune.yaml')),
+                                                report['best']['factors'])

@@ -7,7 +7,8 @@ cost over the search) and DIR/study.db (Optuna's storage: the same command again
 the study up to ``candidates``); with --apply CONFIG, the best gains also go into CONFIG's
 own lines, in place. The set's chunks run on this machine's cores or, with
 --scheduler (or DASK_SCHEDULER_ADDRESS), on a Dask cluster. The same seed gives the same
-study.
+study. When no candidate meets the specification it says what the best one broke, writes
+no best.yaml, applies nothing and exits 1.
 """
 
 from __future__ import annotations
@@ -136,11 +137,21 @@ def main(argv=None) -> int:
     finally:
         runner.close()
     summary = report(spec, study, args.output)
-    if summary['best'] is not None:
-        best = trial_settings(spec, candidate(spec, summary['best']['factors']))
+    best = summary['best']
+    if best is not None:
+        best['gains'] = candidate(spec, best['factors'])
+        best['feasible'] = bool(best['cost'] < 1.0)      # cost() gives 1 + a share otherwise
+    if best is not None and not best['feasible']:
+        summary.pop('best_yaml')
+        with open(os.path.join(args.output, 'report.json'), 'w', encoding='utf-8') as fh:
+            json.dump(summary, fh, indent=2)
+        print(infeasible(spec, summary), file=sys.stderr)
+        return 1
+    if best is not None:
+        tuned = trial_settings(spec, candidate(spec, best['factors']))
         for node, params in settings(spec).items():        # the rate it was tuned for
-            best.setdefault(node, {}).update(params)
-        write_experiment(spec.campaign.experiment_text, best,
+            tuned.setdefault(node, {}).update(params)
+        write_experiment(spec.campaign.experiment_text, tuned,
                          summary['best_yaml'],
                          f'best gains of {spec.path} ({spec.sampler}, seed {spec.seed}):\n'
                          f"cost {summary['best']['cost']:.6g}, factors "
@@ -158,10 +169,34 @@ def main(argv=None) -> int:
             summary['applied_to'] = os.path.abspath(args.apply)
     with open(os.path.join(args.output, 'report.json'), 'w', encoding='utf-8') as fh:
         json.dump(summary, fh, indent=2)
-    best = summary['best']
-    print(f"{summary['candidates']} candidates; best cost {best['cost']:.4g} with "
-          f"{best['factors']} -> {summary['best_yaml']}" if best else 'no candidate finished')
+    print(f"{summary['candidates']} candidates; best cost {best['cost']:.4g} with gains "
+          f"{gains_text(best['gains'])} -> {summary['best_yaml']}" if best
+          else 'no candidate finished')
     return 0 if best else 1
+
+
+def gains_text(gains: dict) -> str:
+    """Return {node: {parameter: value}} as ``node.parameter = value`` items, 4 digits."""
+    def fmt(v):
+        return ('[' + ', '.join(f'{x:.4g}' for x in v) + ']') if isinstance(v, list) \
+            else f'{v:.4g}'
+    return ', '.join(f'{node}.{name} = {fmt(v)}' for node, params in gains.items()
+                     for name, v in params.items())
+
+
+def infeasible(spec, summary: dict) -> str:
+    """Say that no candidate met the specification, what the best one broke, and how often."""
+    best = summary['best']
+    n = spec.campaign.total
+    parts = [f'{best[key]} of {n} {what}' for key, what in (
+        ('failed', 'plants failed (a state not finite)'),
+        ('over_effort_limit', f'plants over the effort limit {spec.effort_limit:g}'),
+        ('saturated', f'plants saturated on more than {spec.saturated_samples} samples'))
+        if best.get(key)]
+    return (f"adaptive-ros-tune: no candidate of {summary['candidates']} meets the "
+            f"specification; the best ({gains_text(best['gains'])}) broke it: "
+            f"{'; '.join(parts)}. Nothing written to best.yaml, nothing applied; widen the "
+            'search or change the start (report.json has every candidate).')
 
 
 if __name__ == '__main__':
