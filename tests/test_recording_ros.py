@@ -92,11 +92,13 @@ def test_recording_is_read_by_rosbags_in_rosbag2_form(recorded):
             assert reader.deserialize(raw, conn.msgtype) is not None
             n += 1
         assert {c.topic for c in reader.connections} == set(T.RUN_TOPICS)
-    assert n > 5 * DURATION * 1e4
     with open(out / 'run.mcap', 'rb') as fh:
         reader = make_reader(fh)
         assert reader.get_header().profile == 'ros2'
         summary = reader.get_summary()
+        # every message the file counts, each topic's at least one per sample
+        assert n == summary.statistics.message_count
+        assert min(summary.statistics.channel_message_counts.values()) >= DURATION * 1e4 + 1
         for channel in summary.channels.values():
             schema = summary.schemas[channel.schema_id]
             assert (channel.message_encoding, schema.encoding) == ('cdr', 'ros2msg')

@@ -17,14 +17,16 @@ Run before a release (doc/testing.md). Each run of a scenario is:
 
 After each run it checks that every process exited with code 0 by itself (a crash is a
 negative code, a signal), that none of the children is still alive (by PID), that the run
-left no shared-memory segment of its own in /dev/shm (Fast DDS's files that a cleanly stopped
-process did not remove), and counts the messages each node published that its recording
-lacks. ``--load N`` keeps N busy processes beside it. Prints a line per run and a JSON
-summary (runs, failed, lost messages, crashes); exit code 1 if any run failed.
+left no shared-memory segment of its own in /dev/shm (Fast DDS's files that appeared during
+the run and that no live process holds: what a cleanly stopped process did not remove), and
+counts the messages each node published that its recording lacks. ``--load N`` keeps N
+busy processes beside it. Prints a line per run and a JSON summary (runs, failed, lost
+messages, crashes); exit code 1 if any run failed.
 """
 
 from __future__ import annotations
 
+import fcntl
 import json
 import os
 import subprocess
@@ -57,6 +59,31 @@ def shm_segments() -> set:
         return {f for f in os.listdir(SHM) if 'fastrtps' in f or 'fast_datasharing' in f}
     except OSError:
         return set()
+
+
+def owner_alive(name: str) -> bool:
+    """
+    Return whether a live process owns the Fast DDS file ``name`` (of /dev/shm).
+
+    Its owner holds the lock of its ``_el`` companion while it lives (a port's mutex,
+    ``sem.fastrtps_portN_mutex``, goes with the port's): a file that appeared during a run
+    is that run's leak only if nobody holds it, not if another run beside it does.
+    """
+    if name.startswith('sem.') and name.endswith('_mutex'):
+        name = name[len('sem.'):-len('_mutex')]
+    lock = name if name.endswith('_el') else name + '_el'
+    try:
+        fd = os.open(os.path.join(SHM, lock), os.O_RDONLY)
+    except OSError:
+        return False
+    try:
+        fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
+        fcntl.flock(fd, fcntl.LOCK_UN)
+        return False
+    except BlockingIOError:
+        return True
+    finally:
+        os.close(fd)
 
 
 def alive(pid: int) -> bool:
@@ -164,7 +191,7 @@ def cycle(config: str, output: str, duration: float, domain_id: int,
     orphans = [name for name, pid in r['pids'].items() if alive(pid)]
     if orphans:
         problems.append(f'left running: {orphans}')
-    leaked = sorted(shm_segments() - before)
+    leaked = sorted(f for f in shm_segments() - before if not owner_alive(f))
     if leaked:
         problems.append(f'{len(leaked)} shared-memory files left: {leaked[:4]}')
     return {'wall_s': wall, 'problems': problems, 'lost': sum(r['lost'].values()),
