@@ -216,6 +216,13 @@ def test_the_comparison_command_gives_a_row_per_campaign(tmp_path, capsys):
         table[1]['p95_max_error'] / table[0]['p95_max_error'], rel=1e-12)
     low, high = against['p95_ratio_interval']
     assert low <= against['p95_ratio'] <= high
+    # again with --resume: every row's chunk is taken from the first run, the table the same
+    assert compare.main(rows + ['--output', str(out), '--workers', '1', '--resume']) == 0
+    for r in table:
+        assert json.loads((out / r['row'] / 'summary.json').read_text())['chunks_resumed'] == 1
+    again = json.loads((out / 'comparison.json').read_text())
+    assert [{k: v for k, v in r.items() if k != 'nominal'} for r in again] == \
+        [{k: v for k, v in r.items() if k != 'nominal'} for r in table]
     text = (out / 'comparison.md').read_text()
     assert text in capsys.readouterr().out and text.count('\n') == 4
 

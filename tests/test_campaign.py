@@ -506,3 +506,38 @@ def test_an_arms_error_is_the_largest_of_its_joints_and_each_joints_by_name(tmp_
         assert rows['max_error'][i] == pytest.approx(per_joint.max(), rel=1e-9)
         assert rows['final_error'][i] == pytest.approx(e[-1].max(), rel=1e-9)
         assert per_joint[1] > per_joint[0]          # the elbow's is the larger: not x_0 alone
+
+
+def test_a_killed_campaign_resumes_without_redoing_a_chunk_to_the_same_file(local, tmp_path):
+    # SIGKILL after a few chunks: each finished chunk is a readable file of its own; --resume
+    # runs only the others and writes the very file of an unbroken run (the local fixture's,
+    # two workers: the same seed gives the same table)
+    spec, unbroken = local
+    out = tmp_path / 'out'
+    proc = subprocess.Popen([sys.executable, '-m', 'adaptive_ros.tools.campaign', spec,
+                             '--output', str(out), '--workers', '1'],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    chunks = out / 'chunks'
+    deadline = time.monotonic() + 120
+    while len(list(chunks.glob('chunk_*.parquet'))) < 2:
+        assert time.monotonic() < deadline and proc.poll() is None
+        time.sleep(0.01)
+    proc.kill()
+    proc.wait(30)
+    kept = sorted(p.name for p in chunks.glob('chunk_*.parquet'))
+    assert 2 <= len(kept) < 4, kept                      # 4 chunks of 10 trials
+    for name in kept:                                    # each readable, each its own trials
+        i = int(name[len('chunk_'):-len('.parquet')])
+        trials = pq.read_table(chunks / name).to_pydict()['trial']
+        assert trials == list(range(10 * i, 10 * i + 10))
+    before = {p.name: p.stat().st_mtime_ns for p in chunks.glob('chunk_*.parquet')}
+    assert cli.main([spec, '--output', str(out), '--workers', '1', '--resume']) == 0
+    summary = json.loads((out / 'summary.json').read_text())
+    assert summary['chunks_resumed'] == len(kept)
+    assert {n: (chunks / n).stat().st_mtime_ns for n in before} == before   # not redone
+    assert (out / 'trials.parquet').read_bytes() == (unbroken / 'trials.parquet').read_bytes()
+    # another campaign's chunks are not taken: its own run starts afresh
+    other = write(tmp_path, seed=12)
+    assert cli.main([other, '--output', str(out), '--workers', '1', '--resume']) == 0
+    assert json.loads((out / 'summary.json').read_text())['chunks_resumed'] == 0
+    assert table(out)['trial'] == list(range(40))

@@ -7,6 +7,9 @@ quantities it depends on most, the worst trials) and DIR/worst/trial_<i>/: each 
 as an experiment file and its single run (run.mcap, summary.json). Chunks of trials run on
 this machine's cores, or on a Dask cluster with --scheduler (or DASK_SCHEDULER_ADDRESS).
 Ctrl-C or SIGTERM leaves a valid trials.parquet of the chunks finished (exit code 130).
+Every chunk is also kept as it finishes (DIR/chunks/), so that even after SIGKILL
+``--resume`` runs only the chunks not finished and writes the same trials.parquet as an
+unbroken run.
 """
 
 from __future__ import annotations
@@ -50,6 +53,78 @@ class Progress:
         self.out.write('\n')
 
 
+def fingerprint(campaign) -> str:
+    """Return what identifies a campaign's trials: its experiment, draws, grid, seed, chunks."""
+    import hashlib
+    what = repr((campaign.experiment_text, campaign.trials, campaign.seed, campaign.chunk,
+                 campaign.duration, campaign.quantities))
+    return hashlib.sha256(what.encode()).hexdigest()
+
+
+class ChunkFiles:
+    """
+    Each finished chunk as a parquet file of its own, ``DIR/chunks/chunk_<i>.parquet``.
+
+    Written whole or not at all (a temporary file renamed), as the chunk ends, so a campaign
+    killed with SIGKILL keeps every chunk it had finished. Each file carries the campaign's
+    :func:`fingerprint`: ``resume`` takes the finished chunks of the same campaign and no
+    other; without it an earlier run's chunks are removed first.
+    """
+
+    def __init__(self, output: str, campaign, resume: bool = False):
+        self.dir = os.path.join(output, 'chunks')
+        self.key = fingerprint(campaign)
+        os.makedirs(self.dir, exist_ok=True)
+        self.done: dict[int, dict] = {}
+        for name in sorted(os.listdir(self.dir)):
+            path = os.path.join(self.dir, name)
+            index = self._index(name)
+            if resume and index is not None and self._ours(path):
+                self.done[index] = self.read(path)
+            else:
+                os.remove(path)
+
+    @staticmethod
+    def _index(name: str) -> int | None:
+        if name.startswith('chunk_') and name.endswith('.parquet'):
+            try:
+                return int(name[len('chunk_'):-len('.parquet')])
+            except ValueError:
+                return None
+        return None
+
+    def _ours(self, path: str) -> bool:
+        import pyarrow.parquet as pq
+        try:
+            meta = pq.read_schema(path).metadata or {}
+        except Exception:                     # noqa: BLE001 - unreadable: not a finished chunk
+            return False
+        return meta.get(b'adaptive_ros.campaign') == self.key.encode()
+
+    @staticmethod
+    def read(path: str) -> dict:
+        import pyarrow.parquet as pq
+        return pq.read_table(path).to_pydict()
+
+    def path(self, index: int) -> str:
+        return os.path.join(self.dir, f'chunk_{index:06d}.parquet')
+
+    def add(self, index: int, columns: dict) -> None:
+        import pyarrow.parquet as pq
+        table = _arrow(columns).replace_schema_metadata(
+            {'adaptive_ros.campaign': self.key})
+        held = self.path(index) + '.tmp'
+        pq.write_table(table, held)
+        os.replace(held, self.path(index))
+        self.done[index] = columns
+
+
+def _arrow(columns: dict):
+    import pyarrow as pa
+    return pa.table({k: (list(v) if not isinstance(v, np.ndarray) else v)
+                     for k, v in columns.items()})
+
+
 class OrderedTable:
     """Chunks written to a parquet file in trial order as they complete (any order)."""
 
@@ -64,12 +139,12 @@ class OrderedTable:
             self.next += 1
 
     def _write(self, columns: dict) -> None:
-        import pyarrow as pa
         import pyarrow.parquet as pq
-        table = pa.table({k: (list(v) if not isinstance(v, np.ndarray) else v)
-                          for k, v in columns.items()})
+        table = _arrow(columns)
         if self.writer is None:
             self.writer = pq.ParquetWriter(self.path, table.schema)
+        elif table.schema != self.writer.schema:        # a resumed chunk, read back
+            table = table.cast(self.writer.schema)
         self.writer.write_table(table)
         n = len(columns['trial'])
         self.rows.extend({k: columns[k][i] for k in columns} for i in range(n))
@@ -90,6 +165,13 @@ def _interrupt(signum, frame):
 def _ignore_sigint() -> None:
     # Ctrl-C is the parent's to handle: it stops the campaign and closes the table
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    # and a campaign killed with SIGKILL takes its workers with it (Linux: prctl
+    # PR_SET_PDEATHSIG), instead of leaving them waiting for work for ever
+    try:
+        import ctypes
+        ctypes.CDLL(None).prctl(1, signal.SIGKILL)
+    except (OSError, AttributeError):
+        pass
 
 
 class ChunkRunner:
@@ -116,18 +198,19 @@ class ChunkRunner:
         else:
             self.pool = ProcessPoolExecutor(max_workers=workers, initializer=_ignore_sigint)
 
-    def completed(self, extra: dict | None = None):
+    def completed(self, extra: dict | None = None, skip=()):
         """Yield (chunk index, columns) of every chunk as it finishes, in any order."""
-        args = [(self.campaign, a, b, extra) for a, b in self.spans]
+        todo = [i for i in range(len(self.spans)) if i not in set(skip)]
+        args = {i: (self.campaign, *self.spans[i], extra) for i in todo}
         if self.client is not None:
             from dask.distributed import as_completed
-            self.futures = [self.client.submit(run_chunk, *a, pure=False) for a in args]
-            index = {f.key: i for i, f in enumerate(self.futures)}
+            self.futures = [self.client.submit(run_chunk, *args[i], pure=False) for i in todo]
+            index = {f.key: i for i, f in zip(todo, self.futures)}
             for future in as_completed(self.futures):
                 yield index[future.key], future.result()
         else:
-            self.futures = [self.pool.submit(run_chunk, *a) for a in args]
-            index = {f: i for i, f in enumerate(self.futures)}
+            self.futures = [self.pool.submit(run_chunk, *args[i]) for i in todo]
+            index = {f: i for i, f in zip(todo, self.futures)}
             for future in local_completed(self.futures):
                 yield index[future], future.result()
 
@@ -261,21 +344,31 @@ def rerun_worst(campaign, summary: dict, output: str) -> list[str]:
     return paths
 
 
-def run_campaign(campaign, output: str, workers=None, scheduler=None) -> dict:
+def run_campaign(campaign, output: str, workers=None, scheduler=None,
+                 resume: bool = False) -> dict:
     """
     Run ``campaign`` into ``output`` (trials.parquet, summary.json, figures, worst/).
 
-    Return the summary; BadInput before anything is written if the workers cannot start.
+    Every chunk is kept in ``output/chunks/`` as it finishes (:class:`ChunkFiles`);
+    ``resume`` runs only the chunks a killed or stopped run of the same campaign had not
+    finished, and trials.parquet is then the same file as an unbroken run's. Return the
+    summary; BadInput before anything is written if the workers cannot start.
     """
     runner = ChunkRunner(campaign, workers, scheduler)
     os.makedirs(output, exist_ok=True)
+    store = ChunkFiles(output, campaign, resume)
     table = OrderedTable(os.path.join(output, 'trials.parquet'))
     progress = Progress(campaign.total)
+    resumed = sorted(store.done)
+    for index in resumed:
+        table.add(index, store.done[index])
+        progress.add(len(store.done[index]['trial']))
     start, interrupted = time.perf_counter(), False
     main = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGTERM, _interrupt) if main else None
     try:
-        for index, cols in runner.completed():
+        for index, cols in runner.completed(skip=resumed):
+            store.add(index, cols)
             table.add(index, cols)
             progress.add(len(cols['trial']))
     except KeyboardInterrupt:
@@ -291,6 +384,7 @@ def run_campaign(campaign, output: str, workers=None, scheduler=None) -> dict:
     if not interrupted and table.rows:
         summary['figures'] = plot(campaign, table.rows, summary, output)
         summary['worst_runs'] = rerun_worst(campaign, summary, output)
+    summary['chunks_resumed'] = len(resumed)
     summary['rows'] = table.rows
     with open(os.path.join(output, 'summary.json'), 'w', encoding='utf-8') as fh:
         json.dump({k: v for k, v in summary.items() if k != 'rows'}, fh, indent=2)
@@ -302,6 +396,9 @@ def main(argv=None) -> int:
     ap.add_argument('campaign', type=as_type('campaign', input_file), help='campaign file (YAML)')
     ap.add_argument('--output', required=True, type=as_type('--output', output_dir),
                     help='directory for trials.parquet, summary.json, figures, worst/')
+    ap.add_argument('--resume', action='store_true',
+                    help='run only the chunks an earlier run of this campaign into --output '
+                         'did not finish (kept in --output/chunks)')
     ap.add_cluster()
     args = ap.parse_args(argv)
     try:
@@ -309,7 +406,8 @@ def main(argv=None) -> int:
     except (ConfigurationError, BadInput) as exc:
         return ap.fail(exc)
     try:
-        summary = run_campaign(campaign, args.output, args.workers, args.scheduler)
+        summary = run_campaign(campaign, args.output, args.workers, args.scheduler,
+                               args.resume)
     except BadInput as exc:          # before the table is made: nothing written
         return ap.fail(exc)
     p50, p95 = (summary['max_error'].get(k, float('nan')) for k in ('p50', 'p95'))

@@ -138,6 +138,9 @@ def main(argv=None) -> int:
                     help='campaign files (YAML), one a row')
     ap.add_argument('--output', required=True, type=as_type('--output', output_dir),
                     help='directory for each row and comparison.json, comparison.md')
+    ap.add_argument('--resume', action='store_true',
+                    help='run only the chunks of each row that an earlier (stopped or '
+                         'killed) run into --output did not finish')
     ap.add_cluster()
     args = ap.parse_args(argv)
     names = [os.path.splitext(os.path.basename(p))[0] for p in args.campaigns]
@@ -153,7 +156,7 @@ def main(argv=None) -> int:
     for name, campaign in zip(names, campaigns):
         try:
             summary = run_campaign(campaign, os.path.join(args.output, name), args.workers,
-                                   args.scheduler)
+                                   args.scheduler, args.resume)
         except BadInput as exc:
             return ap.fail(exc)
         if summary['interrupted']:
