@@ -7,9 +7,11 @@ the single-run runner gives for its drawn values; the worst trials' experiment f
 to the same figures; an interrupted campaign leaves a valid table of the chunks finished.
 """
 
+import io
 import json
 import math
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -226,12 +228,28 @@ def test_grid_points_compare_on_the_same_plants_frozen_or_adapting(tmp_path):
     assert (err[6:] != err[:6]).all()          # the switch reached the controller
 
 
-def test_the_progress_line_goes_to_stderr_as_it_is_when_the_campaign_runs(tmp_path, capsys):
-    # capsys replaces sys.stderr after the modules were imported: a stream bound at import
-    # wrote elsewhere (and raised once that stream was closed)
+class _Terminal(io.StringIO):
+    def isatty(self):
+        return True
+
+
+def test_the_progress_line_goes_to_stderr_as_it_is_when_the_campaign_runs(tmp_path,
+                                                                          monkeypatch):
+    # on a terminal: trials done, the rate and the time left, on stderr as it is when the
+    # campaign runs (a stream bound at import wrote elsewhere, and raised once it was closed)
+    spec = write(tmp_path, trials=4, chunk=2, worst=1)
+    terminal = _Terminal()
+    monkeypatch.setattr(sys, 'stderr', terminal)
+    assert cli.main([spec, '--output', str(tmp_path / 'out'), '--workers', '1']) == 0
+    lines = terminal.getvalue().split('\r')
+    assert re.fullmatch(r'campaign: 2/4 trials, [\d.,]+ trials/s, [\d,]+ s left ', lines[1])
+    assert re.fullmatch(r'campaign: 4/4 trials, [\d.,]+ trials/s, 0 s left \n', lines[2])
+
+
+def test_no_progress_line_where_stderr_is_no_terminal(tmp_path, capsys):
     spec = write(tmp_path, trials=2, chunk=2, worst=1)
     assert cli.main([spec, '--output', str(tmp_path / 'out'), '--workers', '1']) == 0
-    assert 'campaign: 2/2 trials' in capsys.readouterr().err
+    assert 'trials/s' not in capsys.readouterr().err
 
 
 NODES = "['plant_simulator', 'reference_generator', 'adaptive_controller']"

@@ -36,21 +36,34 @@ from adaptive_ros.tools.cli import Parser
 
 
 class Progress:
-    """Trials done and trials per second, on one line of stderr."""
+    """
+    Trials done, trials per second and the time left, on one line of stderr.
+
+    Only on a terminal: a log file or a pipe gets the command's closing line alone. Trials
+    taken from an earlier run (``resumed``) count as done, not in the rate.
+    """
 
     def __init__(self, total: int, out=None):
         # stderr as it is now, not as it was at import (a test's capture replaces it)
         self.total, self.done, self.out = total, 0, sys.stderr if out is None else out
+        self.ran = 0
+        self.live = bool(getattr(self.out, 'isatty', lambda: False)())
         self.start = time.perf_counter()
 
-    def add(self, n: int) -> None:
+    def add(self, n: int, resumed: bool = False) -> None:
         self.done += n
-        rate = self.done / max(time.perf_counter() - self.start, 1e-9)
-        self.out.write(f'\rcampaign: {self.done}/{self.total} trials, {rate:,.0f} trials/s ')
+        self.ran += 0 if resumed else n
+        if not self.live:
+            return
+        rate = self.ran / max(time.perf_counter() - self.start, 1e-9)
+        left = f'{(self.total - self.done) / rate:,.0f} s left' if rate > 0 else 'resumed'
+        self.out.write(f'\rcampaign: {self.done}/{self.total} trials, {rate:,.1f} trials/s, '
+                       f'{left} ')
         self.out.flush()
 
     def close(self) -> None:
-        self.out.write('\n')
+        if self.live:
+            self.out.write('\n')
 
 
 def fingerprint(campaign) -> str:
@@ -362,7 +375,7 @@ def run_campaign(campaign, output: str, workers=None, scheduler=None,
     resumed = sorted(store.done)
     for index in resumed:
         table.add(index, store.done[index])
-        progress.add(len(store.done[index]['trial']))
+        progress.add(len(store.done[index]['trial']), resumed=True)
     start, interrupted = time.perf_counter(), False
     main = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGTERM, _interrupt) if main else None
