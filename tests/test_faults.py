@@ -287,18 +287,18 @@ def test_every_node_stops_cleanly_on_sigint_and_sigterm(tmp_path):
                                           f'output:={tmp_path}/{sig.name}.mcap',
                                           domain_id=domain),
         }
-        # every node is up, in the graph: run() installs its handlers before it makes the node
-        ros = InProcess(domain)
-        probe = ros.add(Node('probe', context=ros.context))
-        try:
-            wait_for(lambda: set(procs) <= set(probe.get_node_names()), 60, 'the four nodes')
-        finally:
-            ros.close()
+        # every node is made, as its first log line says: run() installs its handlers before
+        # it makes the node. (Read from the logs, not from a probe node of this process: a
+        # probe whose participant is destroyed while the four nodes' endpoints are being
+        # discovered hung this test for good once, inside Fast DDS's participant teardown.)
+        outs = {name: Output(p) for name, p in procs.items()}
+        wait_for(lambda: all(any('[INFO]' in line and f'[{name}]' in line for line in o.lines)
+                             for name, o in outs.items()), 60, 'the four nodes')
         for p in procs.values():
             p.send_signal(sig)
         for name, p in procs.items():
-            out = p.communicate(timeout=30)[0].decode()
-            assert p.returncode == 0, f'{name} on {sig.name}: {out}'
+            p.wait(30)
+            assert p.returncode == 0, f'{name} on {sig.name}: {outs[name].text()}'
         from mcap.reader import make_reader
         with open(tmp_path / f'{sig.name}.mcap', 'rb') as fh:
             assert make_reader(fh).get_summary() is not None
