@@ -585,9 +585,10 @@ def teardown(node, executor) -> None:
             node.get_logger().warning(
                 f'a peer died without closing its shared memory ({len(dead)} files): '
                 'leaving the DDS participant to the operating system')
-            finish = getattr(node, 'finish', None)
-            if finish is not None:
-                finish()                          # what its destroy_node would have done
+            # what its destroy_node would have done (the recorder: finish its file)
+            close_file = getattr(node, 'close_file', None)
+            if close_file is not None:
+                close_file()
             destroy_entities(node)
             remove_own_segments()
             raise _LeaveParticipant()

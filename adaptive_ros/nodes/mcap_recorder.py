@@ -192,7 +192,7 @@ class McapRecorder(Node):
                 taken += 1
         return taken
 
-    def finish(self) -> None:
+    def close_file(self) -> None:
         """Finish the file (summary, statistics, index) and print the counts; once."""
         if not self.finished:
             self.finished = True
@@ -200,7 +200,7 @@ class McapRecorder(Node):
             print(f'recorded counts: {json.dumps(self.counts, sort_keys=True)}', flush=True)
 
     def destroy_node(self):
-        self.finish()
+        self.close_file()
         return super().destroy_node()
 
 
