@@ -36,6 +36,7 @@
        rosdep key: requirements-ros.txt, with pip (doc/getting_started.md) -->
 
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-pytest-timeout</test_depend>
   <test_depend>python3-hypothesis</test_depend>
 
   <export>

@@ -14,6 +14,7 @@ is kept (it then needs the data_writer settings for the recording's guarantee).
 
 from __future__ import annotations
 
+import fcntl
 import os
 
 #: The package's Fast DDS profile.
@@ -39,3 +40,26 @@ def discovery_env(env) -> dict:
     """
     env.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     return profile_env(env)
+
+
+def owner_alive(path: str) -> bool | None:
+    """
+    Return whether a live process owns the Fast DDS shared-memory file ``path``.
+
+    The owner of a segment or port holds a lock on the file's ``_el`` companion for as long
+    as it lives (``path`` may name that companion itself), so a free lock is an owner that
+    died without closing it (SIGKILL, a crash). None: the file has no companion to ask.
+    """
+    lock = path if path.endswith('_el') else path + '_el'
+    try:
+        fd = os.open(lock, os.O_RDONLY)
+    except OSError:
+        return None
+    try:
+        fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
+        fcntl.flock(fd, fcntl.LOCK_UN)
+        return False
+    except BlockingIOError:
+        return True
+    finally:
+        os.close(fd)

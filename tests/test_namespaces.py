@@ -5,9 +5,7 @@ Two complete experiments in two namespaces, neither seeing the other's topics, e
 completely and equal to its offline run.
 """
 
-import json
 from pathlib import Path
-import re
 import threading
 
 from mcap.reader import make_reader
@@ -17,6 +15,7 @@ from adaptive_ros import topics as T
 from adaptive_ros.config import load_experiment
 from adaptive_ros.loop import run_closed_loop
 from adaptive_ros.recording.run_file import read_trajectory
+from adaptive_ros.tools.experiment import published_counts
 from adaptive_ros.tools.experiment import run_experiment
 from adaptive_ros.tools.sim import steps_of
 from conftest import CONFIG
@@ -60,8 +59,7 @@ def test_two_experiments_in_two_namespaces_share_a_domain(tmp_path):
         published = {}
         for node in ('plant_simulator', 'reference_generator', 'adaptive_controller'):
             log = (Path(summary['mcap']).parent / 'logs' / f'{node}.log').read_text()
-            published.update(json.loads(re.search(r'^published counts: (\{.*\})$', log,
-                                                  re.M).group(1)))
+            published.update(published_counts(log))
         assert {t: published[t] for t in counts} == counts, (published, counts)
         # and the reference generator followed its own clock alone: each of its simulator's
         # ticks brings the next tick's sample, a tick not announced before (the first, a

@@ -8,9 +8,7 @@ experiment file in its metadata (record.yaml declares which topics to record, an
 first sample waits for).
 """
 
-import json
 import os
-import re
 import signal
 import subprocess
 import sys
@@ -24,6 +22,7 @@ from adaptive_ros.recording.mcap_io import CONFIG_METADATA
 from adaptive_ros.recording.mcap_io import read_messages
 from adaptive_ros.recording.mcap_io import read_metadata
 from adaptive_ros.recording.mcap_io import stamp_ns
+from adaptive_ros.tools.experiment import published_counts
 from conftest import CONFIG
 from ros_helpers import new_domain_id
 from ros_helpers import Output
@@ -109,8 +108,7 @@ def test_the_three_nodes_run_the_example_with_its_file_alone(tmp_path, order):
     logs = run_recipe(order, config)
     steps = int(round(DURATION * 1e4))
     assert f'finished at t = {DURATION:.4f} s, {steps} steps' in logs['plant_simulator']
-    published = json.loads(re.search(r'^published counts: (\{.*\})$',
-                                     logs['adaptive_controller'], re.M).group(1))
+    published = published_counts(logs['adaptive_controller'])
     # every sample answered (a repeated stamp gets the same command again)
     assert published['/effort_command'] >= steps + 1
 
@@ -136,8 +134,7 @@ def test_the_readme_recipe_records_every_sample_in_any_start_order(tmp_path, ord
     # retry_period, the reference's preview of the tick after the last: the nodes count them)
     published = {}
     for node in ('plant_simulator', 'reference_generator', 'adaptive_controller'):
-        published.update(json.loads(re.search(r'^published counts: (\{.*\})$',
-                                              logs[node], re.M).group(1)))
+        published.update(published_counts(logs[node]))
     assert counts == {t: published[t] for t in T.RUN_TOPICS}, (counts, published)
     metadata = read_metadata(str(output))[CONFIG_METADATA]
     assert metadata['config_path'] == str(config)

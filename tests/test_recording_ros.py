@@ -22,6 +22,7 @@ from rosbags.typesys import Stores
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
+from std_srvs.srv import Trigger
 
 from adaptive_ros import topics as T
 from adaptive_ros.nodes.common import LOSSLESS
@@ -36,6 +37,7 @@ from adaptive_ros.tools import sim
 from adaptive_ros.tools.experiment import run_experiment
 from conftest import CONFIG
 from foxglove_check import assert_foxglove_decodes_everything
+from ros_helpers import call_service
 from ros_helpers import InProcess
 from ros_helpers import new_domain_id
 from ros_helpers import node_process
@@ -322,8 +324,12 @@ class Listener(Node):
                               reliability=ReliabilityPolicy.RELIABLE)
         self.sub = self.create_subscription(JointState, T.JOINT_STATES, self.on_state, keep_all,
                                             raw=True)
-        self.create_subscription(Clock, '/clock', lambda m: self.clock.append(to_ns(m.clock)),
-                                 keep_all)
+        self.clock_sub = self.create_subscription(
+            Clock, '/clock', lambda m: self.clock.append(to_ns(m.clock)), keep_all)
+        self.resume = self.create_client(Trigger, '/mcap_replayer/resume')
+
+    def matched(self) -> bool:
+        return self.sub.get_publisher_count() >= 1 and self.clock_sub.get_publisher_count() >= 1
 
     def on_state(self, data):
         self.raw.append(bytes(data))
@@ -339,7 +345,16 @@ def test_replay_delivers_the_same_bytes_in_order_and_the_recorded_clock(recorded
         replayer = node_process('mcap_replayer', '-p', f"input:={out / 'run.mcap'}",
                                 '-p', f"topics:=['{T.JOINT_STATES}']", '-p', 'rate:=0.0',
                                 '-p', 'publish_clock:=true', '-p', 'wait_for_subscribers:=1',
-                                domain_id=domain)
+                                '-p', 'start_paused:=true', domain_id=domain)
+        # both sides matched before the first message: the replayer's writers have matched
+        # this reader (wait_for_subscribers), and this reader the writers (resumed only now)
+        deadline = time.monotonic() + 30
+        while not (listener.matched() and listener.resume.service_is_ready()):
+            assert time.monotonic() < deadline and replayer.poll() is None, 'replayer not matched'
+            time.sleep(0.01)
+        time.sleep(0.2)     # a replay at rate 0 that ignored start_paused would be here by now
+        assert listener.raw == [] and listener.clock == []
+        assert call_service(listener.resume, Trigger.Request()).success
         text = replayer.communicate(timeout=120)[0].decode()
         assert replayer.returncode == 0, text
         deadline = time.monotonic() + 10

@@ -29,6 +29,7 @@ TUNED = [n for n in TUNE_FILES if n not in NOT_RUN]
 
 
 @pytest.mark.slow
+@pytest.mark.timeout(3600)      # a baseline's tune takes up to some 22 minutes (doc/baselines.md)
 @pytest.mark.parametrize('name', TUNED)
 def test_the_tune_file_gives_the_shipped_gains(tmp_path, name):
     shipped = os.path.join(CONFIG, f'{name}.yaml')

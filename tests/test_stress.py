@@ -7,8 +7,10 @@ A hang fails the run by the tool's own deadline, not by waiting for ever.
 """
 
 import json
+import signal
 import subprocess
 import sys
+import time
 
 from conftest import CONFIG
 from ros_helpers import new_domain_id
@@ -27,6 +29,34 @@ def test_five_start_stop_cycles_without_a_failure_an_orphan_or_a_leak(tmp_path):
     result = json.loads(done.stdout.strip().splitlines()[-1])
     assert result['cycles'] == CYCLES and result['failed'] == 0
     assert done.stdout.count(', ok') == CYCLES
+
+
+def test_sigterm_stops_the_runs_with_a_summary_and_leaves_no_process_running(tmp_path):
+    from adaptive_ros.tools.stress import alive
+    from adaptive_ros.tools.stress import descendants
+    proc = subprocess.Popen(
+        [sys.executable, '-m', 'adaptive_ros.tools.stress', '--runs', '50', '--load', '1',
+         '--duration', '5', '--config', f'{CONFIG}/one_link.yaml', '--output', str(tmp_path),
+         '--domain-id', str(new_domain_id())],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        env=ros_env(new_domain_id()))
+    try:
+        # killed in the middle of a run: its four nodes and the load are up
+        deadline = time.monotonic() + 60
+        while len(started := descendants(proc.pid)) < 5:
+            assert time.monotonic() < deadline and proc.poll() is None, 'no run under way'
+            time.sleep(0.05)
+        time.sleep(1.0)
+        started = descendants(proc.pid)
+        proc.send_signal(signal.SIGTERM)
+        out, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 130, err
+    assert 'interrupted' in err
+    assert json.loads(out.strip().splitlines()[-1])['runs'] == 0
+    assert [p for p in started if alive(p)] == []
 
 
 def test_a_leftover_shared_memory_file_is_one_nobody_holds():

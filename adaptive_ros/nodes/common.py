@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import faulthandler
-import fcntl
 import gc
 import json
 import math
@@ -39,6 +38,7 @@ from adaptive_ros.config import file_sections
 from adaptive_ros.config import NODE_PARAMETERS
 from adaptive_ros.config import parameter_specs
 from adaptive_ros.config import SELECTORS
+from adaptive_ros.dds import owner_alive
 from adaptive_ros.dds import profile_env
 from adaptive_ros.inputs import BadInput
 from adaptive_ros.inputs import input_file
@@ -530,20 +530,9 @@ def dead_peers_mapped(maps: str = '/proc/self/maps') -> list:
     except OSError:
         return dead
     for path in sorted(mapped):
-        if path.endswith(' (deleted)'):
-            continue                              # removed by its owner as it closed
-        try:
-            fd = os.open(path + '_el', os.O_RDONLY)
-        except OSError:
-            continue
-        try:
-            fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
-            fcntl.flock(fd, fcntl.LOCK_UN)
+        # ' (deleted)': removed by its owner as it closed
+        if not path.endswith(' (deleted)') and owner_alive(path) is False:
             dead.append(path)
-        except BlockingIOError:
-            pass                                  # held: its owner lives
-        finally:
-            os.close(fd)
     return dead
 
 

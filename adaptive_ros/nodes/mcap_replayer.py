@@ -10,6 +10,14 @@ once more at the end, which rclpy's best-effort time source may have dropped
 under a fast replay). It waits for
 ``wait_for_subscribers`` matched subscribers on every topic before the first
 message, waits until the last messages are acknowledged, and exits.
+
+A lossless start needs both sides matched. ``wait_for_subscribers`` proves only
+this side: a subscriber that the replayer's writer has matched may not have
+matched the writer yet, and a volatile reader drops what arrives before it has
+(the first 31 messages of a fast replay, once). So, as rosbag2's player does,
+``start_paused`` holds the playback until ``~/resume`` (std_srvs/Trigger) is
+called by whoever has seen its own subscriptions matched; ``~/pause`` holds it
+again, and the timing resumes where it stopped.
 """
 
 from __future__ import annotations
@@ -28,6 +36,7 @@ from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock as ClockMsg
+from std_srvs.srv import Trigger
 import yaml
 
 from adaptive_ros.config import ConfigurationError
@@ -47,6 +56,7 @@ PARAMETERS = {
     'publish_clock': Spec('bool', False, 'publish /clock with the log times'),
     'wait_for_subscribers': Spec('integer', 0, 'matched subscribers to wait for on each topic'),
     'wait_timeout': Spec('double', 30.0, 'longest wait for subscribers, s'),
+    'start_paused': Spec('bool', False, 'hold the playback until ~/resume is called'),
 }
 _BATCH = 500     # messages published per timer call at most
 
@@ -113,10 +123,33 @@ class McapReplayer(Node):
         self._t0_wall = None
         self._waiting_since = time.monotonic()
         self._last_clock = None
+        self._paused_at = time.monotonic() if p['start_paused'] else None
+        self.create_service(Trigger, '~/pause', self.on_pause)
+        self.create_service(Trigger, '~/resume', self.on_resume)
         self.timer = self.create_timer(0.001, self.on_timer,
                                        clock=Clock(clock_type=ClockType.STEADY_TIME))
         count = len(self.topic_publishers)
-        self.get_logger().info(f"playing {p['input']}: {count} topics at rate {self.rate}")
+        self.get_logger().info(f"playing {p['input']}: {count} topics at rate {self.rate}"
+                               + (' (paused: call ~/resume)' if self.paused else ''))
+
+    @property
+    def paused(self) -> bool:
+        return self._paused_at is not None
+
+    def on_pause(self, request, response):
+        if not self.paused:
+            self._paused_at = time.monotonic()
+        response.success, response.message = True, 'paused'
+        return response
+
+    def on_resume(self, request, response):
+        if self.paused:
+            if self._t0_wall is not None:       # the recorded timing goes on where it stopped
+                self._t0_wall += time.monotonic() - self._paused_at
+            self._paused_at = None
+            self._waiting_since = time.monotonic()
+        response.success, response.message = True, 'playing'
+        return response
 
     def _ready(self) -> bool:
         if self.min_subscribers <= 0:
@@ -130,7 +163,7 @@ class McapReplayer(Node):
         return False
 
     def on_timer(self) -> None:
-        if self.done.done():
+        if self.done.done() or self.paused:
             return
         if self._t0_wall is None:
             if not self._ready():

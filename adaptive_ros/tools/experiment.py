@@ -119,6 +119,18 @@ class ProcessGroup:
             codes[n] = self.procs[n].poll()
         return codes
 
+    def stop_recorder_last(self, recorder: str = 'mcap_recorder') -> dict:
+        """
+        Stop every process but the recorder, then the recorder; returns each exit code.
+
+        Each publisher waits for its samples' acknowledgments as it stops, so the recorder,
+        stopped after them, holds every message they sent.
+        """
+        codes = self.stop([n for n in self.procs if n != recorder])
+        if recorder in self.procs:
+            codes.update(self.stop([recorder]))
+        return codes
+
     def tail(self, name: str, lines: int = 15) -> str:
         with open(os.path.join(self.log_dir, f'{name}.log'), 'rb') as fh:
             return b''.join(fh.readlines()[-lines:]).decode(errors='replace')
@@ -188,15 +200,8 @@ def run_experiment(config: str, output: str, duration: float | None = None,
         limit = timeout if timeout is not None else 60.0 + steps / 100.0
         _wait(lambda: group.procs['plant_simulator'].poll() is not None, group, limit,
               'the simulator to finish')
-        sim_code = group.procs['plant_simulator'].returncode
         wall = time.monotonic() - started
-        # the publishers first (each waits for its samples' acknowledgments as it stops),
-        # then the recorder: it then holds every message they sent
-        codes = group.stop([n for n in group.procs if n not in ('plant_simulator',
-                                                                'mcap_recorder')])
-        if record:
-            codes.update(group.stop(['mcap_recorder']))
-        codes['plant_simulator'] = sim_code
+        codes = group.stop_recorder_last()
     except ExperimentFailed as exc:
         group.stop()
         raise ExperimentFailed(str(exc), group.pids) from None

@@ -21,20 +21,22 @@ left no shared-memory segment of its own in /dev/shm (Fast DDS's files that appe
 the run and that no live process holds: what a cleanly stopped process did not remove), and
 counts the messages each node published that its recording lacks. ``--load N`` keeps N
 busy processes beside it. Prints a line per run and a JSON summary (runs, failed, lost
-messages, crashes); exit code 1 if any run failed.
+messages, crashes); exit code 1 if any run failed. SIGINT or SIGTERM stops it with the
+summary of the runs finished (exit code 130), and no process it started is left running.
 """
 
 from __future__ import annotations
 
-import fcntl
 import json
 import os
+import signal
 import subprocess
 import sys
 import tempfile
 import threading
 import time
 
+from adaptive_ros import dds
 from adaptive_ros.inputs import BadInput
 from adaptive_ros.inputs import input_file
 from adaptive_ros.inputs import output_dir
@@ -71,19 +73,7 @@ def owner_alive(name: str) -> bool:
     """
     if name.startswith('sem.') and name.endswith('_mutex'):
         name = name[len('sem.'):-len('_mutex')]
-    lock = name if name.endswith('_el') else name + '_el'
-    try:
-        fd = os.open(os.path.join(SHM, lock), os.O_RDONLY)
-    except OSError:
-        return False
-    try:
-        fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
-        fcntl.flock(fd, fcntl.LOCK_UN)
-        return False
-    except BlockingIOError:
-        return True
-    finally:
-        os.close(fd)
+    return bool(dds.owner_alive(os.path.join(SHM, name)))
 
 
 def alive(pid: int) -> bool:
@@ -133,8 +123,7 @@ def by_hand(config: str, output: str, duration: float, domain_id: int) -> dict:
         except subprocess.TimeoutExpired:
             problems.append('the simulator did not finish')
     finally:
-        codes = group.stop([n for n in group.procs if n != 'mcap_recorder'])
-        codes.update(group.stop(['mcap_recorder']))
+        codes = group.stop_recorder_last()
     lost = {}
     try:
         lost = lost_messages(mcap, group)
@@ -198,6 +187,42 @@ def cycle(config: str, output: str, duration: float, domain_id: int,
             'crashes': len(crashes)}
 
 
+def descendants(pid: int) -> list:
+    """Return the PIDs of every descendant of ``pid`` (from /proc), nearest first."""
+    parent = {}
+    for entry in os.listdir('/proc'):
+        if entry.isdigit():
+            try:
+                with open(f'/proc/{entry}/stat', encoding='ascii') as fh:
+                    parent[int(entry)] = int(fh.read().rsplit(')', 1)[1].split()[1])
+            except (OSError, ValueError, IndexError):
+                pass
+    found, todo = [], [pid]
+    while todo:
+        kids = [c for c, p in parent.items() if p == todo[0]]
+        found += kids
+        todo = todo[1:] + kids
+    return found
+
+
+def stop_descendants(grace: float = 10.0) -> None:
+    """SIGINT to every process this one started (as a run's own stop does), SIGKILL after."""
+    for sig in (signal.SIGINT, signal.SIGKILL):
+        pids = [p for p in descendants(os.getpid()) if alive(p)]
+        for p in pids:
+            try:
+                os.kill(p, sig)
+            except ProcessLookupError:
+                pass
+        deadline = time.monotonic() + grace
+        while any(alive(p) for p in pids) and time.monotonic() < deadline:
+            time.sleep(0.05)
+
+
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt      # SIGTERM stops the runs as Ctrl-C does
+
+
 def busy(n: int) -> list:
     """Start N processes that keep a core busy each (the CPU load beside the runs)."""
     return [subprocess.Popen([sys.executable, '-c', 'while True: pass'],
@@ -225,8 +250,10 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     root = args.output or tempfile.mkdtemp(prefix='adaptive_ros_stress_')
     scenarios = SCENARIOS[1:] if args.scenario == 'all' else (args.scenario,)
+    signal.signal(signal.SIGTERM, _interrupt)
     load = busy(args.load)
     results = {s: [] for s in scenarios}
+    interrupted = False
     try:
         for scenario in scenarios:
             for k in range(args.runs):
@@ -245,10 +272,17 @@ def main(argv=None) -> int:
                         break
             if any(r['problems'] for r in results[scenario]) and not args.keep_going:
                 break
+    except KeyboardInterrupt:
+        interrupted = True
+        print('interrupted: stopping the runs under way; the summary of those finished',
+              file=sys.stderr)
     finally:
         for p in load:
             p.kill()
             p.wait()
+        # a run's own stop goes first (its threads too, the namespaced pair), then whatever
+        # of it is left: nothing this tool started outlives it
+        stop_descendants()
     summary = {}
     for scenario, rs in results.items():
         if rs:
@@ -261,7 +295,7 @@ def main(argv=None) -> int:
     failed = sum(v['failed'] for v in summary.values())
     print(json.dumps({'cycles': runs, 'runs': runs, 'failed': failed, 'load': args.load,
                       'scenarios': summary, 'output': root}))
-    return 1 if failed else 0
+    return 130 if interrupted else 1 if failed else 0
 
 
 if __name__ == '__main__':
