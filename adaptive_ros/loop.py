@@ -107,6 +107,7 @@ class Trajectory:
             'max_abs_x': [float(v) for v in np.abs(self.x).max(axis=0)],        # per x_i
             'max_abs_u': [float(v) for v in np.abs(self.u).max(axis=0)],        # per input
             'saturated_samples': int(np.count_nonzero(self.saturated)),
+            'longest_saturated_samples': longest_run(self.saturated),
             'final_effort': [float(v) for v in self.u[-1]],
             'all_finite': bool(np.all(np.isfinite(self.x)) and np.all(np.isfinite(self.u))
                                and self.diverged_at_ns is None),
@@ -115,6 +116,12 @@ class Trajectory:
             'wall_time_s': float(self.wall_time),
             'steps_per_s': float(steps / self.wall_time) if self.wall_time > 0 else None,
         }
+
+
+def longest_run(flags) -> int:
+    """Return the longest stretch of True in a row in ``flags`` (K,) bool."""
+    edges = np.diff(np.concatenate(([0], np.asarray(flags, dtype=np.int8), [0])))
+    return int((np.flatnonzero(edges == -1) - np.flatnonzero(edges == 1)).max(initial=0))
 
 
 def run_closed_loop(plant, reference, controller, dt_ns: int, steps: int,

@@ -27,8 +27,12 @@ from adaptive_ros.batch.campaign import draw
 from adaptive_ros.batch.campaign import load_campaign
 from adaptive_ros.batch.campaign import overrides
 from adaptive_ros.batch.campaign import run_chunk
+from adaptive_ros.batch.outcomes import all_plant_errors
+from adaptive_ros.batch.outcomes import counts
+from adaptive_ros.batch.outcomes import tail
 from adaptive_ros.config import load_experiment
 from adaptive_ros.core.matrices import ConfigurationError
+from adaptive_ros.loop import longest_run
 from adaptive_ros.loop import run_closed_loop
 from adaptive_ros.recording.run_file import read_trajectory
 from adaptive_ros.tools import campaign as cli
@@ -71,11 +75,14 @@ def test_one_row_per_trial_with_the_drawn_values_and_figures(local):
     values = draw(load_campaign(spec))
     assert rows['plant_simulator.parameters.m'] == list(values['plant_simulator.parameters.m'])
     for key in ('max_error', 'final_error', 'max_effort', 'max_abs_x0', 'max_abs_u0',
-                'saturated_samples', 'diverged_at_s', 'fault_at_s', 'failed'):
+                'saturated_samples', 'longest_saturated_samples', 'samples', 'diverged_at_s',
+                'fault_at_s', 'failed', 'outcome'):
         assert len(rows[key]) == 40, key
     summary = json.loads((out / 'summary.json').read_text())
     assert summary['trials_done'] == 40 and not summary['interrupted']
     assert summary['failed'] == sum(rows['failed'])
+    assert summary['outcomes'] == counts(np.array(rows['outcome'], dtype=object))
+    assert summary['max_error'] == tail(all_plant_errors(rows))
     assert set(summary['spearman_max_error']) == set(SPEC['draw'])
     for name in summary['figures']:
         assert os.path.getsize(name) > 0
@@ -253,7 +260,8 @@ def test_no_progress_line_where_stderr_is_no_terminal(tmp_path, capsys):
 
 
 NODES = "['plant_simulator', 'reference_generator', 'adaptive_controller']"
-KEYS = "one of ['chunk', 'draw', 'duration', 'experiment', 'grid', 'seed', 'trials', 'worst']"
+KEYS = ("one of ['chunk', 'draw', 'duration', 'experiment', 'grid', 'outcomes', 'seed', "
+        "'trials', 'worst']")
 DIST = ("one of ['uniform', 'normal', 'log_uniform'] (optionally under 'scale'), e.g. "
         '{uniform: [0.8, 1.2]}')
 M = 'plant_simulator.parameters.m'
@@ -299,6 +307,8 @@ REFUSED = [
     ({'draw': {'plant_simulator.parameters.mass': {'uniform': [1, 2]}}},
      'campaign.plant_simulator.parameters.mass', 'a parameter of plant_simulator in the '
      'experiment', 'parameters.mass'),
+    ({'outcomes': {'lost_error': 0}}, 'campaign.outcomes.lost_error',
+     'a number > 0 (rad; .inf: no bound)', 0),
     ({'draw': {'adaptive_controller.structure': {'scale': {'uniform': [1, 2]}}}},
      'campaign.adaptive_controller.structure', 'a number or list of numbers set in the '
      'experiment (to scale)', 'one_link'),
@@ -334,8 +344,8 @@ def test_a_campaign_that_sets_only_its_draw_takes_the_documented_defaults(tmp_pa
 
 
 @pytest.mark.parametrize('text, expected, received', [
-    ('[1, 2]\n', "a mapping of ['chunk', 'draw', 'duration', 'experiment', 'grid', 'seed', "
-     "'trials', 'worst']", 'list'),
+    ('[1, 2]\n', "a mapping of ['chunk', 'draw', 'duration', 'experiment', 'grid', "
+     "'outcomes', 'seed', 'trials', 'worst']", 'list'),
     ('trials: [1\n', 'a well-formed YAML file', 'while parsing a flow sequence'),
 ])
 def test_a_campaign_that_is_no_mapping_is_refused_naming_its_file(tmp_path, text, expected,
@@ -452,6 +462,10 @@ def test_failing_trials_are_their_single_runs_failures(failing, tmp_path):
         else:
             assert np.isnan(rows['fault_at_s'][i]), i
         assert rows['saturated_samples'][i] == int(tr.saturated.sum()), i
+        assert rows['longest_saturated_samples'][i] == longest_run(tr.saturated), i
+        lost = diverged or fault or not rows['max_error'][i] <= 0.05
+        assert rows['outcome'][i] == ('lost' if lost else 'saturated' if tr.saturated.any()
+                                      else 'tracked'), i
         if tr.saturated.any():
             kinds.add('saturated')
         if not (diverged or fault):

@@ -121,7 +121,8 @@ def test_the_cost_is_the_percentile_of_the_max_errors_asked_for(tmp_path):
     # a skewed set: its median, its 95th percentile and its largest all differ
     err = np.array([1e-4] * 15 + [2e-4, 5e-4, 1e-3, 4e-3, 9e-3])
     columns = {'max_error': err, 'max_effort': np.full(20, 10.0),
-               'failed': np.zeros(20, bool), 'saturated_samples': np.zeros(20, int)}
+               'failed': np.zeros(20, bool), 'saturated_samples': np.zeros(20, int),
+               'outcome': np.full(20, 'tracked', dtype=object)}
     for pct in (95, 50, 80):
         spec = load_tune(write(tmp_path, cost={'percentile': pct, 'effort_limit': 50.0}))
         # the percentile by its definition: linear between the sorted values around rank
@@ -138,7 +139,8 @@ def test_the_cost_is_the_percentile_of_the_max_errors_asked_for(tmp_path):
 def test_a_trial_over_the_effort_limit_or_failed_makes_the_candidate_infeasible(tmp_path):
     spec = load_tune(write(tmp_path, cost={'percentile': 95, 'effort_limit': 50.0}))
     base = {'max_error': np.full(10, 1e-4), 'max_effort': np.full(10, 50.0),
-            'failed': np.zeros(10, bool), 'saturated_samples': np.array([0] * 9 + [3])}
+            'failed': np.zeros(10, bool), 'saturated_samples': np.array([0] * 9 + [3]),
+            'outcome': np.array(['tracked'] * 9 + ['saturated'], dtype=object)}
     assert cost(spec, base)[0] == pytest.approx(1e-4)            # at the limit: feasible
     over = dict(base, max_effort=np.array([50.0] * 8 + [50.5, 60.0]))
     value, figures = cost(spec, over)
@@ -153,6 +155,10 @@ def test_a_trial_over_the_effort_limit_or_failed_makes_the_candidate_infeasible(
                                                'saturated_samples': bound}))
         assert cost(spec, base)[0] == pytest.approx(expected), bound
     assert cost(spec, base)[1]['saturated'] == 1
+    # the set's outcomes are reported beside the cost, not in it
+    assert cost(spec, base)[1]['outcomes'] == {
+        'tracked': 9, 'saturated': 1, 'lost': 0, 'tracked_share': 0.9, 'saturated_share': 0.1,
+        'lost_share': 0.0}
 
 
 def test_every_gain_is_searched_log_uniformly_in_its_bounds(study):

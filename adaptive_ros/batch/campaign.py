@@ -15,12 +15,14 @@ A campaign file (YAML)::
       adaptive_controller.Y: {scale: {normal: [1.0, 0.1]}}     # a factor on the file's value
     grid:                              # every combination, each with ``trials`` trials
       sample_period_ns: [100000, 200000]
+    outcomes: {lost_error: 0.05, saturated_for: 0.0, saturated_share: 0.0}   # the defaults
 
 Draws are made up front from ``seed``, in the file's order, so the same file gives the same
 trials wherever the chunks run. Every grid point gets the same ``trials`` draws (common
 random numbers: grid points, say ``adaptive_controller.start_frozen: [false, true]``, are
 compared on the same plants). ``sample_period_ns`` is set on every node; trials of
-different periods run in separate batches.
+different periods run in separate batches. Each trial is tracked, saturated or lost by the
+bounds of ``outcomes`` (:mod:`adaptive_ros.batch.outcomes`).
 """
 
 from __future__ import annotations
@@ -36,12 +38,16 @@ import yaml
 
 from adaptive_ros.batch.loop import build_trials
 from adaptive_ros.batch.loop import run_batch
+from adaptive_ros.batch.outcomes import classify
+from adaptive_ros.batch.outcomes import load_outcomes
+from adaptive_ros.batch.outcomes import OutcomeSpec
 from adaptive_ros.config import load_experiment
 from adaptive_ros.config import NODES
 from adaptive_ros.core.matrices import ConfigurationError
 
 DISTRIBUTIONS = ('uniform', 'normal', 'log_uniform')
-KEYS = {'experiment', 'trials', 'seed', 'chunk', 'duration', 'worst', 'draw', 'grid'}
+KEYS = {'experiment', 'trials', 'seed', 'chunk', 'duration', 'worst', 'draw', 'grid',
+        'outcomes'}
 SPD_GAINS = ('R', 'Y', 'Z', 'P1', 'P2')
 
 
@@ -71,6 +77,7 @@ class Campaign:
     duration: float
     worst: int
     quantities: list
+    outcomes: OutcomeSpec = OutcomeSpec()
 
     @property
     def total(self) -> int:
@@ -171,7 +178,7 @@ def load_campaign(path: str, tree: dict | None = None) -> Campaign:
         text = fh.read()
     campaign = Campaign(os.path.abspath(path), exp_path, text, trials,
                         integer('seed', 0, 0), integer('chunk', 250, 1), float(duration),
-                        integer('worst', 3, 0), quantities)
+                        integer('worst', 3, 0), quantities, load_outcomes(tree.get('outcomes')))
     values = draw(campaign)                  # the first trial is built as a check
     for q in quantities:                     # a positive factor keeps an SPD gain SPD
         if q.scale and q.param in SPD_GAINS and not (values[q.name] > 0.0).all():
@@ -269,6 +276,8 @@ def figures(result, error_joints, integral_states: int = 0) -> dict:
     for j in range(result.max_abs_u.shape[1]):
         cols[f'max_abs_u{j}'] = result.max_abs_u[:, j]
     cols['saturated_samples'] = result.saturated_samples
+    cols['longest_saturated_samples'] = result.longest_saturated_samples
+    cols['samples'] = result.samples
     cols['diverged_at_s'] = result.diverged_at_s
     cols['fault_at_s'] = result.fault_at_s
     cols['failed'] = ~np.isnan(result.diverged_at_s) | ~np.isnan(result.fault_at_s)
@@ -303,6 +312,7 @@ def run_chunk(campaign: Campaign, start: int, stop: int, extra: dict | None = No
         cols = {'trial': np.array([start + k for k in idx]),
                 **figures(result, controller.structure.error_joints,
                           controller.integral_states)}
+        cols['outcome'] = classify(campaign.outcomes, cols, period * 1e-9)
         for key, value in cols.items():
             columns.setdefault(key, []).append(value)
     merged = {k: np.concatenate(v) for k, v in columns.items()}

@@ -181,7 +181,9 @@ class BatchResult:
     Per-trial figures of a batch (N rows), and, if recorded, the trajectories.
 
     Over the samples a trial ran (to its divergence) and was not faulted: ``max_abs_x`` and
-    ``final_abs_x`` (N, n), ``max_abs_u`` (N, m); ``saturated_samples`` (N,) int;
+    ``final_abs_x`` (N, n), ``max_abs_u`` (N, m); ``saturated_samples`` (N,) int, the
+    samples the controller's clamp changed, and ``longest_saturated_samples`` (N,) int, the
+    longest stretch of them in a row;
     ``diverged_at_s`` and ``fault_at_s`` (N,), NaN where it did not happen. ``samples`` (N,):
     the samples each trial has. ``record``: {'t_ns', 'positions', 'velocities', 'u', 'x',
     'V_s', 'adaptive', 'saturated', 'fault'} arrays with the trial axis first, if asked.
@@ -191,6 +193,7 @@ class BatchResult:
     final_abs_x: np.ndarray
     max_abs_u: np.ndarray
     saturated_samples: np.ndarray
+    longest_saturated_samples: np.ndarray
     diverged_at_s: np.ndarray
     fault_at_s: np.ndarray
     samples: np.ndarray
@@ -235,6 +238,7 @@ def run_batch(trials: list[tuple], dt_ns: int, steps: int, record: bool = False)
     # column-major, as the law's arrays: a state's component per column, contiguous
     cur = {'max_x': np.zeros((N, n), order='F'), 'final_x': np.full((N, n), np.nan),
            'max_u': np.zeros((N, m)), 'sat': np.zeros(N, dtype=int),
+           'sat_run': np.zeros(N, dtype=int), 'sat_longest': np.zeros(N, dtype=int),
            'diverged': np.full(N, np.nan), 'fault_at': np.full(N, np.nan),
            'samples': np.full(N, Ns)}
     out = {k: v.copy() for k, v in cur.items()}
@@ -253,6 +257,7 @@ def run_batch(trials: list[tuple], dt_ns: int, steps: int, record: bool = False)
                'u': np.full((N, Ns, m), np.nan), 'x': np.full((N, Ns, n), np.nan),
                'V_s': np.full((N, Ns), np.nan), 'adaptive': np.full((N, Ns, P), np.nan),
                'saturated': np.zeros((N, Ns), bool), 'fault': np.zeros((N, Ns), bool)}
+    at_limit = False
     start = time.perf_counter()
     for k in range(Ns):
         t_ns = k * int(dt_ns)
@@ -273,8 +278,12 @@ def run_batch(trials: list[tuple], dt_ns: int, steps: int, record: bool = False)
             cur['final_x'][ok] = ax[ok]
             fresh = faulted & np.isnan(cur['fault_at']) & live
             cur['fault_at'][fresh] = t_ns * 1e-9
-        if saturated.any():
-            cur['sat'] += saturated & live
+        if saturated.any() or at_limit:
+            now = saturated & live
+            cur['sat'] += now
+            cur['sat_run'] = np.where(now, cur['sat_run'] + 1, 0)
+            np.maximum(cur['sat_longest'], cur['sat_run'], out=cur['sat_longest'])
+            at_limit = bool(now.any())        # a stretch under way: its end zeroes the run
         if record:
             for key, value in (('positions', pos), ('velocities', vel), ('u', u), ('x', x),
                                ('V_s', V), ('adaptive', params), ('saturated', saturated),
@@ -300,5 +309,5 @@ def run_batch(trials: list[tuple], dt_ns: int, steps: int, record: bool = False)
             rows, live = rows[keep], live[keep]
     flush(np.ones(len(rows), dtype=bool))
     return BatchResult(out['max_x'], out['final_x'], out['max_u'], out['sat'],
-                       out['diverged'], out['fault_at'], out['samples'],
+                       out['sat_longest'], out['diverged'], out['fault_at'], out['samples'],
                        time.perf_counter() - start, rec)

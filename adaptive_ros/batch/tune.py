@@ -25,7 +25,9 @@ candidate with a trial that diverged, latched a fault or needed more than ``effo
 is infeasible and costs 1 + the fraction of trials that broke the specification (above any
 error a tracking controller is asked for, in rad). ``saturated_samples: k`` makes a trial
 with more than k samples at the controller's own effort limits (an arm's: its description's,
-joint by joint) break it too.
+joint by joint) break it too. Each candidate's figures also give its set's outcomes
+(tracked, saturated, lost: :mod:`adaptive_ros.batch.outcomes`, by the campaign's bounds)
+and the CVaR 95 % and worst of the max error over every plant; they do not enter the cost.
 
 With ``start``, the search and its result do not depend on the gains the experiment file
 holds: a configuration whose gains came from a tune file names it, and that tune file,
@@ -44,6 +46,9 @@ from adaptive_ros.batch.campaign import Campaign
 from adaptive_ros.batch.campaign import check_keys
 from adaptive_ros.batch.campaign import load_campaign
 from adaptive_ros.batch.campaign import read_yaml
+from adaptive_ros.batch.outcomes import all_plant_errors
+from adaptive_ros.batch.outcomes import counts
+from adaptive_ros.batch.outcomes import tail
 from adaptive_ros.config import load_experiment
 from adaptive_ros.config import NODES
 from adaptive_ros.core.matrices import ConfigurationError
@@ -265,10 +270,14 @@ def cost(spec: TuneSpec, columns: dict) -> tuple[float, dict]:
     saturated = np.asarray(columns['saturated_samples']) > spec.saturated_samples
     broke = (np.asarray(columns['failed'], dtype=bool) | ~(effort <= spec.effort_limit)
              | saturated)
+    every = tail(all_plant_errors(columns))
     figures = {'failed': int(np.count_nonzero(columns['failed'])),
                'over_effort_limit': int(np.count_nonzero(~(effort <= spec.effort_limit))),
                'saturated': int(np.count_nonzero(saturated)),
-               'max_effort': float(np.nanmax(effort))}
+               'max_effort': float(np.nanmax(effort)),
+               # the set's outcomes by its campaign's bounds, its tail over every plant
+               'outcomes': counts(columns['outcome']),
+               'cvar95_max_error': every['cvar95'], 'worst_max_error': every['max']}
     if broke.any():
         return 1.0 + float(broke.mean()), figures
     value = float(np.percentile(err, spec.percentile))

@@ -27,6 +27,9 @@ import numpy as np
 
 from adaptive_ros.batch.campaign import load_campaign
 from adaptive_ros.batch.campaign import run_chunk
+from adaptive_ros.batch.outcomes import all_plant_errors
+from adaptive_ros.batch.outcomes import counts
+from adaptive_ros.batch.outcomes import tail
 from adaptive_ros.core.matrices import ConfigurationError
 from adaptive_ros.inputs import BadInput
 from adaptive_ros.inputs import input_file
@@ -245,24 +248,39 @@ def _numeric(values) -> np.ndarray | None:
 
 
 def summarise(campaign, rows: list[dict], wall: float, interrupted: bool) -> dict:
+    """
+    Return summary.json's figures of the trial ``rows``.
+
+    ``outcomes``: how many trials were tracked, saturated and lost, and their shares
+    (:mod:`adaptive_ros.batch.outcomes`, by the campaign's bounds); ``max_error``: p50, p95,
+    p99, the worst and CVaR 95 % over every trial, a lost one counting as its error (+inf
+    where it has none: diverged or faulted); ``max_effort`` over the trials not lost.
+    """
     from scipy.stats import spearmanr
     names = [q.name for q in campaign.quantities]
-    err = np.array([r['max_error'] for r in rows], dtype=float)
+    columns = {k: [r[k] for r in rows] for k in ('max_error', 'failed')}
+    err = np.array(columns['max_error'], dtype=float)
+    every = all_plant_errors(columns)
+    outcome = np.array([r['outcome'] for r in rows], dtype=object)
     failed = np.array([bool(r['failed']) for r in rows])
+    lost = outcome == 'lost'
     good = err[~failed & np.isfinite(err)]
-    effort = np.array([r['max_effort'] for r in rows], dtype=float)[~failed]
+    effort = np.array([r['max_effort'] for r in rows], dtype=float)[~lost]
     correlation = {}
     for name in names:
         col = _numeric([r[name] for r in rows])
         if col is not None and len(good) > 2:
             rho = spearmanr(col[~failed], err[~failed], nan_policy='omit').statistic
             correlation[name] = None if not np.isfinite(rho) else float(rho)
-    # the worst: failed trials first (earliest failure), then the largest max error
+    # the worst: lost trials first (the earliest failure first, then the largest error),
+    # then saturated ones, then tracked ones, each by the largest max error
     when = [min(v for v in (r['diverged_at_s'], r['fault_at_s']) if v == v) if r['failed']
             else np.inf for r in rows]
-    order = sorted(range(len(rows)), key=lambda i: (not failed[i], when[i], -err[i]))
-    worst = [{'trial': int(rows[i]['trial']), 'failed': bool(failed[i]),
-              'max_error': float(err[i]), 'max_effort': float(rows[i]['max_effort']),
+    rank = {'lost': 0, 'saturated': 1, 'tracked': 2}
+    order = sorted(range(len(rows)), key=lambda i: (rank[outcome[i]], when[i], -err[i]))
+    worst = [{'trial': int(rows[i]['trial']), 'outcome': str(outcome[i]),
+              'failed': bool(failed[i]), 'max_error': float(err[i]),
+              'max_effort': float(rows[i]['max_effort']),
               'values': {n: _plain(rows[i][n]) for n in names}}
              for i in order[:campaign.worst]]
 
@@ -270,11 +288,16 @@ def summarise(campaign, rows: list[dict], wall: float, interrupted: bool) -> dic
         return {f'p{q}': float(np.percentile(a, q)) for q in (50, 95, 99)} | \
             {'max': float(a.max())} if len(a) else {}
 
+    spec = campaign.outcomes
     return {'campaign': campaign.path, 'experiment': campaign.experiment_path,
             'seed': campaign.seed, 'trials': campaign.total, 'trials_done': len(rows),
             'interrupted': interrupted, 'wall_time_s': wall,
             'trials_per_s': len(rows) / wall if wall > 0 else None,
-            'failed': int(failed.sum()), 'max_error': pct(good), 'max_effort': pct(effort),
+            'outcome_bounds': {'lost_error': spec.lost_error,
+                               'saturated_for': spec.saturated_for,
+                               'saturated_share': spec.saturated_share},
+            'outcomes': counts(outcome), 'failed': int(failed.sum()),
+            'max_error': tail(every), 'max_effort': pct(effort),
             'spearman_max_error': correlation, 'worst': worst}
 
 
@@ -423,11 +446,13 @@ def main(argv=None) -> int:
                                args.resume)
     except BadInput as exc:          # before the table is made: nothing written
         return ap.fail(exc)
-    p50, p95 = (summary['max_error'].get(k, float('nan')) for k in ('p50', 'p95'))
-    wall, interrupted = summary['wall_time_s'], summary['interrupted']
+    tail_ = summary['max_error']
+    p50, p95, worst = (tail_.get(k, float('nan')) for k in ('p50', 'p95', 'max'))
+    wall, interrupted, o = summary['wall_time_s'], summary['interrupted'], summary['outcomes']
     print(f"{summary['trials_done']} of {campaign.total} trials in {wall:.1f} s "
-          f"({summary['trials_per_s'] or 0:,.0f} trials/s), {summary['failed']} failed; "
-          f'max error p50 {p50:.3g}, p95 {p95:.3g} -> {args.output}')
+          f"({summary['trials_per_s'] or 0:,.0f} trials/s): {o['tracked']} tracked, "
+          f"{o['saturated']} saturated, {o['lost']} lost; max error over all trials p50 "
+          f'{p50:.3g}, p95 {p95:.3g}, worst {worst:.3g} -> {args.output}')
     return 130 if interrupted else 0
 
 

@@ -5,14 +5,15 @@ adaptive-ros-compare: controllers side by side, each row a campaign over the sam
 
 Each campaign file is one row (its experiment names the controller: the paper's law, a
 baseline, the law frozen). For each: the nominal run's max |e| per joint (the experiment
-file itself, offline), over the campaign's plants the p95 and the worst of each plant's
-largest error, p95 of its largest |u|, the share of plants that saturated or failed
-(diverged or faulted), and the controller's work per period (median, microseconds, on the
-nominal run). Every row after the first is also set against the first on the same plants
-(``against_first``): the ratio of their p95 errors with a paired bootstrap interval, and the
-share of the plants on which the first row's error is the lower. Writes DIR/<row>/ (each
-campaign's own output), DIR/comparison.json and DIR/comparison.md, and prints the table.
-Rows run in the order given.
+file itself, offline), over all the campaign's plants the p95, CVaR 95 % and worst of each
+plant's largest error (a lost plant counted, never dropped), p95 of its largest |u|, the
+shares of plants tracked, saturated and lost (:mod:`adaptive_ros.batch.outcomes`, by the
+campaigns' bounds, which every row shares), and the controller's work per period (median,
+microseconds, on the nominal run). Every row after the first is also set against the first
+on the same plants (``against_first``): the ratio of their p95 errors with a paired
+bootstrap interval, and the share of the plants on which the first row's error is the
+lower. Writes DIR/<row>/ (each campaign's own output), DIR/comparison.json and
+DIR/comparison.md, and prints the table. Rows run in the order given.
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ import numpy as np
 
 from adaptive_ros.batch.campaign import draw
 from adaptive_ros.batch.campaign import load_campaign
+from adaptive_ros.batch.outcomes import all_plant_errors
 from adaptive_ros.config import load_experiment
 from adaptive_ros.core.matrices import ConfigurationError
 from adaptive_ros.inputs import BadInput
@@ -49,22 +51,31 @@ def nominal(experiment_path: str) -> dict:
 
 
 def row(name: str, campaign, summary: dict) -> dict:
+    """
+    Return a row of the table from its campaign's summary.
+
+    Over every plant (a lost one as its error, +inf where it has none:
+    :func:`adaptive_ros.batch.outcomes.all_plant_errors`): the p95, the CVaR 95 % and the
+    worst of the plants' largest errors; the shares tracked, saturated and lost by the
+    campaign's bounds; p95 of the largest |u| over the plants not lost.
+    """
     rows = summary['rows']
-    failed = np.array([bool(r['failed']) for r in rows])
-    saturated = np.array([r['saturated_samples'] > 0 for r in rows])
-    good = [r for r, f in zip(rows, failed) if not f]
-    effort = np.array([r['max_effort'] for r in good], dtype=float)
-    err = np.array([r['max_error'] for r in good], dtype=float)
+    o = summary['outcomes']
+    lost = np.array([r['outcome'] == 'lost' for r in rows], dtype=bool)
+    effort = np.array([r['max_effort'] for r in rows], dtype=float)[~lost]
+    err = summary['max_error']
     return {'row': name, 'campaign': campaign.path, 'experiment': campaign.experiment_path,
             'plants': len(rows), 'nominal': nominal(campaign.experiment_path),
-            'p95_max_error': float(np.percentile(err, 95)) if len(err) else None,
-            'worst_max_error': float(err.max()) if len(err) else None,
+            'p95_max_error': err.get('p95'), 'cvar95_max_error': err.get('cvar95'),
+            'worst_max_error': err.get('max'),
             'p95_max_effort': float(np.percentile(effort, 95)) if len(effort) else None,
-            'saturated_share': float(saturated.mean()), 'failed_share': float(failed.mean())}
+            'tracked_share': o['tracked_share'], 'saturated_share': o['saturated_share'],
+            'lost_share': o['lost_share'],
+            'failed_share': float(np.mean([bool(r['failed']) for r in rows])) if rows else 0.0}
 
 
 def check_same_plants(names: list[str], campaigns: list) -> None:
-    """Refuse rows whose campaigns do not draw the first row's plants (trials, seed, draws)."""
+    """Refuse rows not on the first row's plants (trials, seed, draws) and outcome bounds."""
     first = draw(campaigns[0])
     for name, campaign in zip(names[1:], campaigns[1:]):
         values = draw(campaign)
@@ -76,13 +87,15 @@ def check_same_plants(names: list[str], campaigns: list) -> None:
                 f'{campaign.trials} trials from seed {campaign.seed}'
                 + (', other draws' if (campaign.trials, campaign.seed) == (
                     campaigns[0].trials, campaigns[0].seed) else ''))
+        if campaign.outcomes != campaigns[0].outcomes:
+            raise ConfigurationError(f'{name}: outcomes', f'the bounds of the first row, '
+                                     f'{names[0]}: {campaigns[0].outcomes}', campaign.outcomes)
 
 
 def _errors(rows: list[dict]) -> tuple[np.ndarray, np.ndarray]:
-    """Each plant's trial number and largest error, a failed plant's error +inf."""
+    """Each plant's trial number and largest error (+inf where lost with none to count)."""
     trial = np.array([r['trial'] for r in rows])
-    err = np.array([np.inf if r['failed'] else r['max_error'] for r in rows], dtype=float)
-    return trial, err
+    return trial, all_plant_errors({k: [r[k] for r in rows] for k in ('max_error', 'failed')})
 
 
 def against_first(first: list[dict], rows: list[dict], resamples: int = 2000,
@@ -94,7 +107,7 @@ def against_first(first: list[dict], rows: list[dict], resamples: int = 2000,
     ``p95_ratio_interval``: its 95 % bootstrap interval, the plants resampled with
     replacement together for both rows (``resamples`` draws, ``seed``), so that what the
     plants share cancels; ``first_lower_share``: the share of plants whose largest error
-    is lower under the first row. A failed plant counts as an infinite error.
+    is lower under the first row. A diverged or faulted plant counts as an infinite error.
     """
     trial_a, a = _errors(first)
     trial_b, b = _errors(rows)
@@ -120,15 +133,17 @@ def markdown(rows: list[dict]) -> str:
         v = r['against_first']
         low, high = v['p95_ratio_interval']
         return f"{g(v['p95_ratio'])} ({g(low)}-{g(high)}) | {v['first_lower_share']:.1%}"
-    out = ['| controller | nominal max \\|e\\| (rad) | p95 max \\|e\\| | worst | p95 max \\|u\\| '
-           "(N·m) | saturated | failed | µs / period | p95 / first row's (95 % interval) | "
-           'first row lower on |', '|---|---|---|---|---|---|---|---|---|---|']
+    out = ['| controller | nominal max \\|e\\| (rad) | p95 max \\|e\\| | CVaR 95 % | worst | '
+           'p95 max \\|u\\| (N·m) | tracked | saturated | lost | µs / period | '
+           "p95 / first row's (95 % interval) | first row lower on |",
+           '|---|---|---|---|---|---|---|---|---|---|---|---|']
     for r in rows:
         nom = r['nominal']
         out.append(f"| {r['row']} | {g(max(nom['max_error'].values()))} | "
-                   f"{g(r['p95_max_error'])} | {g(r['worst_max_error'])} | "
-                   f"{g(r['p95_max_effort'])} | {r['saturated_share']:.1%} | "
-                   f"{r['failed_share']:.1%} | {g(nom['us_per_period'])} | {against(r)} |")
+                   f"{g(r['p95_max_error'])} | {g(r['cvar95_max_error'])} | "
+                   f"{g(r['worst_max_error'])} | {g(r['p95_max_effort'])} | "
+                   f"{r['tracked_share']:.1%} | {r['saturated_share']:.1%} | "
+                   f"{r['lost_share']:.1%} | {g(nom['us_per_period'])} | {against(r)} |")
     return '\n'.join(out) + '\n'
 
 

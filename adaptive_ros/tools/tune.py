@@ -170,9 +170,16 @@ def main(argv=None) -> int:
     with open(os.path.join(args.output, 'report.json'), 'w', encoding='utf-8') as fh:
         json.dump(summary, fh, indent=2)
     print(f"{summary['candidates']} candidates; best cost {best['cost']:.4g} with gains "
-          f"{gains_text(best['gains'])} -> {summary['best_yaml']}" if best
-          else 'no candidate finished')
+          f"{gains_text(best['gains'])}{outcomes_text(best)} -> {summary['best_yaml']}"
+          if best else 'no candidate finished')
     return 0 if best else 1
+
+
+def outcomes_text(best: dict) -> str:
+    """Return ', on the set: N tracked, N saturated, N lost' of a candidate's figures."""
+    o = best.get('outcomes')
+    return '' if not o else (f", on the set: {o['tracked']} tracked, {o['saturated']} "
+                             f"saturated, {o['lost']} lost")
 
 
 def gains_text(gains: dict) -> str:
