@@ -55,6 +55,7 @@ setup(
             'adaptive-ros-campaign = adaptive_ros.tools.campaign:main',
             'adaptive-ros-compare = adaptive_ros.tools.compare:main',
             'adaptive-ros-tune = adaptive_ros.tools.tune:main',
+            'adaptive-ros-certify = adaptive_ros.tools.certify:main',
         ],
     },
 )

@@ -52,7 +52,8 @@ TIERS = {
             'test_readme_claims', 'test_real_time_inputs', 'test_reference_start',
             'test_sections',
             'test_two_joint_node'),
-    'processes': ('test_bad_input', 'test_campaign', 'test_docs', 'test_extension',
+    'processes': ('test_bad_input', 'test_campaign', 'test_certify', 'test_docs',
+                  'test_extension',
                   'test_faults',
                   'test_foxglove', 'test_lifecycle', 'test_wall_clock',
                   'test_live_parameters', 'test_namespaces', 'test_node_cli', 'test_nodes',
@@ -64,7 +65,8 @@ TIER_OF = {module: tier for tier, modules in TIERS.items() for module in modules
 #: Modules beyond the core tier that start no DDS participant (worker processes, Dask, Sphinx,
 #: node.js): tests/run_suite.py runs them beside the ones that do. The rest of the ros and
 #: processes tiers are marked ``dds``.
-WITHOUT_DDS = ('test_baselines', 'test_campaign', 'test_docs', 'test_foxglove', 'test_tune')
+WITHOUT_DDS = ('test_baselines', 'test_campaign', 'test_certify', 'test_docs', 'test_foxglove',
+               'test_tune')
 
 
 def pytest_collection_modifyitems(config, items):

@@ -218,6 +218,16 @@ def rows():
         '40 trials and nothing drawn')
     add('adaptive-ros-tune', ['{d}/t_key.yaml', '--output', '{d}/notes.txt'], '--output',
         'a directory')
+    cert = 'adaptive-ros-certify'
+    add(cert, ['{d}/missing.yaml', '--seed', '5', '--output', '{d}/k'], 'file',
+        'an existing file')
+    add(cert, ['{d}/c_ok.yaml', '--seed', '5', '--trials', '0', '--output', '{d}/k'], '--trials',
+        'an integer')
+    add(cert, ['{d}/c_ok.yaml', '--seed', '5', '--rate', '1.5', '--output', '{d}/k'],
+        'certify.rate', 'a number between 0 and 1')
+    add(cert, ['{d}/t_ok.yaml', '--seed', '0', '--output', '{d}/k'],    # its plants' seed
+        'certify.seed', 'fresh plants')
+    add(cert, ['{d}/c_key.yaml', '--seed', '5', '--output', '{d}/k'], 'campaign.trails')
     add('adaptive-ros-experiment', [one, '--domain-id', '300'], '--domain-id', 'an integer 0-232')
     add('adaptive-ros-experiment', [one, '--thread-priority', '150'], '--thread-priority',
         'an integer 0-99')

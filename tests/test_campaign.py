@@ -573,3 +573,7 @@ def test_a_killed_campaign_resumes_without_redoing_a_chunk_to_the_same_file(loca
     assert cli.main([other, '--output', str(out), '--workers', '1', '--resume']) == 0
     assert json.loads((out / 'summary.json').read_text())['chunks_resumed'] == 0
     assert table(out)['trial'] == list(range(40))
+    # nor those of the same plants judged by other outcome bounds (their outcome column)
+    bounds = write(tmp_path, seed=12, outcomes={'lost_error': 1.0})
+    assert cli.main([bounds, '--output', str(out), '--workers', '1', '--resume']) == 0
+    assert json.loads((out / 'summary.json').read_text())['chunks_resumed'] == 0

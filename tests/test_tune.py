@@ -244,8 +244,14 @@ REFUSED = [
      '[[0. 1.]\n [1. 0.]] with eigenvalues [ 1. -1.]'),
     ({'start': {'plant_simulator.nothing': 1.0}}, 'tune.start.plant_simulator.nothing',
      "'node.parameter' the experiment has", 'plant_simulator.nothing'),
-    ({'cost': {'median': 1}}, 'tune.cost', "'percentile', 'effort_limit' and 'saturated_samples'",
-     {'median': 1}),
+    ({'cost': {'median': 1}}, 'tune.cost', "a mapping of ['effort_limit', 'objective', "
+     "'percentile', 'refuse', 'saturated_samples']", {'median': 1}),
+    ({'cost': {'objective': 'p99'}}, 'tune.cost.objective',
+     "one of ['percentile', 'cvar95', 'worst']", 'p99'),
+    ({'cost': {'refuse': ['failed']}}, 'tune.cost.refuse', "a list of 'lost', 'saturated'",
+     ['failed']),
+    ({'certify': {'trials': 10}}, 'tune.certify',
+     "a mapping of ['trials', 'seed', 'rate', 'confidence'] with a 'seed'", {'trials': 10}),
     ({'cost': {'percentile': 101}}, 'tune.cost.percentile', 'a number 0-100', 101),
     ({'cost': {'percentile': 'p95'}}, 'tune.cost.percentile', 'a number 0-100', 'p95'),
     ({'cost': {'effort_limit': 0}}, 'tune.cost.effort_limit', 'a number > 0', 0),
@@ -358,3 +364,48 @@ def test_a_feasible_best_is_printed_as_gains(study, capsys):
     assert report['best']['feasible'] is True
     assert report['best']['gains'] == candidate(load_tune(str(d / 'tune.yaml')),
                                                 report['best']['factors'])
+
+
+def test_a_tail_objective_costs_the_cvar_or_the_worst_of_every_plant(tmp_path):
+    err = np.array([1e-4] * 15 + [2e-4, 5e-4, 1e-3, 4e-3, 9e-3])
+    columns = {'max_error': err, 'max_effort': np.full(20, 10.0),
+               'failed': np.zeros(20, bool), 'saturated_samples': np.zeros(20, int),
+               'outcome': np.full(20, 'tracked', dtype=object)}
+    cvar = load_tune(write(tmp_path, cost={'objective': 'cvar95'}))
+    assert cost(cvar, columns)[0] == 9e-3                # the worst 5 % of 20: one plant
+    worst = load_tune(write(tmp_path, cost={'objective': 'worst'}))
+    assert cost(worst, columns)[0] == 9e-3
+    columns['max_error'] = np.array([1e-4] * 10 + [2e-3] * 10)
+    assert cost(cvar, columns)[0] == 2e-3 and cost(worst, columns)[0] == 2e-3
+    # a refused outcome makes the candidate infeasible: 1 + the share that broke it
+    refuse = load_tune(write(tmp_path, cost={'objective': 'cvar95',
+                                             'refuse': ['lost', 'saturated']}))
+    columns['outcome'] = np.array(['tracked'] * 18 + ['saturated', 'lost'], dtype=object)
+    value, figures = cost(refuse, columns)
+    assert value == 1.1 and figures['refused'] == 2
+    assert cost(cvar, columns)[0] == 2e-3                # not refused: the tail alone
+
+
+def test_the_winner_is_certified_on_fresh_plants_and_applied_only_if_it_passes(tmp_path):
+    config = tmp_path / 'one_link.yaml'
+    config.write_text(open(f'{CONFIG}/one_link.yaml', encoding='utf-8').read())
+    before = config.read_text()
+    # 6 fresh plants cannot bound 1 % at 99.9 %: not certified, nothing applied, exit 1
+    path = write(tmp_path, certify={'trials': 6, 'seed': 9})
+    out = tmp_path / 'few'
+    assert cli.main([path, '--output', str(out), '--workers', '1', '--apply', str(config)]) == 1
+    report = json.loads((out / 'report.json').read_text())
+    cert = json.loads((out / 'certificate.json').read_text())
+    assert report['certificate'] == cert and not cert['passed']
+    assert cert['plants'] == 6 and cert['seed'] == 9 and cert['outcomes']['tracked'] == 6
+    assert cert['statement'].startswith('not certified: 0 of 6 fresh plants (seed 9)')
+    assert config.read_text() == before and (out / 'best.yaml').exists()
+    # a bar six plants can meet: certified, then applied
+    path = write(tmp_path, certify={'trials': 6, 'seed': 9, 'rate': 0.7, 'confidence': 0.99})
+    out = tmp_path / 'met'
+    assert cli.main([path, '--output', str(out), '--workers', '1', '--apply', str(config)]) == 0
+    assert json.loads((out / 'certificate.json').read_text())['passed']
+    assert config.read_text() != before
+    # the tuning plants' own seed is refused before anything runs
+    with pytest.raises(ConfigurationError, match='fresh plants'):
+        load_tune(write(tmp_path, certify={'seed': 2}))

@@ -16,6 +16,8 @@ A tune file (YAML)::
       adaptive_controller.Z: [0.1, 10.0]
       adaptive_controller.A_c: [0.5, 2.0]   # on A_c: its poles (and K0, if set, with them)
     cost: {percentile: 95, effort_limit: 150.0}   # saturated_samples: 0 besides, optional
+    # or, a tail: cost: {objective: cvar95, refuse: [lost, saturated]}  (objective: worst)
+    certify: {trials: 1000, seed: 12}  # optional: the winner on fresh plants afterwards
     sampler: tpe                       # Optuna's TPE, or cmaes (CMA-ES)
     candidates: 40
     seed: 0
@@ -27,7 +29,15 @@ error a tracking controller is asked for, in rad). ``saturated_samples: k`` make
 with more than k samples at the controller's own effort limits (an arm's: its description's,
 joint by joint) break it too. Each candidate's figures also give its set's outcomes
 (tracked, saturated, lost: :mod:`adaptive_ros.batch.outcomes`, by the campaign's bounds)
-and the CVaR 95 % and worst of the max error over every plant; they do not enter the cost.
+and the CVaR 95 % and worst of the max error over every plant.
+
+``objective`` picks the cost of a feasible candidate: ``percentile`` (the default, of
+``percentile``), ``cvar95`` (the mean of the worst 5 % of the plants' max errors) or
+``worst`` (the largest); ``refuse`` lists the outcomes that make a candidate infeasible
+besides the screens above (``lost``, ``saturated``; none by default). ``certify`` runs the
+winner, after the search, on ``trials`` fresh plants of the same envelope drawn from
+``seed`` (not the tuning plants' seed) and states what they bound
+(:mod:`adaptive_ros.batch.certify`).
 
 With ``start``, the search and its result do not depend on the gains the experiment file
 holds: a configuration whose gains came from a tune file names it, and that tune file,
@@ -46,6 +56,8 @@ from adaptive_ros.batch.campaign import Campaign
 from adaptive_ros.batch.campaign import check_keys
 from adaptive_ros.batch.campaign import load_campaign
 from adaptive_ros.batch.campaign import read_yaml
+from adaptive_ros.batch.certify import CertifySpec
+from adaptive_ros.batch.certify import load_certify
 from adaptive_ros.batch.outcomes import all_plant_errors
 from adaptive_ros.batch.outcomes import counts
 from adaptive_ros.batch.outcomes import tail
@@ -54,7 +66,10 @@ from adaptive_ros.config import NODES
 from adaptive_ros.core.matrices import ConfigurationError
 
 SAMPLERS = ('tpe', 'cmaes')
-KEYS = {'experiment', 'campaign', 'start', 'search', 'cost', 'sampler', 'candidates', 'seed'}
+KEYS = {'experiment', 'campaign', 'start', 'search', 'cost', 'sampler', 'candidates', 'seed',
+        'certify'}
+OBJECTIVES = ('percentile', 'cvar95', 'worst')
+COST_KEYS = {'objective', 'percentile', 'effort_limit', 'saturated_samples', 'refuse'}
 
 
 @dataclass(frozen=True)
@@ -82,6 +97,9 @@ class TuneSpec:
     sampler: str
     candidates: int
     seed: int
+    objective: str = 'percentile'
+    refuse: tuple = ()              # outcomes that make a candidate infeasible
+    certify: CertifySpec | None = None
 
 
 def load_tune(path: str) -> TuneSpec:
@@ -113,9 +131,18 @@ def load_tune(path: str) -> TuneSpec:
     if not gains:
         raise ConfigurationError('tune.search', 'at least one gain', tree['search'])
     cost = tree.get('cost') or {}
-    if set(cost) - {'percentile', 'effort_limit', 'saturated_samples'}:
-        raise ConfigurationError('tune.cost', "'percentile', 'effort_limit' and "
-                                 "'saturated_samples'", cost)
+    if not isinstance(cost, dict) or set(cost) - COST_KEYS:
+        raise ConfigurationError('tune.cost', f'a mapping of {sorted(COST_KEYS)}', cost)
+    objective = cost.get('objective', 'percentile')
+    if objective not in OBJECTIVES:
+        raise ConfigurationError('tune.cost.objective', f'one of {list(OBJECTIVES)}', objective)
+    refuse = cost.get('refuse', [])
+    if not isinstance(refuse, list) or set(refuse) - {'lost', 'saturated'}:
+        raise ConfigurationError('tune.cost.refuse', "a list of 'lost', 'saturated'", refuse)
+    certify = None if tree.get('certify') is None else load_certify(tree['certify'])
+    if certify is not None and certify.seed == campaign.seed:
+        raise ConfigurationError('tune.certify.seed', "another seed than the tuning plants' "
+                                 f'({campaign.seed}): fresh plants', certify.seed)
     pct = cost.get('percentile', 95)
     if not isinstance(pct, (int, float)) or not 0 <= pct <= 100:
         raise ConfigurationError('tune.cost.percentile', 'a number 0-100', pct)
@@ -134,7 +161,8 @@ def load_tune(path: str) -> TuneSpec:
         if not isinstance(value, int) or isinstance(value, bool) or value < minimum:
             raise ConfigurationError(f'tune.{key}', f'an integer >= {minimum}', value)
     return TuneSpec(os.path.abspath(path), campaign, start, gains, float(pct), float(limit),
-                    float(saturated), sampler, candidates, seed)
+                    float(saturated), sampler, candidates, seed, objective, tuple(refuse),
+                    certify)
 
 
 def _start(tree, exp) -> dict:
@@ -271,6 +299,8 @@ def cost(spec: TuneSpec, columns: dict) -> tuple[float, dict]:
     broke = (np.asarray(columns['failed'], dtype=bool) | ~(effort <= spec.effort_limit)
              | saturated)
     every = tail(all_plant_errors(columns))
+    refused = np.isin(np.asarray(columns['outcome'], dtype=object), list(spec.refuse))
+    broke = broke | refused
     figures = {'failed': int(np.count_nonzero(columns['failed'])),
                'over_effort_limit': int(np.count_nonzero(~(effort <= spec.effort_limit))),
                'saturated': int(np.count_nonzero(saturated)),
@@ -278,8 +308,14 @@ def cost(spec: TuneSpec, columns: dict) -> tuple[float, dict]:
                # the set's outcomes by its campaign's bounds, its tail over every plant
                'outcomes': counts(columns['outcome']),
                'cvar95_max_error': every['cvar95'], 'worst_max_error': every['max']}
+    if spec.refuse:
+        figures['refused'] = int(np.count_nonzero(refused))
     if broke.any():
         return 1.0 + float(broke.mean()), figures
+    if spec.objective == 'cvar95':
+        return every['cvar95'], figures
+    if spec.objective == 'worst':
+        return every['max'], figures
     value = float(np.percentile(err, spec.percentile))
     figures[f'p{spec.percentile:g}_max_error'] = value
     return value, figures

@@ -70,10 +70,10 @@ class Progress:
 
 
 def fingerprint(campaign) -> str:
-    """Return what identifies a campaign's trials: its experiment, draws, grid, seed, chunks."""
+    """Return what identifies a campaign's trials: experiment, draws, grid, seed, bounds."""
     import hashlib
     what = repr((campaign.experiment_text, campaign.trials, campaign.seed, campaign.chunk,
-                 campaign.duration, campaign.quantities))
+                 campaign.duration, campaign.quantities, campaign.outcomes))
     return hashlib.sha256(what.encode()).hexdigest()
 
 

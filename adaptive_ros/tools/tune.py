@@ -8,7 +8,9 @@ the study up to ``candidates``); with --apply CONFIG, the best gains also go int
 own lines, in place. The set's chunks run on this machine's cores or, with
 --scheduler (or DASK_SCHEDULER_ADDRESS), on a Dask cluster. The same seed gives the same
 study. When no candidate meets the specification it says what the best one broke, writes
-no best.yaml, applies nothing and exits 1.
+no best.yaml, applies nothing and exits 1. With the tune file's ``certify``, the best runs
+on fresh plants after the search: DIR/certificate.json and the printed statement say what
+they bound; gains that do not pass are not applied, and it exits 1.
 """
 
 from __future__ import annotations
@@ -20,6 +22,8 @@ import sys
 import numpy as np
 
 from adaptive_ros.batch.campaign import write_experiment
+from adaptive_ros.batch.certify import certificate
+from adaptive_ros.batch.certify import fresh
 from adaptive_ros.batch.tune import apply_gains
 from adaptive_ros.batch.tune import candidate
 from adaptive_ros.batch.tune import cost
@@ -157,7 +161,18 @@ def main(argv=None) -> int:
                          f"cost {summary['best']['cost']:.6g}, factors "
                          f"{summary['best']['factors']}")
         summary['figure'] = plot(summary, args.output)
-        if args.apply:
+        if spec.certify is not None:
+            try:
+                summary['certificate'] = certify_best(spec, best['factors'], args)
+            except BadInput as exc:
+                return ap.fail(exc)
+            print(summary['certificate']['statement'])
+        certified = summary.get('certificate', {'passed': True})['passed']
+        if args.apply and not certified:
+            print(f'adaptive-ros-tune: the best gains are in {summary["best_yaml"]}, not '
+                  f'applied to {args.apply}: they did not pass the certification',
+                  file=sys.stderr)
+        if args.apply and certified:
             gains = trial_settings(spec, candidate(spec, summary['best']['factors']))
             with open(args.apply, encoding='utf-8') as fh:
                 text = apply_gains(fh.read(), gains)
@@ -172,7 +187,21 @@ def main(argv=None) -> int:
     print(f"{summary['candidates']} candidates; best cost {best['cost']:.4g} with gains "
           f"{gains_text(best['gains'])}{outcomes_text(best)} -> {summary['best_yaml']}"
           if best else 'no candidate finished')
-    return 0 if best else 1
+    return 0 if best and summary.get('certificate', {'passed': True})['passed'] else 1
+
+
+def certify_best(spec, factors: dict, args) -> dict:
+    """Run the best candidate on the certification's fresh plants; return its certificate."""
+    campaign = fresh(spec.campaign, spec.certify, tuned_seed=spec.campaign.seed)
+    runner = ChunkRunner(campaign, args.workers, args.scheduler)
+    try:
+        cols = columns(runner, trial_settings(spec, candidate(spec, factors)))
+    finally:
+        runner.close()
+    cert = certificate(spec.certify, cols, campaign)
+    with open(os.path.join(args.output, 'certificate.json'), 'w', encoding='utf-8') as fh:
+        json.dump(cert, fh, indent=2)
+    return cert
 
 
 def outcomes_text(best: dict) -> str:
