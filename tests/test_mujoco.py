@@ -209,10 +209,41 @@ def test_the_model_offers_each_named_bodys_mass_and_each_joints_damping():
     own = {k: v for k, v in params.items() if k not in MujocoPlant.PARAMETERS}
     assert sorted(own) == sorted([f'{kind}.{body}' for kind in ('mass', 'inertia_scale')
                                   for body in ('link1', 'link2', 'payload')]
-                                 + ['damping.elbow', 'damping.shoulder'])
+                                 + [f'{kind}.{joint}' for kind in ('damping', 'armature',
+                                                                   'frictionloss')
+                                    for joint in ('elbow', 'shoulder')])
+    assert own['armature.elbow'].default == own['frictionloss.shoulder'].default == 0.0
     assert (own['mass.link1'].default, own['inertia_scale.link2'].default,
             own['damping.elbow'].default) == (1.0, 1.0, 0.5)
     for key, spec in own.items():
         assert key.split('.', 1)[1] in spec.description, key
     with pytest.raises(ConfigurationError, match=r"^parameter 'plant.actuators': expected a str"):
         MujocoPlant.parameters_for({'model': MODEL, 'actuators': 3})
+
+
+def test_armature_adds_to_its_joints_diagonal_of_the_inertia_matrix():
+    import mujoco
+    matrices = []
+    for extra in ({}, {'armature.shoulder': 0.2}):
+        plant = MujocoPlant({'model': MODEL, **extra})
+        plant.reset()
+        plant._set_state(np.array([0.3, 0.7, 0.0, 0.0]))
+        M = np.zeros((2, 2))
+        mujoco.mj_fullM(plant.model, plant.data, M)
+        matrices.append(M)
+    np.testing.assert_allclose(matrices[1] - matrices[0], [[0.2, 0.0], [0.0, 0.0]],
+                               rtol=0, atol=1e-15)
+
+
+def test_coulomb_friction_holds_a_joint_that_gravity_would_turn():
+    # the elbow at 0.5 rad, no effort: over 0.1 s it falls by 0.058 rad without friction;
+    # 2 N m of friction loss holds it to 1.7e-3 rad (measured: the constraint's softness)
+    moved = {}
+    for friction in (0.0, 2.0):
+        plant = MujocoPlant({'model': MODEL, 'frictionloss.elbow': friction},
+                            initial_state=[0.0, 0.5, 0.0, 0.0])
+        plant.reset()
+        for _ in range(100):
+            plant.step([0.0, 0.0], 1_000_000)
+        moved[friction] = abs(plant.x[1] - 0.5)
+    assert moved[0.0] > 0.05 and moved[2.0] < 2e-3

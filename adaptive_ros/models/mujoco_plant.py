@@ -18,9 +18,12 @@ its fixed links kept as bodies, no joint limits or contacts, RK4, and a motor on
 x = [qpos of the joints, qvel of the joints] (so ``initial_state`` lists the positions, then
 the velocities). The model's quantities are parameters of their own, in the file and for
 events: ``mass.<body>`` (the body's mass, kg; its inertia scaled with it),
-``inertia_scale.<body>`` (a factor on the inertia besides) and ``damping.<joint>``; MuJoCo's
-derived constants are recomputed (``mj_setConst``), so that a payload changes what the
-model's dynamics use.
+``inertia_scale.<body>`` (a factor on the inertia besides), ``damping.<joint>``,
+``armature.<joint>`` (the reflected inertia of a geared joint's rotor, added to the mass
+matrix's diagonal) and ``frictionloss.<joint>`` (Coulomb friction, MuJoCo's friction-loss
+constraint: it holds the joint still below that torque, where a smooth model would creep);
+MuJoCo's derived constants are recomputed (``mj_setConst``), so that a payload changes what
+the model's dynamics use.
 """
 
 from __future__ import annotations
@@ -166,8 +169,13 @@ def model_parameters(mujoco, m, joints) -> dict:
                                                      f'{name} (besides its mass)')
     for j in joints:
         name = _name(mujoco, m, mujoco.mjtObj.mjOBJ_JOINT, j)
-        out[f'damping.{name}'] = Parameter(float(m.dof_damping[m.jnt_dofadr[j]]),
+        dof = m.jnt_dofadr[j]
+        out[f'damping.{name}'] = Parameter(float(m.dof_damping[dof]),
                                            f'viscous damping of joint {name}')
+        out[f'armature.{name}'] = Parameter(float(m.dof_armature[dof]),
+                                            f'reflected rotor inertia of joint {name}, kg m^2')
+        out[f'frictionloss.{name}'] = Parameter(float(m.dof_frictionloss[dof]),
+                                                f'Coulomb friction of joint {name}, N m')
     return out
 
 
@@ -289,9 +297,9 @@ class MujocoPlant(Plant):
                 scale = value / self._mass0[b] if self._mass0[b] > 0.0 else 0.0
                 m.body_inertia[b] = self._inertia0[b] * scale * \
                     self.params[f'inertia_scale.{name}']
-            elif kind == 'damping':
+            elif kind in ('damping', 'armature', 'frictionloss'):
                 j = mj.mj_name2id(m, mj.mjtObj.mjOBJ_JOINT, name)
-                m.dof_damping[m.jnt_dofadr[j]] = value
+                getattr(m, f'dof_{kind}')[m.jnt_dofadr[j]] = value
         mj.mj_setConst(m, self.data)
 
     def _apply_events(self) -> None:
