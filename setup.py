@@ -24,6 +24,8 @@ setup(
           for name in sorted(os.listdir('config/campaigns'))
           if os.path.isdir(os.path.join('config/campaigns', name))],
         (os.path.join('share', package_name, 'config', 'tuning'), glob('config/tuning/*.yaml')),
+        (os.path.join('share', package_name, 'config', 'envelopes'),
+         glob('config/envelopes/*.yaml')),
     ],
     # What the package imports at run time beside ROS 2 itself (rclpy and the message
     # packages come from ROS: package.xml); requirements-ros.txt pins the ones rosdep has

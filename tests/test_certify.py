@@ -123,3 +123,28 @@ def test_gains_that_lose_plants_are_not_certified(tmp_path, capsys):
     assert code == 1 and not cert['passed']
     assert cert['outcomes']['lost'] == 50 and cert['max_error']['p50'] == math.inf
     assert capsys.readouterr().out.startswith('NOT certified: 50 lost and 0 saturated of 50')
+
+
+ENVELOPES = [('ur5_1khz', 5.0, 6, 2.0), ('panda_1khz', 3.0, 7, 0.7)]
+
+
+@pytest.mark.parametrize('arm, rated, joints, friction', ENVELOPES)
+def test_each_envelope_draws_what_its_file_says(arm, rated, joints, friction):
+    from adaptive_ros.batch.campaign import draw
+    from adaptive_ros.batch.campaign import load_campaign
+    from adaptive_ros.batch.campaign import overrides
+    from adaptive_ros.config import load_experiment
+    campaign = load_campaign(f'{CONFIG}/envelopes/{arm}.yaml')   # it builds a first trial
+    assert campaign.total == 1000
+    exp, values = load_experiment(campaign.experiment_path), draw(campaign)
+    plants = [overrides(campaign, exp, values, i)['plant_simulator'] for i in range(1000)]
+    assert {p['input_delay'] for p in plants} == {1, 2}
+    payload = np.array([p['events.value'][0] for p in plants])
+    at = np.array([p['events.time'][0] for p in plants])
+    assert 0.0 <= payload.min() and payload.max() <= rated and payload.max() > 0.95 * rated
+    assert 0.0 <= at.min() and at.max() <= 2.5
+    for kind, high in (('armature', 0.1), ('frictionloss', friction)):
+        drawn = np.array([[v for k, v in p.items() if k.startswith(f'parameters.{kind}.')]
+                          for p in plants])
+        assert drawn.shape == (1000, joints), kind        # every joint, every plant
+        assert 0.0 <= drawn.min() and drawn.max() <= high and drawn.max() > 0.95 * high

@@ -211,7 +211,9 @@ def test_colcon_build_installs_executables_index_and_config(tmp_path):
     share = prefix / 'share' / 'adaptive_ros' / 'config'
     assert sorted(p.name for p in share.iterdir()) == \
         sorted([p for p in os.listdir(CONFIG) if p.endswith('.yaml')]
-               + ['campaigns', 'models', 'tuning'])
+               + ['campaigns', 'envelopes', 'models', 'tuning'])
+    assert sorted(p.name for p in (share / 'envelopes').iterdir()) == \
+        sorted(os.listdir(os.path.join(CONFIG, 'envelopes')))
     assert sorted(p.name for p in (share / 'models').iterdir()) == \
         sorted(os.listdir(os.path.join(CONFIG, 'models')))
     assert (prefix / 'share' / 'adaptive_ros' / 'package.xml').exists()
