@@ -31,6 +31,7 @@ from adaptive_ros.core.matrices import ConfigurationError
 from adaptive_ros.core.matrices import matrix_from_flat
 from adaptive_ros.core.matrices import square_from_flat
 from adaptive_ros.core.registry import resolve
+from adaptive_ros.core.supervisor import NET_REACTIONS
 from adaptive_ros.core.supervisor import REFERENCE_TIMINGS
 from adaptive_ros.core.supervisor import STALE_POLICIES
 from adaptive_ros.core.supervisor import Supervisor
@@ -184,6 +185,12 @@ NODE_PARAMETERS: dict[str, dict[str, Spec]] = {
                                  'effort is commanded, s (0: off)', False),
         'fault_error_bound': Spec('double', 0.0, '|x| above which the controller latches a '
                                   'fault (zero effort until ~/reset; 0: off)', False),
+        'net_saturated_for': Spec('double', 0.0, 'the net: an effort at its limit for longer '
+                                  'than this at a stretch trips it, s (0: off)'),
+        'net_error_bound': Spec('double', 0.0, 'the net: a position error beyond this trips '
+                                'it, rad (0: off)'),
+        'net_reaction': Spec('string', 'freeze', "what the net does when it trips: 'freeze' "
+                             "(hold the adaptive parameters until ~/reset) or 'log'"),
         'reference_timing': Spec('string', 'latest', 'real time: the reference a state is '
                                  "answered with, 'latest' (as received) or 'extrapolate' (the "
                                  "last two samples' line carried to the state's stamp)"),
@@ -531,7 +538,12 @@ def check_supervision(p: dict) -> None:
     """Check the validated controller parameters ``p`` the supervisor takes, at load time too."""
     for key in LIVE_CONTROLLER_PARAMETERS:
         check_live(key, p[key])
-    for key, choices in (('time_origin', TIME_ORIGINS), ('reference_timing', REFERENCE_TIMINGS)):
+    for key in ('net_saturated_for', 'net_error_bound'):
+        if not (isinstance(p[key], float) and 0.0 <= p[key] < float('inf')):
+            raise ConfigurationError(f'adaptive_controller.{key}', 'a finite number >= 0 '
+                                     '(0: off)', p[key])
+    for key, choices in (('time_origin', TIME_ORIGINS), ('reference_timing', REFERENCE_TIMINGS),
+                         ('net_reaction', NET_REACTIONS)):
         if p[key] not in choices:
             raise ConfigurationError(f'adaptive_controller.{key}', f'one of {list(choices)}',
                                      p[key])
@@ -559,7 +571,8 @@ def build_supervisor(params: dict, controller: AdaptiveController,
                       p['mode'] == 'lock_step' if lock_step is None else lock_step,
                       p['stale_policy'], p['max_input_age'], p['watchdog_timeout'],
                       p['fault_error_bound'], int(round(p['duration'] * 1e9)), log,
-                      p['time_origin'], p['reference_timing'])
+                      p['time_origin'], p['reference_timing'], p['net_saturated_for'],
+                      p['net_error_bound'], p['net_reaction'])
 
 
 def _robustness(p: dict, prefix: str) -> Robustness:

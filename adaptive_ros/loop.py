@@ -48,6 +48,7 @@ class Trajectory:
     adaptive: np.ndarray         # (N+1, P): K, Phi, theta1_hat, theta2_hat used at t_k
     saturated: np.ndarray = None  # (N+1,) bool: u_k was clipped to the effort limit
     fault: np.ndarray = None      # (N+1,) bool: a fault was latched (zero effort, x NaN)
+    net: np.ndarray = None        # (N+1,) bool: the supervisor's net had tripped
     true_positions: np.ndarray = None  # (N+1, joints): the plant's, before measurement noise
     integral_states: int = 0     # x's first columns that are the controller's sigma
     #: the joints whose position errors the columns of x after sigma are, in that order
@@ -60,7 +61,7 @@ class Trajectory:
     def truncate(self, n: int) -> None:
         """Keep the first n samples."""
         for name in ('t_ns', 'positions', 'velocities', 'applied_effort', 'reference', 'u', 'x',
-                     'V_s', 'adaptive', 'saturated', 'fault', 'true_positions'):
+                     'V_s', 'adaptive', 'saturated', 'fault', 'net', 'true_positions'):
             setattr(self, name, getattr(self, name)[:n])
 
     def __post_init__(self):
@@ -68,6 +69,8 @@ class Trajectory:
             self.saturated = np.zeros(len(self.t_ns), dtype=bool)
         if self.fault is None:
             self.fault = np.zeros(len(self.t_ns), dtype=bool)
+        if self.net is None:
+            self.net = np.zeros(len(self.t_ns), dtype=bool)
         if self.true_positions is None:
             self.true_positions = self.positions
 
@@ -151,7 +154,7 @@ def run_closed_loop(plant, reference, controller, dt_ns: int, steps: int,
         command_joints=tuple(st.command_joints), u=np.zeros((N, law.m)),
         x=np.zeros((N, law.n)), V_s=np.zeros(N), state_names=adaptive_state_names(law),
         adaptive=np.zeros((N, len(adaptive_state_names(law)))), saturated=np.zeros(N, bool),
-        fault=np.zeros(N, bool), true_positions=np.zeros((N, nj)),
+        fault=np.zeros(N, bool), net=np.zeros(N, bool), true_positions=np.zeros((N, nj)),
         integral_states=getattr(controller, 'integral_states', 0),
         error_joints=tuple(getattr(st, 'error_joints', ())))
     applied = np.zeros(nj)
@@ -163,7 +166,7 @@ def run_closed_loop(plant, reference, controller, dt_ns: int, steps: int,
     true_pos, positions, velocities = rec.true_positions, rec.positions, rec.velocities
     applied_effort, reference_rec, u_rec = rec.applied_effort, rec.reference, rec.u
     x_rec, V_rec, adaptive, saturated = rec.x, rec.V_s, rec.adaptive, rec.saturated
-    fault = rec.fault
+    fault, net = rec.fault, rec.net
     step, measure, sample = supervisor.sample, plant.measure, reference.sample
     start = time.perf_counter()
     for k in range(N):
@@ -176,7 +179,7 @@ def run_closed_loop(plant, reference, controller, dt_ns: int, steps: int,
         positions[k], velocities[k], applied_effort[k] = pos, vel, applied
         reference_rec[k], u_rec[k], x_rec[k], V_rec[k] = ref, out.u, out.x, out.V_s
         adaptive[k] = out.params
-        saturated[k], fault[k] = out.saturated, out.fault
+        saturated[k], fault[k], net[k] = out.saturated, out.fault, out.net
         if k < N - 1:
             u_plant = out.u if u_sel is None else out.u[u_sel]
             if not step_plant(plant, u_plant, dt_ns):

@@ -43,7 +43,7 @@ TIERS = {
     'core': ('test_adaptive_law', 'test_architecture', 'test_batch', 'test_bench',
              'test_config', 'test_drift', 'test_examples', 'test_fast_paths',
              'test_general_law', 'test_linters',
-             'test_lyapunov', 'test_mujoco', 'test_outcomes', 'test_packaging',
+             'test_lyapunov', 'test_mujoco', 'test_net', 'test_outcomes', 'test_packaging',
              'test_recording_offline',
              'test_references', 'test_robot_rates', 'test_shipped_gains', 'test_standby',
              'test_arm',

@@ -123,7 +123,8 @@ def test_the_watch():
     names = labels(controller)
     watch = standby(controller)
     P, k = len(adaptive_state_names(controller.law)), controller.integral_states
-    assert names[P:P + 1 + k] == ['V_s', 'sigma_0'] and names[-3:] == ['saturated', 'fault', 't']
+    assert names[P:P + 1 + k] == ['V_s', 'sigma_0']
+    assert names[-4:] == ['saturated', 'fault', 'net', 't']
     assert watch.handover() is None and not watch.due(1e9)        # never heard
     for _ in range(UNANSWERED_STATES):      # joint states before the first ~/state heard
         watch.state_seen()

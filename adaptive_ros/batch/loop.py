@@ -222,8 +222,10 @@ def run_batch(trials: list[tuple], dt_ns: int, steps: int, record: bool = False)
            for t in trials):
         raise ValueError('the trials of one batch share their reference')
     controllers = [t[2] for t in trials]
-    # the paper's law as arrays; a baseline (no batched form) trial by trial
-    batched = all(isinstance(c, AdaptiveController) for c in controllers)
+    # the paper's law as arrays; a baseline (no batched form) trial by trial, and so a law
+    # whose supervisor has the net (its freeze is per trial, at a time of its own)
+    batched = all(isinstance(c, AdaptiveController) for c in controllers) and \
+        not any(t[3].net_on for t in trials)
     ctl = (BatchController if batched else TrialByTrial)(controllers, [t[3] for t in trials])
     st = trials[0][2].structure
     N, Ns = len(trials), steps + 1

@@ -10,6 +10,14 @@ stale input, latches a fault (a non-finite effort or adaptive parameter, or
 zero effort when no state came for ``watchdog_timeout`` (:meth:`watchdog`).
 The effort limit and anti-windup are the controller's (core.controller).
 
+The net (``net_saturated_for``, ``net_error_bound``; 0 switches each off) watches what a
+plant outside the envelope the gains were made for shows first: an effort at its limit for
+longer than ``net_saturated_for`` seconds at a stretch, or a position error beyond
+``net_error_bound``. It trips once, logs why, sets the ``net`` flag of ~/state and, with
+``net_reaction`` 'freeze', holds the adaptive parameters from the next sample on (the law
+goes on with the estimates it had: what the paper's laws (6)-(9) do with a zero gain),
+until :meth:`reset`. Unlike a fault, it keeps the arm under control: a fault commands zero.
+
 The adaptive_controller node feeds it from its subscriptions and publishes
 what it answers; the offline loop (loop.py) calls :meth:`sample` with each
 paired sample. Times are integer nanoseconds (stamps) and seconds of a
@@ -40,7 +48,9 @@ TIME_ORIGINS = ('first_state', 'stamp')
 #: Real time: the reference a state is answered with (Supervisor's ``reference_timing``).
 REFERENCE_TIMINGS = ('latest', 'extrapolate')
 #: the flags at the end of the ~/state vector
-STATE_FLAGS = ('saturated', 'fault')
+STATE_FLAGS = ('saturated', 'fault', 'net')
+#: What the net does when it trips (Supervisor's ``net_reaction``).
+NET_REACTIONS = ('freeze', 'log')
 _CACHE = 64   # stamps remembered for pending states, references and answers
 
 
@@ -71,9 +81,10 @@ def state_labels(adaptive_names, n: int, integral_states: int = 0,
 
 
 def state_vector(adaptive, V_s: float, x, saturated: bool, fault: bool,
-                 t: float = nan) -> np.ndarray:
+                 t: float = nan, net: bool = False) -> np.ndarray:
     """Return the ~/state values in the order of :func:`state_labels`."""
-    return np.concatenate([adaptive, [V_s], x, [float(saturated), float(fault), t]])
+    return np.concatenate([adaptive, [V_s], x, [float(saturated), float(fault), float(net),
+                                                t]])
 
 
 class RejectedInput(Exception):
@@ -89,7 +100,7 @@ class Command:
     ``rejected``, ``stale``, ``fault``, ``watchdog`` or ``inactive`` (the safe effort). x (n,)
     and V_s are NaN where the law did not step; params (P,) are the adaptive
     parameters that gave u (held ones otherwise); t the structure's time it was evaluated
-    at (NaN where the law did not step).
+    at (NaN where the law did not step); net: the net has tripped.
     """
 
     t_ns: int
@@ -101,10 +112,12 @@ class Command:
     fault: bool
     kind: str
     t: float = nan
+    net: bool = False
 
     def state(self) -> np.ndarray:
         """Return the ~/state vector (:func:`state_vector`)."""
-        return state_vector(self.params, self.V_s, self.x, self.saturated, self.fault, self.t)
+        return state_vector(self.params, self.V_s, self.x, self.saturated, self.fault, self.t,
+                            self.net)
 
 
 class LogThrottle:
@@ -115,7 +128,7 @@ class LogThrottle:
     the watchdog come once per event anyway and always pass.
     """
 
-    ONCE_PER_EVENT = ('fault', 'watchdog')
+    ONCE_PER_EVENT = ('fault', 'watchdog', 'net')
 
     def __init__(self, period: float = 1.0, clock: Callable[[], float] = time.monotonic):
         self.period, self.clock = period, clock
@@ -162,6 +175,8 @@ class Supervisor:
         the latest reference sample as it is; 'extrapolate' carries the last two samples'
         line to the state's stamp, r(t) = r_k + (r_k - r_k-1) (t - t_k) / (t_k - t_k-1), so a
         moving reference is not read up to a period (and the transport) old.
+    net_saturated_for, net_error_bound, net_reaction : the net (the module docstring): s and
+        rad, 0 switching each off; :data:`NET_REACTIONS`.
     log : ``log(level, message, key)`` with level debug/info/warning/error and key the
         event (rejected, stale, saturated, jump, fault, watchdog); if not given, Python's
         logging with each kind at most once a second (:class:`LogThrottle`). A given one
@@ -174,12 +189,21 @@ class Supervisor:
                  max_input_age: float = 0.1, watchdog_timeout: float = 0.0,
                  fault_error_bound: float = 0.0, duration_ns: int = 0,
                  log: Callable[[str, str, str], None] | None = None,
-                 time_origin: str = 'first_state', reference_timing: str = 'latest'):
+                 time_origin: str = 'first_state', reference_timing: str = 'latest',
+                 net_saturated_for: float = 0.0, net_error_bound: float = 0.0,
+                 net_reaction: str = 'freeze'):
         if time_origin not in TIME_ORIGINS:
             raise ValueError(f'time_origin: one of {TIME_ORIGINS}, not {time_origin!r}')
         if reference_timing not in REFERENCE_TIMINGS:
             raise ValueError(f'reference_timing: one of {REFERENCE_TIMINGS}, not '
                              f'{reference_timing!r}')
+        if net_reaction not in NET_REACTIONS:
+            raise ValueError(f'net_reaction: one of {NET_REACTIONS}, not {net_reaction!r}')
+        self.net_saturated_for, self.net_error_bound = net_saturated_for, net_error_bound
+        self.net_reaction = net_reaction
+        self.net: str | None = None               # why, once the net has tripped
+        self._at_limit = 0                        # samples at the effort limit in a row
+        self._adapting_before_net = True
         self.extrapolate = reference_timing == 'extrapolate'
         self.previous_reference: tuple[int, np.ndarray] | None = None
         self.controller = controller
@@ -207,7 +231,7 @@ class Supervisor:
         self.latest_reference: tuple[int, np.ndarray] | None = None
         self.shadowed: OrderedDict[int, tuple] = OrderedDict()   # a standby's states
         self.counts = {'answered': 0, 'rejected': 0, 'stale': 0, 'saturated': 0,
-                       'watchdog': 0, 'fault': 0}
+                       'watchdog': 0, 'fault': 0, 'net': 0}
 
     @property
     def max_input_age(self) -> float:
@@ -222,7 +246,7 @@ class Supervisor:
         """Return a command without a law step: x and V_s NaN, the parameters held."""
         law = self.controller.law
         return Command(t_ns, u, np.full(law.n, np.nan), np.nan, law.state.as_vector(), False,
-                       self.fault is not None, kind)
+                       self.fault is not None, kind, net=self.net is not None)
 
     def safe_effort(self) -> np.ndarray:
         """Return what is commanded without a valid sample: the last effort ('hold') or zero."""
@@ -280,8 +304,44 @@ class Supervisor:
         if out.saturated:
             self.counts['saturated'] += 1
             self.log('warning', f'effort {out.u.tolist()} clipped to effort_limit', 'saturated')
+        if self.net_on:
+            self._watch(t_ns, out)
         return Command(t_ns, out.u, out.x, out.V_s, out.params, out.saturated, False, 'control',
-                       t)
+                       t, self.net is not None)
+
+    @property
+    def net_on(self) -> bool:
+        """Whether the net watches (either of its bounds is set)."""
+        return self.net_saturated_for > 0.0 or self.net_error_bound > 0.0
+
+    def _watch(self, t_ns: int, out) -> None:
+        """Check one answered sample against the net's bounds (the module docstring)."""
+        self._at_limit = self._at_limit + 1 if out.saturated else 0
+        if self.net is not None:
+            return
+        reason = None
+        held_ns = self._at_limit * self.dt_ns           # in ns: 20 samples of 0.1 ms are 2 ms
+        if self.net_saturated_for > 0.0 and held_ns > round(self.net_saturated_for * 1e9):
+            reason = (f'an effort at its limit for {self._at_limit} samples '
+                      f'({held_ns * 1e-9:.4g} s, net_saturated_for {self.net_saturated_for} s)')
+        elif self.net_error_bound > 0.0:
+            k = self.controller.integral_states
+            joints = max(1, len(getattr(self.controller.structure, 'error_joints', ())))
+            error = float(np.abs(out.x[k:k + joints]).max())
+            if error > self.net_error_bound:
+                reason = (f'a position error of {error:.4g} rad (net_error_bound '
+                          f'{self.net_error_bound} rad)')
+        if reason is None:
+            return
+        self.net = f'{reason} at t = {t_ns * 1e-9} s'
+        self.counts['net'] += 1
+        if self.net_reaction == 'freeze':
+            self._adapting_before_net = self.controller.adapting
+            self.controller.adapting = False
+            self.log('error', f'NET tripped: {self.net}; adaptation frozen until ~/reset', 'net')
+        else:
+            self.log('error', f'NET tripped: {self.net} (net_reaction log: nothing changed)',
+                     'net')
 
     # ------------------------------------------------------------------ inputs
     def state(self, t_ns: int, read: Callable[[], tuple], now: float) -> list[Command]:
@@ -409,8 +469,12 @@ class Supervisor:
         self.controller.reset()
         self.answers.clear()
         cleared, self.fault = self.fault, None
+        net, self.net, self._at_limit = self.net, None, 0
+        if net is not None and self.net_reaction == 'freeze':
+            self.controller.adapting = self._adapting_before_net
         return 'adaptive parameters reset to their initial values' + (
-            f'; fault cleared ({cleared})' if cleared else '')
+            f'; fault cleared ({cleared})' if cleared else '') + (
+            f'; net cleared ({net})' if net else '')
 
     def freeze(self, frozen: bool) -> str:
         """Hold the adaptive parameters (True) or let them adapt again."""

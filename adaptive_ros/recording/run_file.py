@@ -68,7 +68,7 @@ def write_samples(w: Ros2McapWriter, tr: Trajectory) -> None:
         w.write(T.FORWARD_COMMANDS, float64_array(tr.u[k]), t_ns)
         w.write(T.CONTROLLER_STATE, joint_state(
             t_ns, labels, state_vector(tr.adaptive[k], tr.V_s[k], tr.x[k], tr.saturated[k],
-                                       tr.fault[k], t[k])), t_ns)
+                                       tr.fault[k], t[k], tr.net[k])), t_ns)
 
 
 def read_trajectory(path: str, namespace: str = '') -> Trajectory:
@@ -96,6 +96,7 @@ def read_trajectory(path: str, namespace: str = '') -> Trajectory:
     x_cols = [i for i, name in enumerate(labels) if name.startswith(('sigma_', 'e_', 'x_'))]
     sat = labels.index('saturated') if 'saturated' in labels else None
     flt = labels.index('fault') if 'fault' in labels else None
+    net = labels.index('net') if 'net' in labels else None        # not in older recordings
     ref = by_topic.get(T.REFERENCE, {})
     ref_names = tuple(next(iter(ref.values())).name) if ref else ()
     cmd = by_topic.get(T.EFFORT_COMMAND, {})
@@ -123,4 +124,5 @@ def read_trajectory(path: str, namespace: str = '') -> Trajectory:
         error_joints=tuple(name[2:] for name in labels if name.startswith('e_')),
         adaptive=cvals[:, :iv],
         saturated=cvals[:, sat] > 0.5 if sat is not None else np.zeros(len(stamps), bool),
-        fault=cvals[:, flt] > 0.5 if flt is not None else np.zeros(len(stamps), bool))
+        fault=cvals[:, flt] > 0.5 if flt is not None else np.zeros(len(stamps), bool),
+        net=cvals[:, net] > 0.5 if net is not None else np.zeros(len(stamps), bool))
