@@ -78,3 +78,36 @@ def test_a_leftover_shared_memory_file_is_one_nobody_holds():
         os.close(fd)
         for path in paths:
             os.unlink(path)
+
+
+def test_a_file_left_beside_the_run_by_another_is_not_its_leak(tmp_path):
+    # a Fast DDS file that appears during a run, its owner dead, but that none of the run's
+    # processes mapped (another suite's SIGKILLed node, say): not the run's; one of its
+    # processes maps is
+    import mmap
+    import os
+    from adaptive_ros.tools.stress import base_name
+    from adaptive_ros.tools.stress import MappedFiles
+    name = f'fastrtps_adaptive_ros_test_{os.getpid()}'
+    path = f'/dev/shm/{name}'
+    with open(path, 'wb') as fh:
+        fh.write(b'\0' * mmap.PAGESIZE)
+    child = None
+    try:
+        with MappedFiles(period=0.05) as beside:
+            time.sleep(0.2)
+        assert name not in beside.seen
+        child = subprocess.Popen([sys.executable, '-c', (
+            'import mmap, sys, time\n'
+            f'f = open({path!r}, "r+b"); m = mmap.mmap(f.fileno(), 0)\n'
+            'print("mapped", flush=True); time.sleep(30)')], stdout=subprocess.PIPE, text=True)
+        assert child.stdout.readline().strip() == 'mapped'
+        with MappedFiles(period=0.05) as own:
+            time.sleep(0.2)
+        assert name in own.seen
+        assert base_name(f'sem.{name}_mutex') == base_name(f'{name}_el') == name
+    finally:
+        if child is not None:
+            child.kill()
+            child.wait()
+        os.unlink(path)

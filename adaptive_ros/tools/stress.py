@@ -18,7 +18,8 @@ Run before a release (doc/testing.md). Each run of a scenario is:
 After each run it checks that every process exited with code 0 by itself (a crash is a
 negative code, a signal), that none of the children is still alive (by PID), that the run
 left no shared-memory segment of its own in /dev/shm (Fast DDS's files that appeared during
-the run and that no live process holds: what a cleanly stopped process did not remove), and
+the run, that one of its processes mapped and that no live process holds: what a cleanly
+stopped process did not remove; another Fast DDS user's files beside it are not its), and
 counts the messages each node published that its recording lacks. ``--load N`` keeps N
 busy processes beside it. Prints a line per run and a JSON summary (runs, failed, lost
 messages, crashes); exit code 1 if any run failed. SIGINT or SIGTERM stops it with the
@@ -71,9 +72,49 @@ def owner_alive(name: str) -> bool:
     ``sem.fastrtps_portN_mutex``, goes with the port's): a file that appeared during a run
     is that run's leak only if nobody holds it, not if another run beside it does.
     """
+    return bool(dds.owner_alive(os.path.join(SHM, base_name(name))))
+
+
+def base_name(name: str) -> str:
+    """Return the Fast DDS file a /dev/shm name belongs to (its lock, its port's mutex)."""
     if name.startswith('sem.') and name.endswith('_mutex'):
         name = name[len('sem.'):-len('_mutex')]
-    return bool(dds.owner_alive(os.path.join(SHM, name)))
+    return name[:-len('_el')] if name.endswith('_el') else name
+
+
+class MappedFiles:
+    """
+    The Fast DDS files this process's descendants map, sampled while a run goes on.
+
+    A file left behind is the run's leak only if one of its own processes had it mapped: one
+    that another user of Fast DDS on the machine (a test suite beside it, a robot's nodes)
+    created and left, its owner killed, is not.
+    """
+
+    def __init__(self, period: float = 0.2):
+        self.period, self.seen = period, set()
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._sample, daemon=True)
+
+    def __enter__(self):
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc):
+        self._stop.set()
+        self._thread.join()
+
+    def _sample(self) -> None:
+        while True:
+            for pid in descendants(os.getpid()):
+                try:
+                    with open(f'/proc/{pid}/maps', encoding='utf-8') as fh:
+                        self.seen |= {base_name(os.path.basename(line.split(None, 5)[5].strip()))
+                                      for line in fh if '/dev/shm/fastrtps_' in line}
+                except (OSError, IndexError):
+                    pass
+            if self._stop.wait(self.period):
+                return
 
 
 def alive(pid: int) -> bool:
@@ -155,20 +196,26 @@ def namespaces(output: str, duration: float, domain_id: int) -> dict:
     return merged
 
 
+def _run(config: str, output: str, duration: float, domain_id: int, scenario: str) -> dict:
+    """Run one ``scenario``; return what its runner returns."""
+    if scenario == 'by-hand':
+        return by_hand(config, output, duration, domain_id)
+    if scenario == 'fault':
+        return experiment(os.path.join(CONFIG_DIR, 'one_link.yaml'), output, duration,
+                          domain_id,
+                          extra_args={'adaptive_controller': {'fault_error_bound': 0.05}})
+    if scenario == 'namespaces':
+        return namespaces(output, duration, domain_id)
+    return experiment(config, output, duration, domain_id)
+
+
 def cycle(config: str, output: str, duration: float, domain_id: int,
           scenario: str = 'cycle') -> dict:
     """One run of ``scenario``; returns what it found (``problems`` empty when all is well)."""
     before = shm_segments()
     started = time.monotonic()
-    if scenario == 'by-hand':
-        r = by_hand(config, output, duration, domain_id)
-    elif scenario == 'fault':
-        r = experiment(os.path.join(CONFIG_DIR, 'one_link.yaml'), output, duration, domain_id,
-                       extra_args={'adaptive_controller': {'fault_error_bound': 0.05}})
-    elif scenario == 'namespaces':
-        r = namespaces(output, duration, domain_id)
-    else:
-        r = experiment(config, output, duration, domain_id)
+    with MappedFiles() as mapped:
+        r = _run(config, output, duration, domain_id, scenario)
     problems = list(r['problems'])
     crashes = {n: c for n, c in r['exit_codes'].items() if c is not None and c < 0}
     failed = {n: c for n, c in r['exit_codes'].items() if c != 0}
@@ -180,7 +227,8 @@ def cycle(config: str, output: str, duration: float, domain_id: int,
     orphans = [name for name, pid in r['pids'].items() if alive(pid)]
     if orphans:
         problems.append(f'left running: {orphans}')
-    leaked = sorted(f for f in shm_segments() - before if not owner_alive(f))
+    leaked = sorted(f for f in shm_segments() - before
+                    if base_name(f) in mapped.seen and not owner_alive(f))
     if leaked:
         problems.append(f'{len(leaked)} shared-memory files left: {leaked[:4]}')
     return {'wall_s': wall, 'problems': problems, 'lost': sum(r['lost'].values()),
