@@ -391,7 +391,7 @@ def test_the_winner_is_certified_on_fresh_plants_and_applied_only_if_it_passes(t
     config.write_text(open(f'{CONFIG}/one_link.yaml', encoding='utf-8').read())
     before = config.read_text()
     # 6 fresh plants cannot bound 1 % at 99.9 %: not certified, nothing applied, exit 1
-    path = write(tmp_path, certify={'trials': 6, 'seed': 9})
+    path = write(tmp_path, certify={'trials': 6, 'seed': 9}, candidates=2)
     out = tmp_path / 'few'
     assert cli.main([path, '--output', str(out), '--workers', '1', '--apply', str(config)]) == 1
     report = json.loads((out / 'report.json').read_text())
@@ -401,7 +401,8 @@ def test_the_winner_is_certified_on_fresh_plants_and_applied_only_if_it_passes(t
     assert cert['statement'].startswith('not certified: 0 of 6 fresh plants (seed 9)')
     assert config.read_text() == before and (out / 'best.yaml').exists()
     # a bar six plants can meet: certified, then applied
-    path = write(tmp_path, certify={'trials': 6, 'seed': 9, 'rate': 0.7, 'confidence': 0.99})
+    path = write(tmp_path, certify={'trials': 6, 'seed': 9, 'rate': 0.7, 'confidence': 0.99},
+                 candidates=2)
     out = tmp_path / 'met'
     assert cli.main([path, '--output', str(out), '--workers', '1', '--apply', str(config)]) == 0
     assert json.loads((out / 'certificate.json').read_text())['passed']
