@@ -63,3 +63,13 @@ def owner_alive(path: str) -> bool | None:
         return True
     finally:
         os.close(fd)
+
+
+def mapped_files(maps: str = '/proc/self/maps') -> set:
+    """Return the Fast DDS shared-memory files a process maps, from its ``maps`` file (paths)."""
+    try:
+        with open(maps, encoding='utf-8') as fh:
+            return {line.split(None, 5)[5].strip() for line in fh
+                    if '/dev/shm/fastrtps_' in line}
+    except (OSError, IndexError):
+        return set()

@@ -38,6 +38,7 @@ from adaptive_ros.config import file_sections
 from adaptive_ros.config import NODE_PARAMETERS
 from adaptive_ros.config import parameter_specs
 from adaptive_ros.config import SELECTORS
+from adaptive_ros.dds import mapped_files
 from adaptive_ros.dds import owner_alive
 from adaptive_ros.dds import profile_env
 from adaptive_ros.inputs import BadInput
@@ -523,13 +524,7 @@ def dead_peers_mapped(maps: str = '/proc/self/maps') -> list:
     lives, so a free lock is an owner that died without closing it (SIGKILL, a crash).
     """
     dead = []
-    try:
-        with open(maps, encoding='utf-8') as fh:
-            mapped = {line.split(None, 5)[5].strip() for line in fh
-                      if '/dev/shm/fastrtps_' in line}
-    except OSError:
-        return dead
-    for path in sorted(mapped):
+    for path in sorted(mapped_files(maps)):
         # ' (deleted)': removed by its owner as it closed
         if not path.endswith(' (deleted)') and owner_alive(path) is False:
             dead.append(path)

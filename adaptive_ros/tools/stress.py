@@ -107,12 +107,8 @@ class MappedFiles:
     def _sample(self) -> None:
         while True:
             for pid in descendants(os.getpid()):
-                try:
-                    with open(f'/proc/{pid}/maps', encoding='utf-8') as fh:
-                        self.seen |= {base_name(os.path.basename(line.split(None, 5)[5].strip()))
-                                      for line in fh if '/dev/shm/fastrtps_' in line}
-                except (OSError, IndexError):
-                    pass
+                self.seen |= {base_name(os.path.basename(path))
+                              for path in dds.mapped_files(f'/proc/{pid}/maps')}
             if self._stop.wait(self.period):
                 return
 
