@@ -40,7 +40,8 @@ def config_path():
 #: ``ros`` runs rclpy in this process, ``processes`` starts other processes (nodes, colcon,
 #: node.js). ``pytest -m core`` runs the core alone; a new module must be listed here.
 TIERS = {
-    'core': ('test_adaptive_law', 'test_architecture', 'test_batch', 'test_bench',
+    'core': ('test_adaptive_law', 'test_architecture', 'test_batch', 'test_batch_mujoco',
+             'test_bench',
              'test_config', 'test_drift', 'test_examples', 'test_fast_paths',
              'test_general_law', 'test_linters',
              'test_lyapunov', 'test_mujoco', 'test_net', 'test_outcomes', 'test_packaging',

@@ -123,6 +123,12 @@ def test_gains_that_lose_plants_are_not_certified(tmp_path, capsys):
     assert code == 1 and not cert['passed']
     assert cert['outcomes']['lost'] == 50 and cert['max_error']['p50'] == math.inf
     assert capsys.readouterr().out.startswith('NOT certified: 50 lost and 0 saturated of 50')
+    # --resume takes the finished chunks and runs none again: the same certificate
+    again = cli.main([str(path), '--seed', '4', '--trials', '50', '--output',
+                      str(tmp_path / 'out'), '--workers', '1', '--resume'])
+    summary = json.loads((tmp_path / 'out' / 'summary.json').read_text())
+    assert again == 1 and summary['chunks_resumed'] == 1
+    assert json.loads((tmp_path / 'out' / 'certificate.json').read_text()) == cert
 
 
 ENVELOPES = [('ur5_1khz', 5.0, 6, 2.0), ('panda_1khz', 3.0, 7, 0.7)]

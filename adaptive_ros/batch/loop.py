@@ -7,8 +7,9 @@ RK4 substeps, parameter events at sample times, seeded measurement noise and the
 disturbance, the forward-Euler laws with their drift protections, the effort limit and
 anti-windup, the supervisor's fault latch), its arithmetic on arrays of N rows. A plant with
 :attr:`Plant.equations` is integrated for all trials at once, the states the columns of one
-array (:func:`rk4_zoh_rows`: one run's RK4, element for element); any other (MuJoCo, a
-user's own ``rhs``) steps trial by trial. A trial that diverges stops there
+array (:func:`rk4_zoh_rows`: one run's RK4, element for element); MuJoCo plants of one
+model step as MuJoCo's own batch (:mod:`adaptive_ros.batch.mujoco_batch`: one run's steps, bit
+for bit); any other (a user's own ``rhs``) steps trial by trial. A trial that diverges stops there
 (``diverged_at_s``); the others go on.
 """
 
@@ -21,6 +22,8 @@ import numpy as np
 
 from adaptive_ros.batch.law import BatchController
 from adaptive_ros.batch.law import TrialByTrial
+from adaptive_ros.batch.mujoco_batch import batchable
+from adaptive_ros.batch.mujoco_batch import MujocoBatch
 from adaptive_ros.config import build_controller
 from adaptive_ros.config import build_plant
 from adaptive_ros.config import build_reference
@@ -58,7 +61,7 @@ class BatchPlant:
 
     BLOCK = 256          # samples of measurement noise drawn per trial at a time
 
-    def __init__(self, plants: list):
+    def __init__(self, plants: list, mujoco_batch: bool = True):
         first = plants[0]
         cls = type(first)
         self.plants, self.N = plants, len(plants)
@@ -87,6 +90,9 @@ class BatchPlant:
             self.disturbance = None if all(d is None for d in dist) else tuple(
                 np.array([0.0 if d is None else getattr(d, k) for d in dist])
                 for k in ('constant', 'amplitude', 'frequency'))
+        # False: MuJoCo plants trial by trial (the benchmark's baseline)
+        self.mujoco = MujocoBatch(plants) if (mujoco_batch and not self.vectorised
+                                              and batchable(plants)) else None
         noise = [p.noise for p in plants]
         self.noisy = np.array([n is not None for n in noise])
         self.std = np.array([[0.0, 0.0] if n is None else [n.position_std, n.velocity_std]
@@ -106,6 +112,8 @@ class BatchPlant:
             if self.disturbance is not None:
                 self.disturbance = tuple(v[idx] for v in self.disturbance)
             self.pending = [u[idx] for u in self.pending]
+        elif self.mujoco is not None:
+            self.mujoco.keep(idx)
         self.noisy, self.std = self.noisy[idx], self.std[idx]
         self._rngs = [self._rngs[i] for i in idx]
         if self._draws is not None:
@@ -164,6 +172,10 @@ class BatchPlant:
             if applied != self._next_event:
                 self._p = self.cls.derived(self.params)
             finite = np.isfinite(self.X).all(axis=0)
+        elif self.mujoco is not None:
+            finite = self.mujoco.step(U, dt_ns, live)
+            self.X = self.mujoco.X
+            self.t_ns += int(dt_ns)
         else:
             finite = np.zeros(self.N, dtype=bool)
             for i in np.flatnonzero(live):
@@ -207,7 +219,8 @@ def _columns(idx: np.ndarray, width: int):
 
 
 @np.errstate(all='ignore')      # a trial that overflows is a result; one context, not one a step
-def run_batch(trials: list[tuple], dt_ns: int, steps: int, record: bool = False) -> BatchResult:
+def run_batch(trials: list[tuple], dt_ns: int, steps: int, record: bool = False,
+              mujoco_batch: bool = True) -> BatchResult:
     """
     Run ``steps`` lock-step periods of every trial of ``trials`` (:func:`build_trials`).
 
@@ -215,8 +228,9 @@ def run_batch(trials: list[tuple], dt_ns: int, steps: int, record: bool = False)
     Without ``record``, a trial that diverged or latched a fault leaves the arrays once a
     quarter of them are such (its figures are final: a faulted trial only commands zero from
     then on), so a campaign whose trials fail early costs what its running trials cost.
+    ``mujoco_batch`` False steps MuJoCo plants trial by trial (the benchmark's baseline).
     """
-    plants = BatchPlant([t[0] for t in trials])
+    plants = BatchPlant([t[0] for t in trials], mujoco_batch)
     reference = trials[0][1]
     if any(type(t[1]) is not type(reference) or t[1].params != reference.params
            for t in trials):

@@ -95,6 +95,13 @@ def counts(outcome) -> dict:
     return {**found, **{f'{o}_share': found[o] / n for o in OUTCOMES}}
 
 
+def columns(rows: list[dict], keys=None) -> dict:
+    """Return trial rows ({key: value} each) as columns {key: [values]}, of ``keys`` or all."""
+    if keys is None:
+        keys = rows[0] if rows else ('outcome',)
+    return {k: [r[k] for r in rows] for k in keys}
+
+
 def all_plant_errors(columns: dict) -> np.ndarray:
     """Each trial's largest error (N,), +inf where it has none to count (diverged, faulted)."""
     err = np.array(columns['max_error'], dtype=float)

@@ -317,3 +317,43 @@ class ArmStructure(Structure):
         if self._last is not None and self._last[0] is positions:
             return self._last[1]
         return self.inertia(np.asarray(positions, dtype=float))
+
+    def evaluate_batch(self, t, positions, velocities, reference):
+        """
+        Return :meth:`evaluate` of N trials: X (N, n), F (N, s), W_bar (N, d, p), bit for bit.
+
+        Pinocchio's calls run per trial (it has no batched regressor); everything around them
+        runs once for the batch. M_hat of each trial is kept for :meth:`input_gain_batch`.
+        """
+        q = np.ascontiguousarray(positions, dtype=float)
+        v = np.ascontiguousarray(velocities, dtype=float)
+        r = np.asarray(reference, dtype=float).reshape(-1, 3)
+        N, nj = q.shape
+        X = np.concatenate([q - r[:, 0], v - r[:, 1]], axis=1)
+        pin, model, data = self._pin, self.model, self.data
+        M = np.empty((N, nj, nj))
+        Y = np.zeros((N, nj, len(self.pi_hat)))
+        a = r[:, 2].copy()
+        crba, regressor = pin.crba, pin.computeJointTorqueRegressor
+        for i in range(N):
+            M[i] = crba(model, data, q[i])                  # its upper triangle
+            Y[i, :, :self._links] = regressor(model, data, q[i], v[i], a)
+        M[:, self._lower[0], self._lower[1]] = M[:, self._lower[1], self._lower[0]]
+        if self.params['friction']:
+            Y[:, self._diagonal[0], self._links + self._diagonal[1]] = v
+        if self.basis is not None:
+            Y = Y @ self.basis
+        W = np.empty_like(Y)
+        dposv = self._dposv
+        for i in range(N):                       # evaluate's solve, trial by trial: its bits
+            _, W[i], info = dposv(M[i], Y[i], lower=0)
+            if info != 0:
+                W[i] = np.linalg.solve(M[i], Y[i])
+        self._last_batch = (positions, M)
+        return X, X.copy(), W
+
+    def input_gain_batch(self, positions):
+        last = getattr(self, '_last_batch', None)
+        if last is not None and last[0] is positions:
+            return last[1]
+        return np.array([self.inertia(np.asarray(p, dtype=float)) for p in positions])

@@ -8,6 +8,10 @@ adaptive-ros-bench: every performance figure, each beside its baseline in the sa
    parameters), median and p99, and its share of the 1 ms period;
 2. offline closed loop, steps/s, beside the same loop on that baseline; the batched loop
    (1000 trials) beside it, and the flexible joint's beside a plain NumPy batch;
+2c. arm campaigns (``--arms``: this part alone): the UR5 and the Panda on plants of their
+   envelopes (config/envelopes), the law and every baseline, trial-steps/s of the batched
+   loop beside one offline run per trial, the plant's share, and the time 1 000 plants of
+   the shipped 3 s run take on this machine's cores at that rate;
 3. lock-step across processes (with and without the recorder), steps/s, beside a bare
    rclpy ring of three processes passing the same messages with no control math, once
    with rclpy's messages and once serialised as the nodes do it (nodes.cdr);
@@ -240,6 +244,56 @@ def bench_batch(name, trials=1000, steps=300, rounds=3):
     return {'example': name, 'trials': trials, 'trial_steps_per_s': trials * steps / best}
 
 
+#: The arm campaigns' rows: the arms, and the controllers each is run with (file suffixes).
+ARMS = ('ur5', 'panda')
+CONTROLLERS = (('law', ''), ('PID', '_pid'), ('PID + gravity', '_pid_gravity'),
+               ('computed torque', '_computed_torque'), ('Slotine-Li', '_slotine_li'))
+
+
+def bench_arm_campaign(arm, suffix='', trials=40, seconds=0.5):
+    """
+    Trial-steps/s of ``trials`` plants of the arm's envelope: batched, and one run per trial.
+
+    The same drawn plants (config/envelopes/<arm>_1khz.yaml, its first ``trials``) under the
+    controller of config/<arm>_1khz<suffix>.yaml, ``seconds`` of its run. ``plant_share``:
+    the batch's plant steps alone (MuJoCo), as a share of the batched run.
+    """
+    from adaptive_ros.batch import build_trials
+    from adaptive_ros.batch import run_batch
+    from adaptive_ros.batch.campaign import draw
+    from adaptive_ros.batch.campaign import load_campaign
+    from adaptive_ros.batch.campaign import overrides
+    from adaptive_ros.batch.loop import BatchPlant
+    campaign = load_campaign(os.path.join(CONFIG, 'envelopes', f'{arm}_1khz.yaml'))
+    exp = load_experiment(os.path.join(CONFIG, f'{arm}_1khz{suffix}.yaml'))
+    values = draw(campaign)
+    over = [overrides(campaign, exp, values, i) for i in range(trials)]
+    dt = exp.sample_period_ns
+    steps = int(round(seconds * 1e9 / dt))
+    start = time.perf_counter()
+    built = build_trials(exp, over)
+    build = time.perf_counter() - start
+    batched = run_batch(built, dt, steps)
+    single = 0.0
+    for o in over:
+        plant, reference, controller, supervisor = build_trials(exp, [o])[0]
+        single += run_closed_loop(plant, reference, controller, dt, steps,
+                                  supervisor).wall_time
+    plants = BatchPlant([t[0] for t in build_trials(exp, over)])
+    efforts = np.zeros((trials, len(plants.input_joints)))
+    live = np.ones(trials, dtype=bool)
+    start = time.perf_counter()
+    for _ in range(steps):
+        plants.step(efforts, dt, live)
+    plant = time.perf_counter() - start
+    rate = trials * steps / batched.wall_time
+    full = 1000 * (int(round(3.0 * 1e9 / dt)) / rate + build / trials) / (os.cpu_count() or 1)
+    return {'arm': arm, 'controller': suffix or 'law', 'trials': trials, 'steps': steps,
+            'trial_steps_per_s': rate, 'one_run_trial_steps_per_s': trials * steps / single,
+            'speedup': single / batched.wall_time, 'plant_share': plant / batched.wall_time,
+            'build_s_per_trial': build / trials, 'thousand_plants_3s_s': full}
+
+
 def plain_flexible_joint_batch(trials=1000, steps=300, name='flexible_joint'):
     """
     Run a straightforward NumPy batch of the flexible joint's closed loop.
@@ -402,11 +456,14 @@ def main(argv=None) -> int:
     ap.add_argument('--domain-id', type=integer_in('--domain-id', 0, 232),
                     default=int(os.environ.get('ROS_DOMAIN_ID', 0)) or (os.getpid() % 100 + 1))
     ap.add_argument('--quick', action='store_true', help='offline parts only')
+    ap.add_argument('--arms', action='store_true', help='the arm campaigns (2c) only')
     args = ap.parse_args(argv)
     discovery_env(os.environ)
     result = {'machine': {'python': platform.python_version(), 'cpu': platform.processor() or
                           platform.machine(), 'cores': os.cpu_count(),
                           'date': time.strftime('%Y-%m-%d')}}
+    if args.arms:
+        return _report(result, args, arms=True)
     print('1. controller step (effort + laws), microseconds')
     print(f"   {'example':<16}{'dims':<22}{'median':>8}{'p99':>8}{'paper':>8}{'p99':>8}"
           f"{'speedup':>9}{'rel diff':>10}")
@@ -487,6 +544,21 @@ def main(argv=None) -> int:
             'startup_to_first_command_s']
         result['startup_to_first_command_s'] = startup
         print(f'5. start-up, runner start to the first command (four processes): {startup:.2f} s')
+    return _report(result, args, arms=False)
+
+
+def _report(result: dict, args, arms: bool) -> int:
+    if arms:
+        print('2c. arm campaigns on their envelopes (40 plants, 0.5 s), trial-steps/s')
+        result['arms'] = []
+        for arm in ARMS:
+            for label, suffix in CONTROLLERS:
+                r = bench_arm_campaign(arm, suffix)
+                result['arms'].append(r)
+                print(f"   {arm:<6}{label:<17}{r['trial_steps_per_s']:>8.0f}  one run a trial "
+                      f"{r['one_run_trial_steps_per_s']:>7.0f}  {r['speedup']:.2f}x   plant "
+                      f"{r['plant_share']:.0%}   1 000 plants x 3 s: "
+                      f"{r['thousand_plants_3s_s']:.0f} s on {os.cpu_count()} cores")
     text = json.dumps(result, indent=2)
     if args.output:
         with open(args.output, 'w', encoding='utf-8') as fh:

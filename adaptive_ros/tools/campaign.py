@@ -28,6 +28,7 @@ import numpy as np
 from adaptive_ros.batch.campaign import load_campaign
 from adaptive_ros.batch.campaign import run_chunk
 from adaptive_ros.batch.outcomes import all_plant_errors
+from adaptive_ros.batch.outcomes import columns
 from adaptive_ros.batch.outcomes import counts
 from adaptive_ros.batch.outcomes import tail
 from adaptive_ros.core.matrices import ConfigurationError
@@ -258,9 +259,9 @@ def summarise(campaign, rows: list[dict], wall: float, interrupted: bool) -> dic
     """
     from scipy.stats import spearmanr
     names = [q.name for q in campaign.quantities]
-    columns = {k: [r[k] for r in rows] for k in ('max_error', 'failed')}
-    err = np.array(columns['max_error'], dtype=float)
-    every = all_plant_errors(columns)
+    given = columns(rows, ('max_error', 'failed'))
+    err = np.array(given['max_error'], dtype=float)
+    every = all_plant_errors(given)
     outcome = np.array([r['outcome'] for r in rows], dtype=object)
     failed = np.array([bool(r['failed']) for r in rows])
     lost = outcome == 'lost'

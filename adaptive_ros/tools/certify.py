@@ -2,7 +2,7 @@
 adaptive-ros-certify: an experiment's gains on fresh plants of an envelope, and what that proves.
 
     adaptive-ros-certify FILE --seed S [--trials 1000] [--rate 0.01] [--confidence 0.999]
-        --output DIR [--workers N] [--scheduler ADDRESS]
+        --output DIR [--resume] [--workers N] [--scheduler ADDRESS]
 
 FILE is a campaign file (its experiment with the gains as they are, over the envelope it
 draws) or a tune file (its campaign's envelope and its experiment's gains as they are, the
@@ -11,7 +11,8 @@ ones a tune applied; the seed of its tuning plants is refused). The campaign run
 plants alone into MCAP), and DIR/certificate.json says how many plants were tracked,
 saturated and lost, and what that bounds (:mod:`adaptive_ros.batch.certify`): exit code 0
 when every plant was tracked and that bounds the share lost or saturated below ``--rate``
-at ``--confidence``, 1 when not, 2 on bad input.
+at ``--confidence``, 1 when not, 2 on bad input. ``--resume`` continues a killed run in
+DIR without running its finished chunks again.
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ from adaptive_ros.batch.certify import certificate
 from adaptive_ros.batch.certify import CertifySpec
 from adaptive_ros.batch.certify import fresh
 from adaptive_ros.batch.certify import load_certify
+from adaptive_ros.batch.outcomes import columns
 from adaptive_ros.core.matrices import ConfigurationError
 from adaptive_ros.inputs import BadInput
 from adaptive_ros.inputs import input_file
@@ -46,11 +48,6 @@ def load(path: str, spec: CertifySpec):
     return fresh(load_campaign(path), spec)
 
 
-def columns_of(rows: list[dict]) -> dict:
-    """Return a campaign's trial rows as columns."""
-    return {k: [r[k] for r in rows] for k in rows[0]} if rows else {'outcome': []}
-
-
 def main(argv=None) -> int:
     ap = Parser(prog='adaptive-ros-certify', description=__doc__.splitlines()[1])
     ap.add_argument('file', type=as_type('file', input_file),
@@ -65,18 +62,22 @@ def main(argv=None) -> int:
                     help='the confidence of the bound (0.999)')
     ap.add_argument('--output', required=True, type=as_type('--output', output_dir),
                     help='directory for the campaign and certificate.json')
+    ap.add_argument('--resume', action='store_true',
+                    help='continue a killed or stopped run in --output: its finished chunks '
+                         'are kept, not run again')
     ap.add_cluster()
     args = ap.parse_args(argv)
     try:
         spec = load_certify({'trials': args.trials, 'seed': args.seed, 'rate': args.rate,
                              'confidence': args.confidence}, where='certify')
         campaign = load(args.file, spec)
-        summary = run_campaign(campaign, args.output, args.workers, args.scheduler)
+        summary = run_campaign(campaign, args.output, args.workers, args.scheduler,
+                               args.resume)
     except (ConfigurationError, BadInput) as exc:
         return ap.fail(exc)
     if summary['interrupted']:
         return 130
-    cert = certificate(spec, columns_of(summary['rows']), campaign)
+    cert = certificate(spec, columns(summary['rows']), campaign)
     cert['certified_file'] = os.path.abspath(args.file)
     with open(os.path.join(args.output, 'certificate.json'), 'w', encoding='utf-8') as fh:
         json.dump(cert, fh, indent=2)

@@ -27,6 +27,7 @@ import numpy as np
 from adaptive_ros.batch.campaign import draw
 from adaptive_ros.batch.campaign import load_campaign
 from adaptive_ros.batch.outcomes import all_plant_errors
+from adaptive_ros.batch.outcomes import columns
 from adaptive_ros.config import load_experiment
 from adaptive_ros.core.matrices import ConfigurationError
 from adaptive_ros.inputs import BadInput
@@ -95,7 +96,7 @@ def check_same_plants(names: list[str], campaigns: list) -> None:
 def _errors(rows: list[dict]) -> tuple[np.ndarray, np.ndarray]:
     """Each plant's trial number and largest error (+inf where lost with none to count)."""
     trial = np.array([r['trial'] for r in rows])
-    return trial, all_plant_errors({k: [r[k] for r in rows] for k in ('max_error', 'failed')})
+    return trial, all_plant_errors(columns(rows, ('max_error', 'failed')))
 
 
 def against_first(first: list[dict], rows: list[dict], resamples: int = 2000,
