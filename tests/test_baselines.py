@@ -95,6 +95,36 @@ def test_pid_integral_is_clamped_and_held_while_saturated_with_anti_windup():
                                    np.clip(start + ki * e * 0.01, -clamp, clamp), rtol=1e-14)
 
 
+def test_pid_gains_are_scaled_by_each_joints_inertia_and_the_file_holds_and_resets_them():
+    # inertia_scaled: kp, ki and kd each times the joint's mean inertia, by hand
+    st = two_link()
+    w = st.joint_inertias()
+    assert abs(w[0] - w[1]) > 0.1 * w[1]                   # the joints differ
+    pid = PID(st, {'kp': [2.0], 'ki': [4.0], 'kd': [0.5], 'inertia_scaled': True})
+    q, v = np.array([0.1, -0.2]), np.array([0.3, 0.0])
+    ref = np.array([[0.5, 1.0, 0.0], [0.0, -1.0, 0.0]]).ravel()
+    e, e_dot = np.array([0.4, 0.2]), np.array([0.7, -1.0])
+    out = pid.step(0.0, q, v, ref, 0.01)
+    np.testing.assert_allclose(pid.law.state.vector, w * 4.0 * e * 0.01, rtol=1e-15)
+    v = ref.reshape(2, 3)[:, 1]
+    np.testing.assert_allclose(out.u, w * (2.0 * e + 4.0 * e * 0.01 + 0.5 * e_dot), rtol=1e-15)
+    # a file's start_frozen holds the integral; released, it moves; reset puts it back
+    exp = load_experiment(f'{CONFIG}/two_link_1khz_pid.yaml',
+                          overrides={'adaptive_controller': {'start_frozen': True}})
+    controller = exp.build()[2]
+    assert not controller.adapting
+    start = controller.law.state.vector.copy()
+    near = ref.reshape(2, 3)[:, 0] + np.array([1e-4, -2e-4])     # within the effort limits
+    out = controller.step(0.0, near, v, ref, 0.001)
+    assert not out.adapted and not out.saturated
+    np.testing.assert_array_equal(controller.law.state.vector, start)
+    controller.adapting = True
+    assert controller.step(0.001, near, v, ref, 0.001).adapted
+    assert np.abs(controller.law.state.vector - start).min() > 0.0
+    controller.reset()
+    np.testing.assert_array_equal(controller.law.state.vector, start)
+
+
 def independent_slotine_li(st, q, v, ref, lam, kd, gamma, theta, dt):
     """Slotine-Li's u and its theta_hat after one step from Pinocchio's M, C and g."""
     import pinocchio as pin
@@ -113,14 +143,18 @@ def independent_slotine_li(st, q, v, ref, lam, kd, gamma, theta, dt):
     return tau_model, s, K_D
 
 
-@pytest.mark.parametrize('regressor', ['full', 'base'])
-def test_slotine_li_regressor_and_update_follow_their_equations(regressor):
-    st = ArmStructure({'description': UR5, 'regressor': regressor})
+# the UR5 (no damping in its description) and the two-link arm (0.5 N m s/rad a joint: the
+# friction column, at the reference velocity, in Slotine-Li's regressor)
+@pytest.mark.parametrize('description, regressor', [(UR5, 'full'), (UR5, 'base'),
+                                                    (TWO_LINK, 'full')])
+def test_slotine_li_regressor_and_update_follow_their_equations(description, regressor):
+    st = ArmStructure({'description': description, 'regressor': regressor})
+    N = len(st.joint_names)
     rng = np.random.default_rng(9)
     lam, kd, gamma, dt = 50.0, 80.0, 0.3, 1e-3
     for _ in range(10):
-        q, v = rng.uniform(-2, 2, 6), rng.uniform(-2, 2, 6)
-        ref = rng.uniform(-1, 1, 18)
+        q, v = rng.uniform(-2, 2, N), rng.uniform(-2, 2, N)
+        ref = rng.uniform(-1, 1, 3 * N)
         sl = SlotineLi(st, {'lambda_': lam, 'kd': kd, 'gamma': gamma})
         theta = sl.law.state.vector.copy()                 # the description's parameters
         tau_model, s, K_D = independent_slotine_li(st, q, v, ref, lam, kd, gamma, theta, dt)
@@ -250,6 +284,26 @@ def test_a_row_against_the_first_is_paired_plant_by_plant():
     assert failed['first_lower_share'] == 1 / 500
     with pytest.raises(ConfigurationError, match="the first row's trials"):
         compare.against_first(_trials(a), _trials(a)[1:] + _trials(a)[:1])
+
+
+def test_the_paired_interval_and_the_lower_share_recomputed_plant_by_plant():
+    # the interval from the resamples one at a time, and the share counted plant by plant:
+    # a tie is lower under neither row, and so is a plant both rows lost
+    rng = np.random.default_rng(11)
+    a = rng.uniform(1e-4, 1e-3, 200)
+    b = a * rng.uniform(0.5, 2.0, 200)
+    b[:10] = a[:10]
+    lost = {20, 21}
+    got = compare.against_first(_trials(a, lost), _trials(b, lost), resamples=300, seed=5)
+    A, B = a.copy(), b.copy()
+    A[list(lost)] = B[list(lost)] = np.inf
+    draws = np.random.default_rng(5).integers(0, 200, size=(300, 200))
+    ratios = [np.percentile(B[d], 95) / np.percentile(A[d], 95) for d in draws]
+    assert got['p95_ratio_interval'] == list(np.percentile(ratios, [2.5, 97.5]))
+    assert got['p95_ratio'] == np.percentile(B, 95) / np.percentile(A, 95)
+    lower = sum(1 for x, y in zip(A, B) if x < y)
+    assert got['first_lower_share'] == lower / 200
+    assert lower == int(np.sum(a[10:] < b[10:])) - sum(a[i] < b[i] for i in lost)
 
 
 @pytest.mark.parametrize('change, received', [

@@ -6,6 +6,7 @@ import pytest
 from adaptive_ros.core.integrate import rk4_zoh
 from adaptive_ros.core.matrices import ConfigurationError
 from adaptive_ros.references import FlexibleJointTrajectory
+from adaptive_ros.references import JointMove
 from adaptive_ros.references import ReferenceModel
 from adaptive_ros.references import Sine
 
@@ -128,3 +129,33 @@ def test_a_repeated_flexible_joint_move_goes_back_and_forth_then_rests():
         assert np.abs(jump).max() < 1e-6
     with pytest.raises(ConfigurationError):
         FlexibleJointTrajectory({'cycles': -1})
+
+
+def test_a_joint_move_goes_out_holds_comes_back_holds_and_then_rests():
+    start, goal = np.array([0.1, -1.2, 0.7]), np.array([0.6, -0.7, -0.3])
+    ref = JointMove({'start': start.tolist(), 'goal': goal.tolist(), 'move_time': 1.0,
+                     'hold_time': 0.5, 'cycles': 2})
+    span = goal - start
+
+    def at(t):
+        return ref.sample(t).reshape(3, 3).T          # rows: q_r, q_r', q_r''
+
+    # mid-leg out and back: half way, at the minimum-jerk blend's peak speed 15/8 span / T
+    for t, sign in ((0.5, 1.0), (2.0, -1.0), (3.5, 1.0), (5.0, -1.0)):
+        q, v, _ = at(t)
+        np.testing.assert_array_equal(q, start + 0.5 * span)
+        np.testing.assert_array_equal(v, sign * 1.875 * span)
+    # the holds: at the goal after each leg out, at the start after each leg back; at rest
+    # at the start once the cycles are done
+    for t, where in ((1.2, goal), (1.49, goal), (2.7, start), (4.2, goal), (5.8, start),
+                     (6.5, start), (60.0, start)):
+        q, v, a = at(t)
+        np.testing.assert_allclose(q, where, rtol=0, atol=1e-15)
+        assert not v.any() and not a.any(), t
+    # position, velocity and acceleration continuous: each the integral of the next
+    t = np.arange(0.0, 6.5, 1e-4)
+    samples = np.array([at(k) for k in t])                   # (T, 3 signals, 3 joints)
+    for lower in (0, 1):
+        moved = np.diff(samples[:, lower], axis=0)
+        rate = 0.5 * (samples[1:, lower + 1] + samples[:-1, lower + 1]) * 1e-4
+        assert np.abs(moved - rate).max() < 1e-6 * np.abs(span).max()
