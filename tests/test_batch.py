@@ -200,8 +200,9 @@ def test_trials_done_leave_the_arrays_without_changing_any_figure():
     trials = build_trials(exp, overrides)
     assert trials[0][2].law.Y.tolist() != trials[1][2].law.Y.tolist()
     assert trials[0][2].law.P.tolist() != trials[1][2].law.P.tolist()
-    kept = run_batch(trials, exp.sample_period_ns, 15000, record=True)
-    dropped = run_batch(build_trials(exp, overrides), exp.sample_period_ns, 15000)
+    # 0.6 s: the six fault by 0.34 s, the two others run on after the arrays shrink
+    kept = run_batch(trials, exp.sample_period_ns, 6000, record=True)
+    dropped = run_batch(build_trials(exp, overrides), exp.sample_period_ns, 6000)
     running = np.isnan(kept.fault_at_s)
     assert (~running).sum() == 6                                     # six of eight fault
     np.testing.assert_array_equal(np.isnan(dropped.fault_at_s), running)

@@ -50,16 +50,16 @@ def offline(name, duration):
 # (0.146 s), effort (0.084 s) and the mass change (0.5 s); the flexible joint past its largest
 # error (0.859 s) and effort (1.001 s); the paper's gains past their largest effort (0.999 s);
 # the arms past their largest errors (1.04, 2.06 s) and efforts (3.03 s); van der Pol past
-# its largest effort (9.01 s), to 15 s of its 60; the flexible joint at 1 kHz its whole move;
+# its largest effort (9.01 s), to 10 s of its 60; the flexible joint at 1 kHz its whole move;
 # the UR5 from its description past the payload (0.5 s): six joints through MuJoCo and
 # Pinocchio in separate processes; Slotine-Li in the controller node (controller:
 # slotine_li) a third of a second. The offline tests (test_examples, test_two_link,
 # test_robot_rates, test_arm, test_baselines) run the whole of each.
-CASES = {'one_link': 0.6, 'flexible_joint': 1.002, 'van_der_pol': 15.0,
+CASES = {'one_link': 0.6, 'flexible_joint': 1.002, 'van_der_pol': 10.0,
          'flexible_joint_paper': 1.0, 'two_link': 3.1, 'two_link_mujoco': 3.1,
          'flexible_joint_1khz': 1.5, 'ur5_1khz': 0.6, 'ur5_1khz_slotine_li': 0.3}
-#: van der Pol's |x(15 s)| / |x(0)| (the offline runner's, to the digits measured)
-VDP_DECAY_15S = 0.1280016461861764
+#: van der Pol's |x(10 s)| / |x(0)| (the offline runner's, to the digits measured)
+VDP_DECAY_10S = 0.2625552911170486
 
 
 @pytest.fixture(scope='module', params=list(CASES))
@@ -136,7 +136,7 @@ def test_bounds_on_what_a_subscriber_received(experiment):
     else:
         x = np.array([[js[t].position[0], js[t].velocity[0]] for t in sorted(js)])
         decay = np.linalg.norm(x[-1]) / np.linalg.norm(x[0])
-        assert decay == pytest.approx(VDP_DECAY_15S, rel=1e-9)
+        assert decay == pytest.approx(VDP_DECAY_10S, rel=1e-9)
         assert np.abs(u).max() <= FIGURES['vdp max |u|'] * within
 
 

@@ -24,6 +24,7 @@ Prints a table and writes JSON (``--output``).
 from __future__ import annotations
 
 import json
+import logging
 import os
 import platform
 import re
@@ -549,6 +550,9 @@ def main(argv=None) -> int:
 
 def _report(result: dict, args, arms: bool) -> int:
     if arms:
+        # the supervisors' saturation warnings: a plant of the envelope at its limits is
+        # what is timed here, not news
+        logging.getLogger('adaptive_ros.supervisor').setLevel(logging.ERROR)
         print('2c. arm campaigns on their envelopes (40 plants, 0.5 s), trial-steps/s')
         result['arms'] = []
         for arm in ARMS:
