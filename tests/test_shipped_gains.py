@@ -22,9 +22,11 @@ from conftest import CONFIG
 TUNE_FILES = sorted(f[:-5] for f in os.listdir(os.path.join(CONFIG, 'tuning'))
                     if f.endswith('.yaml'))
 #: tune files whose configuration still holds their start (their headers say so): the
-#: baselines not tuned yet (doc/baselines.md)
-NOT_RUN = [n for n in TUNE_FILES if '# Not run yet' in
-           open(os.path.join(CONFIG, 'tuning', f'{n}.yaml'), encoding='utf-8').read()]
+#: baselines not tuned yet (doc/baselines.md), and a search whose winner the tuner did not
+#: apply because it is not certified (doc/certification.md)
+NOT_RUN = [n for n in TUNE_FILES if any(mark in open(
+    os.path.join(CONFIG, 'tuning', f'{n}.yaml'), encoding='utf-8').read()
+    for mark in ('# Not run yet', '# Not applied'))]
 TUNED = [n for n in TUNE_FILES if n not in NOT_RUN]
 
 
