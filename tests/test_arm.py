@@ -218,6 +218,35 @@ def test_a_locked_joint_is_welded_where_its_position_puts_it():
     assert np.abs(st.inertia(q) - closed.inertia(q)).max() > 1e-6      # it did move them
 
 
+# hinges to lock: the UR5's elbow; the Panda's fourth joint, in a frame its description
+# rotates (rpy), fingers locked too; the MJCF two-link arm's elbow, whose axis passes through
+# a pivot off its body's origin
+HINGES = [(UR5, ['elbow_joint'], [0.9]),
+          (PANDA, ['panda_joint4'] + FINGERS, [-1.5, 0.02, 0.02]),
+          (f'{CONFIG}/models/two_link.xml', ['elbow'], [0.7])]
+
+
+@pytest.mark.parametrize('description, names, positions', HINGES,
+                         ids=['ur5', 'panda', 'two_link_mjcf'])
+def test_a_locked_hinge_is_welded_about_its_own_axis_and_pivot(description, names, positions):
+    # MuJoCo's welded model and Pinocchio's reduced one are the same arm (M(q) and the bias
+    # forces at random states), and not the arm locked at 0
+    locked = {'locked_joints': names, 'locked_positions': positions}
+    st = ArmStructure({'description': description, **locked})
+    pl = MujocoPlant({'model': description, **locked})
+    at_zero = ArmStructure({'description': description, 'locked_joints': names})
+    assert st.joint_names == pl.joint_names and names[0] not in st.joint_names
+    N = len(st.joint_names)
+    rng = np.random.default_rng(8)
+    for _ in range(10):
+        q, w = rng.uniform(-2.5, 2.5, N), rng.uniform(-2, 2, N)
+        M, bias = mujoco_dynamics(pl, q, w)
+        np.testing.assert_allclose(st.inertia(q), M, rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(st._regressor(q, w, np.zeros(N)) @ st.pi_hat, bias,
+                                   rtol=1e-9, atol=1e-9)
+    assert np.abs(st.inertia(q) - at_zero.inertia(q)).max() > 1e-3
+
+
 def test_the_descriptions_come_from_the_wheel():
     for path, _ in ARMS.values():
         assert os.path.isfile(package_file(path)), path

@@ -121,6 +121,9 @@ def load_model(given: dict):
     for equality in list(spec.equalities):      # a URDF's <mimic> of a joint now locked
         if {equality.name1, equality.name2} & set(locked):
             spec.delete(equality)
+    for actuator in list(spec.actuators):       # an MJCF's motor of a joint now locked
+        if actuator.target in locked:
+            spec.delete(actuator)
     for name, position in zip(locked, positions):
         _weld(mujoco, spec, joints[name], float(position))
     if urdf:

@@ -212,7 +212,9 @@ class ArmStructure(Structure):
 
     def _regressor(self, q, v, a) -> np.ndarray:
         """Return Y (N, 10 N [+ N]): M(q) a + C q' + g + F_v q' = Y pi."""
-        Y = self._pin.computeJointTorqueRegressor(self.model, self.data, q, v, a)
+        # (N, 10 N): Pinocchio gives a one-joint arm's as a vector
+        Y = self._pin.computeJointTorqueRegressor(self.model, self.data, q, v, a).reshape(
+            self.model.nv, -1)
         if self.params['friction']:
             Y = np.hstack([Y, v * self._eye])
         return Y
@@ -237,9 +239,9 @@ class ArmStructure(Structure):
         zero = np.zeros_like(q)
         rnea = self._pin.computeJointTorqueRegressor
         m, d = self.model, self.data
-        Y = rnea(m, d, q, zero, a_ref).copy() + 0.5 * (
+        Y = (rnea(m, d, q, zero, a_ref).copy() + 0.5 * (
             rnea(m, d, q, v + v_ref, zero) - rnea(m, d, q, v, zero)
-            - rnea(m, d, q, v_ref, zero) + rnea(m, d, q, zero, zero))
+            - rnea(m, d, q, v_ref, zero) + rnea(m, d, q, zero, zero))).reshape(m.nv, -1)
         if self.params['friction']:
             Y = np.hstack([Y, v_ref * self._eye])
         return Y if self.basis is None else Y @ self.basis
