@@ -230,7 +230,7 @@ HINGES = [(UR5, ['elbow_joint'], [0.9]),
                          ids=['ur5', 'panda', 'two_link_mjcf'])
 def test_a_locked_hinge_is_welded_about_its_own_axis_and_pivot(description, names, positions):
     # MuJoCo's welded model and Pinocchio's reduced one are the same arm (M(q) and the bias
-    # forces at random states), and not the arm locked at 0
+    # forces at random states), and not the arm locked at 0 (its gravity torques differ)
     locked = {'locked_joints': names, 'locked_positions': positions}
     st = ArmStructure({'description': description, **locked})
     pl = MujocoPlant({'model': description, **locked})
@@ -244,7 +244,22 @@ def test_a_locked_hinge_is_welded_about_its_own_axis_and_pivot(description, name
         np.testing.assert_allclose(st.inertia(q), M, rtol=1e-9, atol=1e-9)
         np.testing.assert_allclose(st._regressor(q, w, np.zeros(N)) @ st.pi_hat, bias,
                                    rtol=1e-9, atol=1e-9)
-    assert np.abs(st.inertia(q) - at_zero.inertia(q)).max() > 1e-3
+    assert np.abs(st.gravity(q) - at_zero.gravity(q)).max() > 1e-3
+
+
+def test_a_hinge_off_its_bodys_origin_is_locked_about_its_pivot(tmp_path):
+    # the MJCF two-link arm with its elbow's axis through a point off link2's origin, in a
+    # body tilted by an euler angle (MuJoCo's spec keeps such a body's quat at identity):
+    # locked at 0.8 rad, link2 turns about that pivot on top of its tilt, as Pinocchio's
+    # reduced model has it (where link2 ends up is what the shoulder carries)
+    text = open(f'{CONFIG}/models/two_link.xml', encoding='utf-8').read()
+    text = text.replace('<body name="link2" pos="1 0 0">',
+                        '<body name="link2" pos="1 0 0" euler="0.3 0 0.2">')
+    text = text.replace('<joint name="elbow" type="hinge"',
+                        '<joint name="elbow" type="hinge" pos="0.2 0 0.1"')
+    model = tmp_path / 'offset.xml'
+    model.write_text(text)
+    test_a_locked_hinge_is_welded_about_its_own_axis_and_pivot(str(model), ['elbow'], [0.8])
 
 
 def test_the_descriptions_come_from_the_wheel():

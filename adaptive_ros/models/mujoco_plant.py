@@ -65,12 +65,18 @@ def _urdf_spec(mujoco, path: str):
     return mujoco.MjSpec.from_string(ET.tostring(root, encoding='unicode'))
 
 
-def _weld(mujoco, spec, joint, position: float) -> None:
-    """Remove ``joint`` from ``spec``, its body held where ``position`` puts it."""
+def _weld(mujoco, spec, joint, position: float, quat) -> None:
+    """
+    Remove ``joint`` from ``spec``, its body held where ``position`` puts it.
+
+    ``quat``: the body's orientation in its parent as compiled (an MJCF body given by
+    ``euler`` or ``axisangle`` keeps [1, 0, 0, 0] in ``body.quat``); the body is then given
+    by its quaternion alone.
+    """
     body = joint.parent
     axis = np.asarray(joint.axis, dtype=float)
     axis = axis / np.linalg.norm(axis)
-    quat = np.asarray(body.quat, dtype=float)
+    quat = np.asarray(quat, dtype=float)
     R = np.zeros(9)
     mujoco.mju_quat2Mat(R, quat)
     R = R.reshape(3, 3)
@@ -87,6 +93,7 @@ def _weld(mujoco, spec, joint, position: float) -> None:
         swung = rotated.reshape(3, 3) @ pivot        # the pivot stays where it is
         body.pos = np.asarray(body.pos, dtype=float) + R @ (pivot - swung)
         body.quat = new
+        body.alt.type = mujoco.mjtOrientation.mjORIENTATION_QUAT
     spec.delete(joint)
 
 
@@ -124,8 +131,11 @@ def load_model(given: dict):
     for actuator in list(spec.actuators):       # an MJCF's motor of a joint now locked
         if actuator.target in locked:
             spec.delete(actuator)
+    compiled = spec.compile() if locked else None      # the bodies' orientations, resolved
     for name, position in zip(locked, positions):
-        _weld(mujoco, spec, joints[name], float(position))
+        parent = joints[name].parent
+        quat = compiled.body(parent.name).quat if parent.name else parent.quat
+        _weld(mujoco, spec, joints[name], float(position), quat)
     if urdf:
         spec.option.integrator = mujoco.mjtIntegrator.mjINT_RK4
         spec.option.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
