@@ -265,6 +265,36 @@ def _trials(errors, failed=()):
     return [{'trial': i, 'max_error': e, 'failed': i in failed} for i, e in enumerate(errors)]
 
 
+def test_a_rows_figures_count_its_saturated_and_lost_plants(tmp_path):
+    # ten plants: five tracked, three saturated, one lost past the error bound, one diverged
+    # (no error to count): the shares by outcome, the tail over all ten (the diverged one as
+    # +inf), the effort's p95 over the eight not lost
+    from adaptive_ros.batch.campaign import load_campaign
+    from adaptive_ros.batch.outcomes import tail
+    from adaptive_ros.tools.campaign import summarise
+    path = tmp_path / 'c.yaml'
+    path.write_text(yaml.safe_dump({
+        'experiment': f'{CONFIG}/one_link_1khz.yaml', 'trials': 10, 'seed': 0,
+        'draw': {'plant_simulator.parameters.m': {'scale': {'uniform': [0.9, 1.1]}}}}))
+    campaign = load_campaign(str(path))
+    outcome = ['tracked'] * 5 + ['saturated'] * 3 + ['lost'] * 2
+    error = [1e-4, 2e-4, 3e-4, 4e-4, 5e-4, 1e-3, 2e-3, 3e-3, 0.4, float('nan')]
+    effort = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 90.0, 100.0]
+    rows = [{'trial': i, 'plant_simulator.parameters.m': 1.0 + 0.01 * i, 'outcome': o,
+             'max_error': e, 'max_effort': u, 'failed': i == 9,
+             'diverged_at_s': 0.5 if i == 9 else float('nan'), 'fault_at_s': float('nan')}
+            for i, (o, e, u) in enumerate(zip(outcome, error, effort))]
+    summary = {**summarise(campaign, rows, 1.0, False), 'rows': rows}
+    r = compare.row('x', campaign, summary)
+    assert (r['tracked_share'], r['saturated_share'], r['lost_share']) == (0.5, 0.3, 0.2)
+    assert r['failed_share'] == 0.1 and r['plants'] == 10
+    every = np.array(error[:9] + [np.inf])
+    assert r['worst_max_error'] == np.inf
+    assert r['p95_max_error'] == tail(every)['p95'] and r['p95_max_error'] > 0.4
+    assert r['cvar95_max_error'] == np.inf
+    assert r['p95_max_effort'] == np.percentile(effort[:8], 95)
+
+
 def test_a_row_against_the_first_is_paired_plant_by_plant():
     rng = np.random.default_rng(3)
     a = rng.uniform(1e-4, 1e-3, 500)
