@@ -99,6 +99,38 @@ class Operator:
         self.ros.close()
 
 
+def before_the_start(log, t0_ns, outs) -> str:
+    """
+    Say what the robot saw in the 2 s before the trajectory's start: for a failure's record.
+
+    Once (a fresh clone's first test) the arm was 0.42 rad off and falling at 2.3 rad/s at the
+    start, as if under zero effort for some 0.3 s before it (my_robot.yaml's stale_policy is
+    'zero', its max_input_age 20 ms); whether the reference stopped coming, or the commands,
+    is what this prints.
+    """
+    stamps = np.array(log['stamp'])
+    before = (stamps >= t0_ns - 2e9) & (stamps < t0_ns)
+    new = np.array(log['new'], dtype=bool)[before]
+    u = np.array([np.nan if v is None else v[0] for v in log['u']])[before]
+    q = np.array([v[0] for v in log['q']])[before]
+    run, longest = 0, 0
+    for fresh in new:
+        run = 0 if fresh else run + 1
+        longest = max(longest, run)
+    ref = np.sort(np.array([s for s, _ in log['reference']], dtype=float))
+    near = ref[(ref >= t0_ns - 2e9) & (ref <= t0_ns + 1e9)]
+    gap = np.diff(near).max() * 1e-6 if len(near) > 1 else None
+    commanded = stamps[np.array([v is not None for v in log['u']], dtype=bool)]
+    first = (commanded[0] - t0_ns) * 1e-9 if len(commanded) else None
+    return (f'first command {first} s from the start; in the 2 s before it: '
+            f'{int((~new).sum())} of {len(new)} periods without a new command (longest '
+            f'{longest} in a row), {int(np.sum(u == 0.0))} at zero effort, u in '
+            f'[{np.nanmin(u, initial=np.inf):.3g}, {np.nanmax(u, initial=-np.inf):.3g}], q in '
+            f'[{q.min(initial=np.inf):.3g}, {q.max(initial=-np.inf):.3g}]; the longest gap '
+            f'between reference samples from 2 s before to 1 s after it {gap} ms; the '
+            f'nodes said: ' + ' | '.join(o.text()[-1500:] for o in outs))
+
+
 def test_the_robot_recipe_as_written_drives_a_robot(tmp_path):
     commands, calls = recipe(tmp_path)
     domain = new_domain_id()
@@ -136,6 +168,6 @@ def test_the_robot_recipe_as_written_drives_a_robot(tmp_path):
     # commands reached the robot's joint by name, and the arm tracked the reference model
     error = tracking(log, (0,), started, RUN_S)
     print(f'max |q - q_r| {error.max():.3e} rad, {log["missed"]} robot periods missed')
-    assert error.max() <= BOUND
+    assert error.max() <= BOUND, before_the_start(log, started, outs)
     u = np.array([v[0] for v in log['u'] if v is not None])
     assert np.abs(u).max() <= 20.0            # the reader's effort limit
