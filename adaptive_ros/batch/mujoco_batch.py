@@ -97,8 +97,7 @@ class MujocoBatch:
         if h != self._h:
             for p in self.plants:
                 p.model.opt.timestep = h
-            self.batch.set_models([p.model for p in self.plants] if len(self.plants) ==
-                                  self.batch.nsim else self._all_models())
+            self.batch.set_models(self._all_models())
             self._h = h
 
     def _all_models(self) -> list:
