@@ -171,6 +171,7 @@ class ArmStructure(Structure):
         self.position_errors = N
         self.effort_limits = np.asarray(model.effortLimit, dtype=float)
         self._last = None                    # (positions, M_hat) of the last evaluate
+        self._last_batch = None              # (positions, M_hat (N, ...)) of evaluate_batch
 
     @staticmethod
     def _locked(model, names, positions):
@@ -307,13 +308,20 @@ class ArmStructure(Structure):
             Y[:, self._links:][self._diagonal] = v
         if self.basis is not None:
             Y = Y @ self.basis
-        # w_bar = M_hat^-1 Y by Cholesky (LAPACK dposv: a third of numpy's solve here, its
-        # checks and copies being most of a 6 x 6 solve's cost)
-        _, w_bar, info = self._dposv(M, Y, lower=0)
-        if info != 0:                    # not positive definite (a bad description): say so
-            w_bar = np.linalg.solve(M, Y)
         self._last = (positions, M)
-        return x, x.copy(), w_bar
+        return x, x.copy(), self._w_bar(M, Y)
+
+    def _w_bar(self, M, Y) -> np.ndarray:
+        """
+        Return w_bar = M_hat^-1 Y by Cholesky.
+
+        LAPACK dposv: a third of numpy's solve here, its checks and copies being most of a
+        6 x 6 solve's cost.
+        """
+        _, w_bar, info = self._dposv(M, Y, lower=0)
+        if info != 0:                    # not positive definite (a bad description)
+            w_bar = np.linalg.solve(M, Y)
+        return w_bar
 
     def input_gain(self, positions):
         if self._last is not None and self._last[0] is positions:
@@ -346,16 +354,13 @@ class ArmStructure(Structure):
         if self.basis is not None:
             Y = Y @ self.basis
         W = np.empty_like(Y)
-        dposv = self._dposv
         for i in range(N):                       # evaluate's solve, trial by trial: its bits
-            _, W[i], info = dposv(M[i], Y[i], lower=0)
-            if info != 0:
-                W[i] = np.linalg.solve(M[i], Y[i])
+            W[i] = self._w_bar(M[i], Y[i])
         self._last_batch = (positions, M)
         return X, X.copy(), W
 
     def input_gain_batch(self, positions):
-        last = getattr(self, '_last_batch', None)
+        last = self._last_batch
         if last is not None and last[0] is positions:
             return last[1]
         return np.array([self.inertia(np.asarray(p, dtype=float)) for p in positions])
